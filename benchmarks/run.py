@@ -1,0 +1,45 @@
+"""`make bench`: run every benchmark and write benchmarks/results.md.
+
+Each ``benchmarks/bench_*.py`` has ``main() -> str`` returning a markdown
+section (medians, ratios against the anchor measured in the same run). Pass
+names to run a subset: ``python -m benchmarks.run planner dynamics``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import platform
+import sys
+import time
+import traceback
+from pathlib import Path
+
+ORDER = ["dynamics", "rates", "planner", "baselines", "servo", "service"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    names = (argv if argv is not None else sys.argv[1:]) or ORDER
+    here = Path(__file__).resolve().parent
+    parts = [f"# Benchmark results\n\nMachine: {platform.machine()}, "
+             f"{platform.python_implementation()} {platform.python_version()}, "
+             f"run {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. "
+             "Command: `make bench`.\n"]
+    failed = 0
+    for name in names:
+        t0 = time.perf_counter()
+        try:
+            module = importlib.import_module(f"benchmarks.bench_{name}")
+            section = module.main()
+        except Exception:  # a broken benchmark must not hide the others
+            failed += 1
+            section = f"## {name}\n\nFAILED:\n\n```\n{traceback.format_exc()}```\n"
+        elapsed = time.perf_counter() - t0
+        print(section, flush=True)
+        parts.append(f"{section}\n\n_(bench_{name}: {elapsed:.1f} s)_\n")
+    (here / "results.md").write_text("\n".join(parts))
+    print(f"wrote {here / 'results.md'}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
