@@ -1,0 +1,40 @@
+"""The controllers by name (the CLI's ``--controller`` values)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from dynamics.errors import InvalidRequest
+from dynamics.model import Arm
+from servo.approximate import OpenLoop, PathExtrapolation, Paul, PaulInterval, PredictorCorrector
+from servo.controllers import (
+    Controller,
+    Exact,
+    ExactFast,
+    FixedPoint,
+    JointLocking,
+    Linearised,
+    PDGravity,
+)
+from servo.reference import Reference
+
+CONTROLLERS: dict[str, type[Controller]] = {
+    c.name: c for c in (Exact, ExactFast, Paul, PaulInterval, PredictorCorrector,
+                        PathExtrapolation, PDGravity, Linearised, FixedPoint, JointLocking,
+                        OpenLoop)
+}
+
+
+def names() -> list[str]:
+    return list(CONTROLLERS)
+
+
+def make(name: str, arm: Arm, ref: Reference, **options: Any) -> Controller:
+    """The controller called ``name`` for the believed ``arm`` along ``ref``."""
+    try:
+        cls = CONTROLLERS[name]
+    except KeyError:
+        raise InvalidRequest(f"unknown controller {name!r}; known: {', '.join(CONTROLLERS)}",
+                             pointer="/controller", controller=name,
+                             known=list(CONTROLLERS)) from None
+    return cls(arm, ref, **options)

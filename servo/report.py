@@ -1,0 +1,84 @@
+"""Tracking statistics of a run and the side-by-side comparison table.
+
+Per controller: max and rms tracking error per joint (rad or m), the final
+error (at the last tick, after the hold), peak |torque| per joint (N·m or N),
+the time any actuator spent saturated (s), full dynamics evaluations per
+second of motion (in the loop, and made beforehand), the mean controller time
+per control step (µs) and two real-time factors: motion time over the whole
+loop's wall time (plant included), and over the controller's time alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from servo.simulate import Log
+
+
+def summarize(log: Log) -> dict[str, Any]:
+    """The statistics of one run as JSON-ready values."""
+    err = np.abs(log.error)
+    ctl_total = float(np.sum(log.controller_seconds))
+    dt = float(log.times[1] - log.times[0]) if log.times.size > 1 else 0.0
+    out: dict[str, Any] = {
+        "controller": log.controller,
+        "max_error": err.max(axis=0).tolist(),
+        "rms_error": np.sqrt(np.mean(err * err, axis=0)).tolist(),
+        "final_error": err[-1].tolist(),
+        "max_error_overall": float(err.max()),
+        "peak_torque": np.nan_to_num(np.abs(log.tau)).max(axis=0).tolist(),
+        "saturation_time": float(np.any(log.saturated, axis=1).sum() * dt),
+        "evaluations_per_second": log.evaluations / log.motion_seconds,
+        "precomputed_evaluations": log.precomputed,
+        "mean_step_us": 1e6 * ctl_total / len(log.times),
+        "real_time_factor": log.motion_seconds / log.wall_seconds,
+        "controller_real_time_factor": log.motion_seconds / max(ctl_total, 1e-12),
+        "motion_seconds": log.motion_seconds,
+        "wall_seconds": log.wall_seconds,
+    }
+    out.update(log.extra)
+    return out
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def table(rows: Sequence[dict[str, Any]]) -> str:
+    """A markdown table of :func:`summarize` results, one row per controller."""
+    head = ("| controller | max err (rad) | rms err | final err | peak τ (N·m) | sat (s) "
+            "| evals/s loop | precomp | µs/step | RTF | ctl RTF |")
+    lines = [head, "|" + "---|" * 11]
+    for r in rows:
+        lines.append(
+            f"| {r['controller']} | {_fmt(max(r['max_error']))} | {_fmt(max(r['rms_error']))} "
+            f"| {_fmt(max(r['final_error']))} | {_fmt(max(r['peak_torque']))} "
+            f"| {_fmt(r['saturation_time'])} | {_fmt(r['evaluations_per_second'])} "
+            f"| {r['precomputed_evaluations']} | {_fmt(r['mean_step_us'])} "
+            f"| {_fmt(r['real_time_factor'])} | {_fmt(r['controller_real_time_factor'])} |")
+    return "\n".join(lines)
+
+
+def plot(logs: Sequence[Log], path: str) -> str:
+    """Draw max-over-joints |tracking error| against time for each run (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for log in logs:
+        ax.semilogy(log.times, np.maximum(np.abs(log.error).max(axis=1), 1e-12),
+                    label=log.controller)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("max |q_plan − q| (rad or m)")
+    ax.set_title("tracking error")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
