@@ -209,6 +209,15 @@ class Ops:
             return self._eye()
         return a
 
+    def transpose(self, a: Any) -> Any:
+        """aᵀ of a matrix (free: an index change)."""
+        if a is ZERO or a is IDENTITY:
+            return a
+        return self._transpose(self._mat(a))
+
+    def _transpose(self, a: Any) -> Any:
+        return np.swapaxes(a, -1, -2)
+
 
 class NumpyOps(Ops):
     """numpy; matrices (..., 4, 4), scalars (...)."""
@@ -249,6 +258,9 @@ class CasadiOps(Ops):
 
     def _trace(self, a: Any, b: Any) -> Any:
         return self.ca.dot(a, b)
+
+    def _transpose(self, a: Any) -> Any:
+        return a.T
 
     def _const(self, m: np.ndarray) -> Any:
         dm = self.ca.DM(m)

@@ -108,7 +108,7 @@ class Sweep:
 
     u: list[list[Any]]
     p: list[Any]
-    l: list[Any]
+    lacc: list[Any]
 
 
 def sweep(arm: Arm, q: Any, qd: Any, qdd: Any | None, ops: O.Ops = O.NUMPY,
@@ -197,7 +197,7 @@ def torques(arm: Arm, q: Any, qd: Any, qdd: Any, *, ops: O.Ops = O.NUMPY,
     _check(arm, ops, q=q, qd=qd, qdd=qdd)
     lock = _locked_set(arm, locked)
     sw = sweep(arm, q, qd, qdd, ops, lock)
-    m = [ops.add(sw.p[j], sw.l[j]) for j in range(arm.dof)]
+    m = [ops.add(sw.p[j], sw.lacc[j]) for j in range(arm.dof)]
     return _collect(ops, _forces(arm, sw, m, ops, lock), q)
 
 
@@ -207,7 +207,7 @@ def terms(arm: Arm, q: Any, qd: Any, *, ops: O.Ops = O.NUMPY) -> tuple[Any, Any]
     _check(arm, ops, q=q, qd=qd)
     n, c = arm.dof, constants(arm, ops)
     sw = sweep(arm, q, qd, None, ops)
-    e = _forces(arm, sw, sw.l, ops, frozenset())
+    e = _forces(arm, sw, sw.lacc, ops, frozenset())
     y = [[ops.mul(sw.u[j][k], c.j[j]) for k in range(j + 1)] for j in range(n)]
     d: list[list[Any]] = [[O.ZERO] * n for _ in range(n)]
     for i in range(n):
