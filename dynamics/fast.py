@@ -67,7 +67,8 @@ def arm_key(arm: Arm) -> str:
     """A hash of everything the compiled code depends on."""
     import casadi
 
-    h = hashlib.sha256(f"{CODE_VERSION}/{casadi.__version__}/{arm.dof}".encode())
+    version = getattr(casadi, "__version__", "?")
+    h = hashlib.sha256(f"{CODE_VERSION}/{version}/{arm.dof}".encode())
     for j in arm.joints:
         h.update(j.kind.encode())
         for m in (j.C0, j.Cs, j.Cc, j.Q):
