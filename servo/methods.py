@@ -38,3 +38,13 @@ def make(name: str, arm: Arm, ref: Reference, **options: Any) -> Controller:
                              pointer="/controller", controller=name,
                              known=list(CONTROLLERS)) from None
     return cls(arm, ref, **options)
+
+
+def available(name: str) -> bool:
+    """Whether the controller can run here: ``exact-fast`` needs the C build
+    of :mod:`dynamics.fast` (a C compiler); the others always can."""
+    if name != "exact-fast":
+        return name in CONTROLLERS
+    from dynamics import fast, robots
+
+    return fast.compiled(robots.get("puma560")).backend == "c"

@@ -1,0 +1,114 @@
+"""The servo client: fetch a plan from the service, execute it, report.
+
+``run(url, robot, controller, request)`` POSTs the plan request (adding
+``options.dynamics`` when the controller uses Paul's D/E), fetches the stored
+plan back by id (GET /plans/{id}), runs the simulated arm along it at 1 kHz
+with the chosen controller and returns a JSON-ready report.
+``compare(url, robot, request)`` runs every controller on the same plan.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from dynamics import robots
+from dynamics.errors import InvalidRequest, PhaseplanError
+from dynamics.model import Arm
+from planners.plan import Plan, Segment, SegmentDynamics
+from servo import methods, report, simulate
+from servo.reference import sample
+from servo.transport import Transport
+
+METHOD_PREFERENCE = ("switching", "topp", "optimal")
+
+
+def default_request(arm: Arm, seed: int = 0) -> dict[str, Any]:
+    """A seeded rest-to-rest request around the middle of the joint ranges."""
+    rng = np.random.default_rng(seed)
+    mid = 0.5 * (arm.min_position + arm.max_position)
+    half = 0.5 * (arm.max_position - arm.min_position)
+    q0 = mid + rng.uniform(-0.2, 0.2, arm.dof) * half
+    q1 = np.clip(q0 + rng.uniform(-0.5, 0.5, arm.dof), arm.min_position, arm.max_position)
+    return {"robot": arm.name, "waypoints": [{"q": q0.tolist()}, {"q": q1.tolist()}],
+            "methods": ["switching"]}
+
+
+def plan_from_json(body: dict[str, Any], method: str) -> Plan:
+    """A :class:`Plan` from one entry of a plan response's ``plans``."""
+    segs = []
+    for s in body["segments"]:
+        dyn = s.get("dynamics")
+        segs.append(Segment(float(s["t"]), float(s["duration"]), np.asarray(s["q"], float),
+                            np.asarray(s["qd"], float), np.asarray(s["qdd"], float),
+                            SegmentDynamics(np.asarray(dyn["D"], float),
+                                            np.asarray(dyn["E"], float)) if dyn else None))
+    return Plan(method, body.get("status", "ok"), segs,
+                [float(x) for x in body.get("waypoint_times", [])],
+                float(body.get("compute_time", 0.0)))
+
+
+def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,
+               dynamics: bool) -> tuple[Plan, str]:
+    """POST the request, GET it back by id; the first "ok" plan and the id."""
+    arm = robots.get(robot)
+    req = dict(request) if request is not None else default_request(arm)
+    req["robot"] = robot
+    if dynamics:
+        req["options"] = {**req.get("options", {}), "dynamics": True}
+    with Transport(url) as http:
+        plan_id = str(http.post_plan(req)["id"])
+        stored = http.get_plan(plan_id)
+    plans = stored.get("plans", {})
+    for name in (*METHOD_PREFERENCE, *plans):
+        body = plans.get(name)
+        if body and body.get("status") == "ok" and body.get("segments"):
+            return plan_from_json(body, name), plan_id
+    raise PhaseplanError(f"the service returned no usable plan for {robot} (plan {plan_id})",
+                         pointer="/plans", plan_id=plan_id,
+                         statuses={k: v.get("status") for k, v in plans.items()})
+
+
+def _plan_info(plan: Plan, plan_id: str) -> dict[str, Any]:
+    return {"id": plan_id, "method": plan.method, "duration": plan.duration,
+            "segments": len(plan.segments),
+            "has_dynamics": all(s.dynamics is not None for s in plan.segments)}
+
+
+def execute(arm: Arm, plan: Plan, names: list[str]) -> list[simulate.Log]:
+    """Run each named controller on the perfect plant along ``plan``."""
+    ref = sample(plan)
+    return [simulate.simulate(arm, methods.make(n, arm, ref)) for n in names]
+
+
+def run(url: str, robot: str, controller: str, request: dict[str, Any] | None = None, *,
+        plot: str | None = None) -> dict[str, Any]:
+    """Fetch a plan, execute it with ``controller``, return the JSON report."""
+    if controller not in methods.CONTROLLERS:
+        raise InvalidRequest(f"unknown controller {controller!r}; known: "
+                             f"{', '.join(methods.names())}", pointer="/controller",
+                             controller=controller, known=methods.names())
+    arm = robots.get(robot)
+    needs = methods.CONTROLLERS[controller].needs_dynamics
+    plan, plan_id = fetch_plan(url, robot, request, needs)
+    (log,) = execute(arm, plan, [controller])
+    out = {"robot": robot, "plan": _plan_info(plan, plan_id), "report": report.summarize(log)}
+    if plot:
+        out["plot"] = report.plot([log], plot)
+    return out
+
+
+def compare(url: str, robot: str, request: dict[str, Any] | None = None, *,
+            plot: str | None = None) -> dict[str, Any]:
+    """Every controller on the same plan: rows and the markdown table."""
+    arm = robots.get(robot)
+    plan, plan_id = fetch_plan(url, robot, request, True)
+    names = [n for n in methods.names() if methods.available(n)]
+    logs = execute(arm, plan, names)
+    rows = [report.summarize(log) for log in logs]
+    out = {"robot": robot, "plan": _plan_info(plan, plan_id), "controllers": rows,
+           "table": report.table(rows)}
+    if plot:
+        out["plot"] = report.plot(logs, plot)
+    return out
