@@ -5,8 +5,9 @@ from the arm's parameters, sharing no code with the recurrences under test),
 integrated by classical RK4 with ``substeps`` fixed steps per control period
 (2 by default: 2 kHz under a 1 kHz servo; measured on a 4.5 s Puma 560 plan
 under the exact controller, RK4 at 2 kHz and at 20 kHz agree to 1e-13 rad,
-and even 1 kHz to 2e-12 rad, since the held torque makes each period smooth). The torque is held constant over
-the control period (zero-order hold), as a real servo's DAC holds it.
+and even 1 kHz to 2e-12 rad, since the held torque makes each period smooth).
+The torque is held constant over the control period (zero-order hold), as a
+real servo's DAC holds it.
 
 Options (all off by default, so that the default plant is the perfect model):
 
