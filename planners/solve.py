@@ -1,0 +1,205 @@
+"""The one planning pipeline: request -> problem -> every method -> verify ->
+(dynamics) -> compare.
+
+``solve(arm, request)`` is called by the HTTP service (in the request thread
+for switching-only plans, in a job worker process otherwise), by the CLI
+(``phaseplan plan`` / ``batch``) and by dask workers. ``request`` is a plan
+request as a plain dict (the JSON shape of ``service.schemas.PlanRequest``).
+The JSON codec of plans (``plan_to_dict`` / ``plan_from_dict``) lives here
+too, so every caller writes and reads the same shape.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from dynamics import recurrence
+from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
+from dynamics.model import Arm
+from planners import compare, optimal, problem, switching, topp, verify
+from planners.plan import Plan, Segment, SegmentDynamics
+
+log = logging.getLogger("phaseplan.solve")
+
+METHODS = ("switching", "optimal", "topp")
+LIMIT_FIELDS = ("min_position", "max_position", "min_velocity", "max_velocity",
+                "min_acceleration", "max_acceleration", "max_effort")
+_TORQUE_SAMPLES = 5  # per segment, both ends included (q̈ jumps at segment ends)
+
+
+@dataclass
+class MethodResult:
+    """One method's plan with its independent check and torque summary."""
+
+    plan: Plan
+    verification: dict[str, Any] | None = None
+    torque: dict[str, list[float]] | None = None
+
+
+@dataclass
+class PlanResult:
+    robot: str
+    joint_names: list[str]
+    results: dict[str, MethodResult]
+    comparison: dict[str, Any] = field(default_factory=dict)
+    limits: dict[str, list[float]] = field(default_factory=dict)
+    compute_time: float = 0.0
+
+    def to_dict(self, plan_id: str = "") -> dict[str, Any]:
+        """The plan response (JSON-ready)."""
+        return {"id": plan_id, "robot": self.robot, "joint_names": self.joint_names,
+                "plans": {m: plan_to_dict(r.plan, r.verification, r.torque)
+                          for m, r in self.results.items()},
+                "comparison": self.comparison, "limits": self.limits}
+
+
+def _floats(a: np.ndarray) -> list[Any]:
+    return np.asarray(a, dtype=float).tolist()
+
+
+def plan_to_dict(plan: Plan, verification: dict[str, Any] | None = None,
+                 torque: dict[str, list[float]] | None = None) -> dict[str, Any]:
+    segs = []
+    for s in plan.segments:
+        d: dict[str, Any] = {"t": float(s.t), "duration": float(s.duration), "q": _floats(s.q),
+                             "qd": _floats(s.qd), "qdd": _floats(s.qdd)}
+        if s.dynamics is not None:
+            d["dynamics"] = {"D": _floats(s.dynamics.D), "E": _floats(s.dynamics.E)}
+        segs.append(d)
+    out: dict[str, Any] = {
+        "status": plan.status, "reason": plan.reason, "duration": plan.duration,
+        "waypoint_times": [float(t) for t in plan.waypoint_times], "segments": segs,
+        "compute_time": float(plan.compute_time), "info": _jsonable(plan.info),
+        "verification": verification, "torque": torque}
+    if "solver_status" in plan.info:
+        out["solver_status"] = str(plan.info["solver_status"])
+    return out
+
+
+def plan_from_dict(method: str, d: dict[str, Any]) -> Plan:
+    """Inverse of :func:`plan_to_dict` (verification and torque are dropped)."""
+    segs = []
+    for s in d["segments"]:
+        dyn = s.get("dynamics")
+        segs.append(Segment(s["t"], s["duration"], np.array(s["q"]), np.array(s["qd"]),
+                            np.array(s["qdd"]),
+                            None if dyn is None else SegmentDynamics(np.array(dyn["D"]),
+                                                                     np.array(dyn["E"]))))
+    return Plan(method, d["status"], segs, list(d["waypoint_times"]), d["compute_time"],
+                d.get("reason", ""), dict(d.get("info", {})))
+
+
+def _jsonable(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return _jsonable(v.tolist())
+    if isinstance(v, (np.floating, float)):
+        f = float(v)
+        return f if np.isfinite(f) else str(f)
+    if isinstance(v, (np.integer, np.bool_)):
+        return v.item()
+    if v is None or isinstance(v, (bool, int, str)):
+        return v
+    return str(v)
+
+
+def build_problem(arm: Arm, request: dict[str, Any]) -> problem.Problem:
+    opts = request.get("options") or {}
+    return problem.build(arm, list(request["waypoints"]), request.get("limits"),
+                         velocity_scaling=float(opts.get("velocity_scaling", 1.0)),
+                         acceleration_scaling=float(opts.get("acceleration_scaling", 1.0)),
+                         torque_limits=bool(opts.get("torque_limits", False)))
+
+
+def _run_method(method: str, prob: problem.Problem, warm: Plan | None,
+                time_limit: float) -> Plan:
+    """One planner; a failure becomes a non-ok Plan, never an exception."""
+    start = time.perf_counter()
+    try:
+        if method == "switching":
+            return switching.plan(prob)
+        if method == "optimal":
+            return optimal.plan(prob, warm_start=warm, time_limit=time_limit)
+        return topp.plan(prob, reference=warm, path=None)
+    except PhaseplanError as exc:
+        status = ("infeasible" if isinstance(exc, InfeasibleProblem)
+                  else "timeout" if isinstance(exc, SolverTimeout) else "failed")
+        return Plan.failed(method, status, f"{exc.code}: {exc}",
+                           time.perf_counter() - start)
+    except Exception as exc:  # a planner bug must not take the others down
+        log.exception("planner %s crashed", method)
+        return Plan.failed(method, "failed", f"{type(exc).__name__}: {exc}",
+                           time.perf_counter() - start)
+
+
+def attach_dynamics(arm: Arm, plan: Plan) -> tuple[Plan, dict[str, list[float]]]:
+    """D, E at every segment start (one batched call) and the peak |τ| per
+    joint over _TORQUE_SAMPLES points of every segment, against max_effort."""
+    q = np.stack([s.q for s in plan.segments])
+    qd = np.stack([s.qd for s in plan.segments])
+    d_mat, e_vec = recurrence.terms(arm, q, qd)
+    segs = [replace(s, dynamics=SegmentDynamics(np.asarray(d_mat[k]), np.asarray(e_vec[k])))
+            for k, s in enumerate(plan.segments)]
+    frac = np.linspace(0.0, 1.0, _TORQUE_SAMPLES)
+    qs, qds, qdds = [], [], []
+    for s in plan.segments:
+        sq, sqd = s.state_at(frac * s.duration)
+        qs.append(sq)
+        qds.append(sqd)
+        qdds.append(np.broadcast_to(s.qdd, sq.shape))
+    tau = recurrence.torques(arm, np.concatenate(qs), np.concatenate(qds),
+                             np.concatenate(qdds))
+    peak = np.max(np.abs(np.asarray(tau)), axis=0)
+    effort = arm.max_effort
+    torque = {"peak": _floats(peak), "max_effort": _floats(effort),
+              "ratio": _floats(peak / effort)}
+    return replace(plan, segments=segs), torque
+
+
+def solve(arm: Arm, request: dict[str, Any]) -> PlanResult:
+    """Plan ``request`` (a plan-request dict) on ``arm`` with every method asked.
+
+    Raises the library's errors for a bad problem (before any method runs);
+    a method that fails reports a non-ok status instead."""
+    start = time.perf_counter()
+    opts = request.get("options") or {}
+    payload = opts.get("payload")
+    if payload:
+        from dynamics import payload as payload_mod
+
+        arm = arm.with_payload(payload_mod.from_inertia(
+            float(payload["mass"]), np.asarray(payload.get("com", [0, 0, 0]), dtype=float),
+            np.asarray(payload.get("inertia", [0, 0, 0]), dtype=float)))
+    prob = build_problem(arm, request)
+    methods = [m for m in METHODS if m in request.get("methods", ["switching"])]
+    time_limit = float(opts.get("allowed_planning_time", 10.0))
+    plans: dict[str, Plan] = {}
+    # switching always runs: it is cheap and warm-starts / guides the baselines.
+    first = _run_method("switching", prob, None, time_limit)
+    warm = first if first.ok else None
+    if "switching" in methods:
+        plans["switching"] = first
+    for m in methods:
+        if m != "switching":
+            plans[m] = _run_method(m, prob, warm, time_limit)
+    results: dict[str, MethodResult] = {}
+    for m, p in plans.items():
+        res = MethodResult(p)
+        if p.ok and p.segments:
+            res.verification = _jsonable(verify.verify(p, prob).to_dict())
+            if opts.get("dynamics"):
+                res.plan, res.torque = attach_dynamics(arm, p)
+        results[m] = res
+    comparison = _jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob))
+    lim = prob.limits
+    limits = {k: _floats(getattr(lim, k)) for k in LIMIT_FIELDS}
+    return PlanResult(arm.name, arm.joint_names, results, comparison, limits,
+                      time.perf_counter() - start)

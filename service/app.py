@@ -1,0 +1,231 @@
+"""The ASGI application: ``create_app(settings)`` and the default ``app``.
+
+Middleware (outermost first): metrics (counts and latency per route
+template), API key (every route but /health when ``PHASEPLAN_API_KEY`` is
+set), body size limit (``PHASEPLAN_MAX_BODY_BYTES``, 413). /docs serves
+Swagger UI from the installed ``swagger-ui-bundle`` package, offline.
+"""
+
+from __future__ import annotations
+
+import logging
+import secrets
+import threading
+import time
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.openapi.docs import get_swagger_ui_html
+from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse
+from fastapi.staticfiles import StaticFiles
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from service import errors, userarms
+from service.jobs import JobRunner
+from service.metrics import CONTENT_TYPE, Metrics
+from service.routes import dynamics, jobs, kinematics, plans, robots
+from service.schemas import Health, Ready
+from service.settings import Settings
+from service.store import Store
+
+log = logging.getLogger("phaseplan.service")
+DRAIN_LIMIT = 64 * 1024 * 1024  # read (and drop) at most this much of an oversized body
+
+
+async def _send_problem(send: Send, body: dict[str, Any], headers: dict[str, str]) -> None:
+    resp = JSONResponse(body, status_code=body["status"], media_type=errors.MEDIA_TYPE,
+                        headers=headers)
+    await send({"type": "http.response.start", "status": resp.status_code,
+                "headers": resp.raw_headers})
+    await send({"type": "http.response.body", "body": resp.body})
+
+
+class GuardMiddleware:
+    """API key check and body size limit, before any routing or parsing."""
+
+    def __init__(self, app: ASGIApp, settings: Settings) -> None:
+        self.app, self.settings = app, settings
+        key = settings.api_key
+        self.key = None if key is None else key.get_secret_value().encode()
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        headers = dict(scope.get("headers") or [])
+        if self.key is not None and scope["path"] != "/health":
+            auth = headers.get(b"authorization", b"")
+            if not (auth.startswith(b"Bearer ") and secrets.compare_digest(auth[7:], self.key)):
+                await _send_problem(send, errors.problem_body(
+                    "unauthorized", "send 'Authorization: Bearer <key>'"),
+                    {"WWW-Authenticate": "Bearer"})
+                return
+        limit = self.settings.max_body_bytes
+        length = headers.get(b"content-length")
+        if length is not None and length.isdigit() and int(length) > limit:
+            await self._reject(receive, send, int(length))
+            return
+        chunks, total, more = [], 0, True
+        while more:
+            msg = await receive()
+            if msg["type"] != "http.request":
+                break
+            chunk = msg.get("body", b"")
+            total += len(chunk)
+            if total > limit:
+                await self._reject(receive, send, total, drain=msg.get("more_body", False))
+                return
+            chunks.append(chunk)
+            more = msg.get("more_body", False)
+        body = b"".join(chunks)
+        done = False
+
+        async def replay() -> Message:
+            nonlocal done
+            if not done:
+                done = True
+                return {"type": "http.request", "body": body, "more_body": False}
+            return await receive()
+
+        await self.app(scope, replay, send)
+
+    async def _reject(self, receive: Receive, send: Send, size: int, drain: bool = True) -> None:
+        read = 0
+        while drain and read < DRAIN_LIMIT:
+            msg = await receive()
+            read += len(msg.get("body", b""))
+            if msg["type"] != "http.request" or not msg.get("more_body", False):
+                break
+        await _send_problem(send, errors.problem_body(
+            "body_too_large", f"the body has at least {size} bytes; the limit is "
+            f"{self.settings.max_body_bytes}", limit=self.settings.max_body_bytes), {})
+
+
+class MetricsMiddleware:
+    def __init__(self, app: ASGIApp, metrics: Metrics) -> None:
+        self.app, self.metrics = app, metrics
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        start, status = time.perf_counter(), [500]
+
+        async def send_wrapper(msg: Message) -> None:
+            if msg["type"] == "http.response.start":
+                status[0] = msg["status"]
+            await send(msg)
+
+        try:
+            await self.app(scope, receive, send_wrapper)
+        finally:
+            route = scope.get("route")
+            path = getattr(route, "path", None) or "unmatched"
+            self.metrics.observe_request(scope["method"], path, status[0],
+                                         time.perf_counter() - start)
+
+
+def _docs(app: FastAPI) -> None:
+    from swagger_ui_bundle import swagger_ui_path
+
+    app.mount("/static/swagger", StaticFiles(directory=str(swagger_ui_path)), name="swagger")
+
+    @app.get("/docs", include_in_schema=False)
+    def docs() -> HTMLResponse:
+        return get_swagger_ui_html(openapi_url="/openapi.json", title="phaseplan API",
+                                   swagger_js_url="/static/swagger/swagger-ui-bundle.js",
+                                   swagger_css_url="/static/swagger/swagger-ui.css",
+                                   swagger_favicon_url="/static/swagger/favicon-32x32.png")
+
+    @app.get("/redoc", include_in_schema=False)
+    def redoc() -> HTMLResponse:
+        from service import reference
+
+        return HTMLResponse(reference.page(app.openapi()))
+
+
+def _meta_routes(app: FastAPI) -> None:
+    @app.get("/health", response_model=Health, tags=["service"])
+    def health() -> Health:
+        """Liveness: answers while the process runs (no auth)."""
+        return Health(status="ok")
+
+    @app.get("/ready", response_model=Ready, tags=["service"],
+             responses={503: {"model": Ready, "description": "not ready"}})
+    def ready(request: Request) -> Any:
+        """Readiness: the database answers and the job workers are alive."""
+        st = request.app.state
+        db = st.store.ping()
+        workers = st.jobs.workers_alive
+        want = st.settings.job_workers if st.settings.start_workers else 0
+        ok = db and workers >= want
+        body = Ready(status="ok" if ok else "starting", database=db, workers=workers,
+                     queued=st.jobs.queue.qsize())
+        return body if ok else JSONResponse(body.model_dump(), status_code=503,
+                                            headers={"Retry-After": "1"})
+
+    @app.get("/metrics", response_class=PlainTextResponse, tags=["service"],
+             responses={200: {"content": {"text/plain": {}}}})
+    def metrics(request: Request) -> PlainTextResponse:
+        """Prometheus text exposition (hand-written; no prometheus-client)."""
+        st = request.app.state
+        text = st.metrics.render({"phaseplan_jobs_queued": st.jobs.queue.qsize(),
+                                  "phaseplan_job_workers_alive": st.jobs.workers_alive})
+        return PlainTextResponse(text, media_type=CONTENT_TYPE)
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """A service instance; nothing starts until the ASGI lifespan runs."""
+    settings = settings or Settings()
+    store = Store(settings.db_path)
+    metrics = Metrics()
+    defs: dict[str, dict[str, Any]] = {}
+
+    def robot_def(name: str) -> dict[str, Any] | None:
+        if name not in defs:
+            defs.update(store.robots())
+        return defs.get(name)
+
+    def on_solves(solves: list[tuple[str, str, float]]) -> None:
+        for m, s, sec in solves:
+            metrics.observe_solve(m, s, sec)
+
+    runner = JobRunner(settings, store, on_solves, robot_def)
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        for name, definition in store.robots().items():
+            try:
+                userarms.register(definition)
+            except Exception:
+                log.exception("stored robot %s no longer loads", name)
+        runner.start()
+        yield
+        runner.stop()
+
+    app = FastAPI(title="phaseplan", version="0.1.0", lifespan=lifespan, docs_url=None,
+                  redoc_url=None, description=(
+                      "Time-optimal phase-plane trajectory planning for robot arms "
+                      "(after R. C. Waters, Mechanical Arm Control, 1973). SI units. "
+                      "Errors are RFC 9457 application/problem+json with a stable `code`."))
+    app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
+    app.state.jobs, app.state.robot_defs = runner, robot_def
+    app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
+    errors.install(app)
+    for r in (robots, kinematics, dynamics, plans, jobs):
+        app.include_router(r.router)
+    _meta_routes(app)
+    _docs(app)
+    app.add_middleware(GuardMiddleware, settings=settings)
+    app.add_middleware(MetricsMiddleware, metrics=metrics)
+    return app
+
+
+def __getattr__(name: str) -> Any:
+    """``service.app:app`` is built on first access (settings from the environment)."""
+    if name == "app":
+        globals()["app"] = create_app()
+        return globals()["app"]
+    raise AttributeError(name)

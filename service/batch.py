@@ -1,0 +1,90 @@
+"""``phaseplan batch``: one result line per input line, in input order.
+
+Each line is planned independently by :func:`service.worker.batch_item` (an
+importable function, so dask workers can run it). A bad line gives an
+``{"line", "status": "error", "error": problem}`` line; it never stops the
+batch. Executors: a local process pool (default) or a dask cluster
+(``--address``, or a LocalCluster started here). A tqdm bar is shown only
+when stderr is a terminal.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Iterator
+from concurrent.futures import ProcessPoolExecutor, TimeoutError
+from pathlib import Path
+from typing import Any
+
+from service.errors import problem_body
+from service.worker import batch_item
+
+
+def _timeout_line(line_no: int, timeout: float) -> dict[str, Any]:
+    return {"line": line_no, "status": "error",
+            "error": problem_body("solver_timeout", f"no answer within {timeout} s")}
+
+
+def _process(items: list[tuple[int, str]], workers: int,
+             timeout: float) -> Iterator[dict[str, Any]]:
+    with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
+        futures = [pool.submit(batch_item, n, text) for n, text in items]
+        for (n, _), fut in zip(items, futures, strict=True):
+            try:
+                yield fut.result(timeout=timeout)
+            except TimeoutError:
+                fut.cancel()
+                yield _timeout_line(n, timeout)
+            except Exception as exc:
+                yield {"line": n, "status": "error",
+                       "error": problem_body("internal_error", f"{type(exc).__name__}: {exc}")}
+
+
+def _dask(items: list[tuple[int, str]], workers: int, address: str | None,
+          timeout: float) -> Iterator[dict[str, Any]]:
+    from dask.distributed import Client, LocalCluster
+
+    cluster = None
+    if address is None:
+        cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+    client = Client(address or cluster)
+    try:
+        futures = [client.submit(batch_item, n, text, pure=False) for n, text in items]
+        for (n, _), fut in zip(items, futures, strict=True):
+            try:
+                yield fut.result(timeout=timeout)
+            except Exception as exc:
+                if "Timeout" in type(exc).__name__:
+                    yield _timeout_line(n, timeout)
+                else:
+                    yield {"line": n, "status": "error", "error": problem_body(
+                        "internal_error", f"{type(exc).__name__}: {exc}")}
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run(lines: list[str], output: str | Path, *, workers: int = 2, executor: str = "process",
+        address: str | None = None, timeout: float = 300.0) -> dict[str, Any]:
+    """Plan every non-blank line; write OUT.jsonl; return ``{"total", "ok", "error"}``."""
+    items = [(i + 1, text) for i, text in enumerate(lines) if text.strip()]
+    results = (_dask(items, workers, address, timeout) if executor == "dask"
+               else _process(items, workers, timeout))
+    bar = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(items), unit="plan", file=sys.stderr)
+    counts = {"total": len(items), "ok": 0, "error": 0}
+    with Path(output).open("w") as out:
+        for res in results:
+            counts["ok" if res["status"] == "ok" else "error"] += 1
+            out.write(json.dumps(res) + "\n")
+            if bar is not None:
+                bar.update(1)
+    if bar is not None:
+        bar.close()
+    return counts

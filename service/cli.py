@@ -1,0 +1,187 @@
+"""The ``phaseplan`` command.
+
+    phaseplan serve [--host 127.0.0.1] [--port 8000] [--workers N]
+    phaseplan plan REQUEST.json [--methods switching,optimal,topp] [--plot OUT.png]
+    phaseplan batch IN.jsonl -o OUT.jsonl [--workers N] [--executor process|dask]
+                    [--address ADDR] [--timeout S]
+    phaseplan servo --url URL --robot NAME [--controller NAME] [REQUEST.json]
+                    [--compare] [--plot OUT.png]
+    phaseplan opcount [--robot NAME] [--locked 4,5]
+
+Errors are one line on stderr (``phaseplan: <code>: <message>``) and a
+non-zero exit: 2 for usage and bad input, 1 for everything else. No tracebacks.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from dynamics.errors import PhaseplanError
+
+
+class CliError(Exception):
+    def __init__(self, code: str, message: str, exit_code: int = 2) -> None:
+        super().__init__(message)
+        self.code, self.exit_code = code, exit_code
+
+
+def _read_json(path: str) -> Any:
+    try:
+        text = sys.stdin.read() if path == "-" else Path(path).read_text()
+    except OSError as exc:
+        raise CliError("io_error", f"cannot read {path}: {exc.strerror}") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise CliError("malformed_json", f"{path}: {exc}") from None
+
+
+def _validated(data: Any, methods: str | None) -> dict[str, Any]:
+    from pydantic import ValidationError
+
+    from service.schemas import PlanRequest
+
+    if methods and isinstance(data, dict):
+        data = {**data, "methods": [m.strip() for m in methods.split(",") if m.strip()]}
+    try:
+        return PlanRequest.model_validate(data).model_dump(mode="json", exclude_none=True)
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        loc = "/" + "/".join(str(p) for p in e["loc"])
+        raise CliError("validation_error", f"{loc}: {e['msg']}") from None
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from service.worker import run_request
+
+    req = _validated(_read_json(args.request), args.methods)
+    out = run_request(req)
+    if out["status"] != "ok":
+        err = out["error"]
+        ptr = (err.get("errors") or [{}])[0].get("pointer", "")
+        raise CliError(err["code"], f"{err['detail']}" + (f" (at {ptr})" if ptr else ""))
+    if args.plot:
+        from service import plots
+
+        fmt = "svg" if args.plot.endswith(".svg") else "png"
+        Path(args.plot).write_bytes(plots.render(out["response"], args.kind, fmt))
+    json.dump(out["response"], sys.stdout)
+    sys.stdout.write("\n")
+    return 0
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    from service import batch
+
+    try:
+        lines = Path(args.input).read_text().splitlines()
+    except OSError as exc:
+        raise CliError("io_error", f"cannot read {args.input}: {exc.strerror}") from None
+    summary = batch.run(lines, args.output, workers=args.workers, executor=args.executor,
+                        address=args.address, timeout=args.timeout)
+    print(json.dumps(summary), file=sys.stderr)
+    return 0
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    import os
+
+    import uvicorn
+
+    from service.settings import Settings
+
+    settings = Settings()
+    host = args.host or settings.host
+    port = settings.port if args.port is None else args.port
+    os.environ.setdefault("PHASEPLAN_HOST", host)
+    uvicorn.run("service.app:app", host=host, port=port, workers=args.workers,
+                log_level="info")
+    return 0
+
+
+def cmd_servo(args: argparse.Namespace) -> int:
+    from servo import client
+
+    request = _read_json(args.request) if args.request else None
+    if args.compare:
+        report = client.compare(args.url, args.robot, request)
+    else:
+        report = client.run(args.url, args.robot, args.controller, request)
+    if args.plot:
+        from servo import report as report_mod
+
+        report_mod.plot(report, args.plot)
+    json.dump(report, sys.stdout, default=float)
+    sys.stdout.write("\n")
+    return 0
+
+
+def cmd_opcount(args: argparse.Namespace) -> int:
+    from dynamics import opcount, robots
+
+    locked = [int(x) for x in args.locked.split(",") if x.strip()] if args.locked else []
+    print(opcount.format_table(opcount.counts(robots.get(args.robot), locked=locked)))
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="phaseplan", description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("serve", help="run the HTTP service")
+    s.add_argument("--host", default=None)
+    s.add_argument("--port", type=int, default=None)
+    s.add_argument("--workers", type=int, default=1)
+    s.set_defaults(func=cmd_serve)
+    s = sub.add_parser("plan", help="plan one request, JSON to stdout")
+    s.add_argument("request", help="REQUEST.json, or - for stdin")
+    s.add_argument("--methods", default=None, help="comma-separated: switching,optimal,topp")
+    s.add_argument("--plot", default=None, help="write a plot (.png or .svg)")
+    s.add_argument("--kind", default="time", choices=["time", "phase"])
+    s.set_defaults(func=cmd_plan)
+    s = sub.add_parser("batch", help="plan every line of a JSONL file")
+    s.add_argument("input")
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--executor", choices=["process", "dask"], default="process")
+    s.add_argument("--address", default=None, help="dask scheduler address")
+    s.add_argument("--timeout", type=float, default=300.0, help="s per item")
+    s.set_defaults(func=cmd_batch)
+    s = sub.add_parser("servo", help="simulate a servo tracking a plan from a server")
+    s.add_argument("--url", required=True)
+    s.add_argument("--robot", required=True)
+    s.add_argument("--controller", default="paul")
+    s.add_argument("--compare", action="store_true", help="every controller side by side")
+    s.add_argument("--plot", default=None)
+    s.add_argument("request", nargs="?", default=None)
+    s.set_defaults(func=cmd_servo)
+    s = sub.add_parser("opcount", help="operation counts: recurrence vs Lagrange")
+    s.add_argument("--robot", default="puma560")
+    s.add_argument("--locked", default="", help="comma-separated locked joint indices")
+    s.set_defaults(func=cmd_opcount)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except CliError as exc:
+        print(f"phaseplan: {exc.code}: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except PhaseplanError as exc:
+        print(f"phaseplan: {exc.code}: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("phaseplan: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        print(f"phaseplan: error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

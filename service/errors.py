@@ -1,0 +1,170 @@
+"""The one mapping from errors to RFC 9457 ``application/problem+json``.
+
+Library errors (:class:`dynamics.errors.PhaseplanError` subclasses), FastAPI's
+request validation errors, HTTP errors and service conditions (busy, not
+found, unauthorized, body too large) all leave through :func:`problem`, so
+every error answer has ``type``, ``title``, ``status``, ``detail``, a stable
+``code`` and ``errors: [{pointer, detail}]``. The codes are listed in
+``CODES`` (and in docs/service.md); they never change meaning.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from dynamics.errors import PhaseplanError
+
+log = logging.getLogger("phaseplan.service")
+
+PROBLEM_TYPE = "https://phaseplan.invalid/problems/"
+MEDIA_TYPE = "application/problem+json"
+
+#: code -> (HTTP status, title). The stable error-code enum.
+CODES: dict[str, tuple[int, str]] = {
+    "validation_error": (422, "The request does not match the schema"),
+    "malformed_json": (400, "The request body is not valid JSON"),
+    "body_too_large": (413, "The request body is too large"),
+    "unauthorized": (401, "Missing or wrong API key"),
+    "not_found": (404, "No such resource"),
+    "method_not_allowed": (405, "Method not allowed"),
+    "busy": (503, "The service is saturated; retry later"),
+    "job_finished": (409, "The job has already finished"),
+    "invalid_model": (422, "The arm model is invalid"),
+    "invalid_request": (422, "The request is invalid"),
+    "unknown_robot": (404, "Unknown robot"),
+    "unreachable_pose": (422, "The hand pose is unreachable"),
+    "singular_configuration": (422, "Singular configuration"),
+    "infeasible_problem": (422, "The planning problem is infeasible"),
+    "solver_timeout": (504, "The solver ran out of time"),
+    "solver_failure": (500, "The solver failed"),
+    "phaseplan_error": (400, "Error"),
+    "internal_error": (500, "Internal error"),
+}
+
+
+class ServiceError(Exception):
+    """A service condition with a code from CODES (not a library error)."""
+
+    def __init__(self, code: str, detail: str, *, pointer: str = "",
+                 headers: Mapping[str, str] | None = None, **values: Any) -> None:
+        super().__init__(detail)
+        self.code, self.detail, self.pointer = code, detail, pointer
+        self.headers = dict(headers or {})
+        self.values = values
+
+
+def _jsonable(value: Any) -> Any:
+    """Values safe for strict JSON (NaN/inf become strings)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if hasattr(value, "tolist"):
+        return _jsonable(value.tolist())
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return str(value)
+
+
+def problem_body(code: str, detail: str, errors: Iterable[Mapping[str, Any]] = (),
+                 status: int | None = None, **extra: Any) -> dict[str, Any]:
+    """The problem+json document for ``code``."""
+    default_status, title = CODES.get(code, CODES["internal_error"])
+    body: dict[str, Any] = {
+        "type": PROBLEM_TYPE + code, "title": title, "status": status or default_status,
+        "detail": detail, "code": code, "errors": [dict(e) for e in errors]}
+    body.update({k: _jsonable(v) for k, v in extra.items() if k not in body})
+    return body
+
+
+def problem(code: str, detail: str, errors: Iterable[Mapping[str, Any]] = (),
+            status: int | None = None, headers: Mapping[str, str] | None = None,
+            **extra: Any) -> JSONResponse:
+    body = problem_body(code, detail, errors, status, **extra)
+    return JSONResponse(body, status_code=body["status"], media_type=MEDIA_TYPE,
+                        headers=dict(headers or {}))
+
+
+def library_problem(exc: PhaseplanError) -> dict[str, Any]:
+    """problem+json body for a library error (also used for failed jobs)."""
+    code = exc.code if exc.code in CODES else "phaseplan_error"
+    return problem_body(code, exc.message, [{"pointer": exc.pointer, "detail": exc.message}],
+                        status=exc.status, values=exc.values)
+
+
+def _pointer(loc: Iterable[Any]) -> tuple[str, str]:
+    parts = list(loc)
+    where = str(parts[0]) if parts else "body"
+    rest = [str(p) for p in parts[1:]]
+    return where, "/" + "/".join(p.replace("~", "~0").replace("/", "~1") for p in rest)
+
+
+def validation_errors(errors: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    out = []
+    for err in errors:
+        where, pointer = _pointer(err.get("loc", ()))
+        if where == "body" and pointer.count("/") >= 1:
+            # pydantic puts the union member/tag into loc; keep field names only.
+            pass
+        item = {"pointer": pointer if where == "body" else "", "detail": str(err.get("msg"))}
+        if where != "body":
+            item["parameter"] = pointer.lstrip("/")
+            item["in"] = where
+        out.append(item)
+    return out
+
+
+def _on_validation(_: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, RequestValidationError)
+    errs = list(exc.errors())
+    if any(e.get("type") == "json_invalid" for e in errs):
+        return problem("malformed_json", "the request body is not valid JSON",
+                       [{"pointer": "", "detail": str(errs[0].get("msg"))}])
+    items = validation_errors(errs)
+    detail = "; ".join(f"{i['pointer'] or i.get('parameter', '')}: {i['detail']}"
+                       for i in items[:5])
+    return problem("validation_error", detail, items)
+
+
+def _on_library(_: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, PhaseplanError)
+    body = library_problem(exc)
+    return JSONResponse(body, status_code=body["status"], media_type=MEDIA_TYPE)
+
+
+def _on_service(_: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, ServiceError)
+    return problem(exc.code, exc.detail, [{"pointer": exc.pointer, "detail": exc.detail}],
+                   headers=exc.headers, values=exc.values)
+
+
+def _on_http(_: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, StarletteHTTPException)
+    code = {404: "not_found", 405: "method_not_allowed", 401: "unauthorized",
+            413: "body_too_large", 400: "malformed_json"}.get(exc.status_code, "internal_error")
+    return problem(code, str(exc.detail), status=exc.status_code,
+                   headers=getattr(exc, "headers", None))
+
+
+def _on_unexpected(_: Request, exc: Exception) -> JSONResponse:
+    log.exception("unexpected error", exc_info=exc)
+    return problem("internal_error", f"{type(exc).__name__}: the service failed unexpectedly")
+
+
+def install(app: FastAPI) -> None:
+    """Register the handlers on ``app``."""
+    app.add_exception_handler(RequestValidationError, _on_validation)
+    app.add_exception_handler(PhaseplanError, _on_library)
+    app.add_exception_handler(ServiceError, _on_service)
+    app.add_exception_handler(StarletteHTTPException, _on_http)
+    app.add_exception_handler(Exception, _on_unexpected)

@@ -1,0 +1,160 @@
+"""Plots of a stored plan response (matplotlib, Agg backend, imported lazily).
+
+``kind="phase"``: the paper's Fig. III.1 — for every joint the phase plane
+q against v²·sign(v), the limit box (position limits × ±v_max²), the
+constant-acceleration lines of slope ±2·a_max through every switching point
+(on this plane constant acceleration is a straight line, slope 2a), and the
+switching points themselves. ``kind="time"``: q, q̇, q̈ (and τ when the plan
+carries dynamics) against time, limits dashed, waypoint times dotted, every
+method overlaid.
+"""
+
+from __future__ import annotations
+
+import io
+from typing import Any
+
+import numpy as np
+
+from planners.plan import Plan
+from planners.solve import plan_from_dict
+
+COLORS = {"switching": "#1f77b4", "optimal": "#d62728", "topp": "#2ca02c"}
+SAMPLES = 400
+
+
+def _ok_plans(stored: dict[str, Any]) -> dict[str, Plan]:
+    return {m: plan_from_dict(m, p) for m, p in stored["plans"].items()
+            if p["status"] == "ok" and p["segments"]}
+
+
+def _limits(stored: dict[str, Any], dof: int) -> dict[str, np.ndarray]:
+    lim = stored.get("limits") or {}
+    return {k: np.asarray(v, dtype=float) for k, v in lim.items() if len(v) == dof}
+
+
+def _torques(stored: dict[str, Any], plan: Plan, q: np.ndarray, qd: np.ndarray,
+             qdd: np.ndarray) -> np.ndarray | None:
+    if not plan.segments or plan.segments[0].dynamics is None:
+        return None
+    from dynamics import recurrence, robots
+
+    try:
+        arm = robots.get(stored["robot"])
+    except Exception:
+        return None
+    return np.asarray(recurrence.torques(arm, q, qd, qdd))
+
+
+def _figure(rows: int, cols: int) -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2.7 * cols, 2.1 * rows + 0.4), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
+    return fig, axes
+
+
+def time_figure(stored: dict[str, Any]) -> Any:
+    plans = _ok_plans(stored)
+    names = stored["joint_names"]
+    dof = len(names)
+    lim = _limits(stored, dof)
+    sampled = {}
+    for m, p in plans.items():
+        t, q, qd, qdd = p.trajectory().sample(max(p.duration, 1e-9) / SAMPLES)
+        sampled[m] = (t, q, qd, qdd, _torques(stored, p, q, qd, qdd))
+    with_tau = any(s[4] is not None for s in sampled.values())
+    labels = ["q", "q̇", "q̈"] + (["τ"] if with_tau else [])
+    bounds = [("min_position", "max_position"), ("min_velocity", "max_velocity"),
+              ("min_acceleration", "max_acceleration"), (None, "max_effort")]
+    fig, axes = _figure(len(labels), dof)
+    for j in range(dof):
+        for r, label in enumerate(labels):
+            ax = axes[r][j]
+            for m, (t, *vals) in sampled.items():
+                series = vals[r]
+                if r == 2:  # q̈ is piecewise constant: draw the steps exactly
+                    segs = plans[m].segments
+                    ts = [s.t for s in segs] + [plans[m].duration]
+                    ax.step(ts, [s.qdd[j] for s in segs] + [segs[-1].qdd[j]], where="post",
+                            color=COLORS.get(m), lw=1.2, label=m)
+                elif series is not None:
+                    ax.plot(t, series[:, j], color=COLORS.get(m), lw=1.2, label=m)
+            lo, hi = bounds[r]
+            for key, sign in ((lo, 1.0), (hi, 1.0)):
+                if key and key in lim:
+                    ax.axhline(sign * lim[key][j], color="k", ls="--", lw=0.7)
+            if r == 3 and "max_effort" in lim:
+                ax.axhline(-lim["max_effort"][j], color="k", ls="--", lw=0.7)
+            for m, p in plans.items():
+                for wt in p.waypoint_times:
+                    ax.axvline(wt, color=COLORS.get(m), ls=":", lw=0.6)
+            if r == 0:
+                ax.set_title(names[j], fontsize=9)
+            if j == 0:
+                ax.set_ylabel(label)
+            if r == len(labels) - 1:
+                ax.set_xlabel("t (s)")
+            ax.tick_params(labelsize=7)
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.suptitle(f"{stored['robot']} plan {stored['id'][:8]}: joint motion vs time", fontsize=10)
+    return fig
+
+
+def phase_figure(stored: dict[str, Any]) -> Any:
+    plans = _ok_plans(stored)
+    names = stored["joint_names"]
+    dof = len(names)
+    lim = _limits(stored, dof)
+    cols = min(dof, 4)
+    rows = -(-dof // cols)
+    fig, axes = _figure(rows, cols)
+    for j in range(dof):
+        ax = axes[j // cols][j % cols]
+        if {"min_position", "max_position", "max_velocity", "min_velocity"} <= set(lim):
+            x0, x1 = lim["min_position"][j], lim["max_position"][j]
+            vmax2, vmin2 = lim["max_velocity"][j] ** 2, -(lim["min_velocity"][j] ** 2)
+            ax.plot([x0, x1, x1, x0, x0], [vmin2, vmin2, vmax2, vmax2, vmin2], "k--", lw=0.7)
+        for m, p in plans.items():
+            _, q, qd, _ = p.trajectory().sample(max(p.duration, 1e-9) / SAMPLES)
+            ax.plot(q[:, j], qd[:, j] * np.abs(qd[:, j]), color=COLORS.get(m), lw=1.2, label=m)
+            sq = np.array([s.q[j] for s in p.segments] + [p.trajectory().at_time(p.duration)[0][j]])
+            sv = np.array([s.qd[j] for s in p.segments] +
+                          [p.trajectory().at_time(p.duration)[1][j]])
+            ax.plot(sq, sv * np.abs(sv), "o", color=COLORS.get(m), ms=3)
+            if m == "switching" and "max_acceleration" in lim:
+                _accel_lines(ax, sq, sv * np.abs(sv), lim["max_acceleration"][j],
+                             lim.get("min_acceleration", -lim["max_acceleration"])[j])
+        ax.set_title(names[j], fontsize=9)
+        ax.set_xlabel("q", fontsize=8)
+        ax.set_ylabel("v²·sign(v)", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for k in range(dof, rows * cols):
+        axes[k // cols][k % cols].set_visible(False)
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.suptitle(f"{stored['robot']} plan {stored['id'][:8]}: phase planes (Fig. III.1)",
+                 fontsize=10)
+    return fig
+
+
+def _accel_lines(ax: Any, x: np.ndarray, y: np.ndarray, amax: float, amin: float) -> None:
+    """Lines of constant acceleration (slope 2a on this plane) through each point."""
+    span = float(np.ptp(x)) or 0.1
+    for xi, yi in zip(x, y, strict=True):
+        for a in (amax, amin):
+            xs = np.array([xi - span, xi + span])
+            ax.plot(xs, yi + 2 * a * (xs - xi), color="0.75", lw=0.5, zorder=0)
+    yspan = float(np.ptp(y)) or 0.1
+    ax.set_xlim(float(np.min(x)) - 0.3 * span, float(np.max(x)) + 0.3 * span)
+    ax.set_ylim(float(np.min(y)) - 0.3 * yspan, float(np.max(y)) + 0.3 * yspan)
+
+
+def render(stored: dict[str, Any], kind: str = "time", fmt: str = "png") -> bytes:
+    """The figure as PNG or SVG bytes."""
+    fig = phase_figure(stored) if kind == "phase" else time_figure(stored)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=90)
+    return buf.getvalue()

@@ -1,0 +1,1 @@
+"""HTTP routes: thin plain ``def`` functions that call library code."""

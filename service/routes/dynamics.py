@@ -1,0 +1,44 @@
+"""POST /dynamics/inverse, GET /dynamics/opcount."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from fastapi import APIRouter, Query
+
+from dynamics import lagrange, opcount, oracle, recurrence, robots
+from dynamics import payload as payload_mod
+from planners.solve import _jsonable
+from service.routes.common import problems
+from service.schemas import InverseDynamicsRequest, InverseDynamicsResponse, RobotName
+
+router = APIRouter(tags=["dynamics"])
+
+
+@router.post("/dynamics/inverse", response_model=InverseDynamicsResponse,
+             responses=problems("validation_error", "invalid_request", "unknown_robot",
+                                "invalid_model"))
+def inverse_dynamics(body: InverseDynamicsRequest) -> InverseDynamicsResponse:
+    """Joint torques/forces (N·m, N) for (q, qd, qdd) by the paper's recurrence,
+    Uicker/Kahn's Lagrange form or Pinocchio's RNEA; optional payload on the hand."""
+    arm = robots.get(body.robot)
+    q, qd, qdd = (arm.check_q(v, f) for v, f in ((body.q, "q"), (body.qd, "qd"),
+                                                  (body.qdd, "qdd")))
+    if body.payload is not None:
+        arm = arm.with_payload(payload_mod.from_inertia(
+            body.payload.mass, np.array(body.payload.com), np.array(body.payload.inertia)))
+    if body.method == "recurrence":
+        tau = recurrence.torques(arm, q, qd, qdd)
+    elif body.method == "lagrange":
+        tau = lagrange.torques(arm, q, qd, qdd)
+    else:
+        tau = oracle.for_arm(arm).rnea(q, qd, qdd)
+    return InverseDynamicsResponse(tau=np.asarray(tau, dtype=float).tolist(), method=body.method)
+
+
+@router.get("/dynamics/opcount", responses=problems("validation_error", "unknown_robot"))
+def opcount_route(robot: RobotName = Query("puma560")) -> dict[str, Any]:
+    """Operation counts of the recurrence and the Lagrange form, counted by running
+    them on the counting backend."""
+    return _jsonable(opcount.counts(robots.get(robot)))

@@ -1,0 +1,166 @@
+"""POST /plans, GET /plans/{id}, its trajectory, plots and HTML view.
+
+Switching-only requests are solved in the request (synchronous, 201). A
+request with ``optimal`` or ``topp`` becomes a job: 202 with ``Location:
+/jobs/{id}`` and ``Retry-After``, unless ``?wait=S`` is given and the job
+finishes within S seconds (then 201 with the plan, like the sync path).
+The problem is built (and so validated, IK included) before queueing, so a
+bad request is a 4xx at once, never a failed job.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from fastapi import APIRouter, Query, Request, Response
+from fastapi.responses import HTMLResponse, JSONResponse
+
+from dynamics.errors import InvalidRequest
+from planners.solve import build_problem, plan_from_dict
+from service import userarms
+from service.errors import ServiceError
+from service.routes.common import not_found, problems, state
+from service.schemas import JobOut, PlanRequest, PlanResponse, TrajectoryResponse
+from service.worker import run_request
+
+router = APIRouter(tags=["plans"])
+MAX_POINTS = 100_000
+PlanErrors = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
+                      "infeasible_problem", "busy", "body_too_large", "malformed_json")
+
+
+def _request_dict(body: PlanRequest) -> dict[str, Any]:
+    return body.model_dump(mode="json", exclude_none=True)
+
+
+@router.post("/plans", status_code=201, response_model=PlanResponse,
+             responses={**PlanErrors, 202: {"model": JobOut, "description": "queued as a job"}})
+def create_plan(body: PlanRequest, request: Request, response: Response,
+                wait: float = Query(0.0, ge=0, le=600,
+                                    description="s to wait for an optimal/topp job")) -> Any:
+    """Plan a motion through the waypoints with each method asked for."""
+    st = state(request)
+    req = _request_dict(body)
+    arm = userarms.resolve(body.robot, st.robot_defs(body.robot))
+    build_problem(arm, req)  # validates (IK included) before anything is queued
+    if set(body.methods) == {"switching"}:
+        if not st.sync_slots.acquire(blocking=False):
+            raise ServiceError("busy", "too many plans are being solved",
+                               headers={"Retry-After": str(st.settings.retry_after)})
+        try:
+            outcome = run_request(req, st.robot_defs(body.robot))
+        finally:
+            st.sync_slots.release()
+        return _finish(st, req, outcome, response)
+    job = st.jobs.submit(req)
+    waited = min(wait, st.settings.max_wait)
+    if waited > 0:
+        job = st.jobs.wait(job["id"], waited)
+        if job["status"] == "succeeded":
+            response.headers["Location"] = f"/plans/{job['plan_id']}"
+            return st.store.get_plan(job["plan_id"])
+    headers = {"Location": f"/jobs/{job['id']}", "Retry-After": str(st.settings.retry_after)}
+    return JSONResponse(JobOut(**job).model_dump(), status_code=202, headers=headers)
+
+
+def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any], response: Response) -> Any:
+    if outcome["status"] != "ok":
+        err = outcome["error"]
+        return JSONResponse(err, status_code=err["status"], media_type="application/problem+json")
+    resp = outcome["response"]
+    st.store.save_plan(resp["id"], req["robot"], req, resp)
+    for method, status, seconds in outcome["solves"]:
+        st.metrics.observe_solve(method, status, seconds)
+    response.headers["Location"] = f"/plans/{resp['id']}"
+    return resp
+
+
+def _stored(request: Request, plan_id: str) -> dict[str, Any]:
+    plan = state(request).store.get_plan(plan_id)
+    if plan is None:
+        raise not_found("plan", plan_id)
+    return plan
+
+
+def _method(stored: dict[str, Any], method: str | None) -> str:
+    if method is not None:
+        if stored["plans"].get(method, {}).get("status") != "ok":
+            raise InvalidRequest(f"the plan has no usable {method!r} result",
+                                 pointer="method", method=method,
+                                 available=[m for m, p in stored["plans"].items()
+                                            if p["status"] == "ok"])
+        return method
+    for m, p in stored["plans"].items():
+        if p["status"] == "ok":
+            return m
+    raise InvalidRequest("no method produced a plan", pointer="method",
+                         statuses={m: p["status"] for m, p in stored["plans"].items()})
+
+
+@router.get("/plans/{plan_id}", response_model=PlanResponse,
+            responses=problems("not_found"))
+def get_plan(plan_id: str, request: Request) -> Any:
+    """The stored plan response."""
+    return _stored(request, plan_id)
+
+
+Methods = Literal["switching", "optimal", "topp"]
+
+
+@router.get("/plans/{plan_id}/trajectory", response_model=TrajectoryResponse,
+            responses=problems("not_found", "validation_error", "invalid_request"))
+def trajectory(plan_id: str, request: Request,
+               dt: float = Query(0.01, gt=0, le=10, description="sample period, s"),
+               method: Methods | None = None) -> TrajectoryResponse:
+    """Uniform samples of one method's plan (the first ok method by default)."""
+    stored = _stored(request, plan_id)
+    m = _method(stored, method)
+    plan = plan_from_dict(m, stored["plans"][m])
+    if plan.duration / dt > MAX_POINTS:
+        raise InvalidRequest(f"dt={dt} gives more than {MAX_POINTS} points", pointer="dt",
+                             dt=dt, duration=plan.duration, max_points=MAX_POINTS)
+    t, q, qd, qdd = plan.trajectory().sample(dt)
+    pts = [{"positions": q[k].tolist(), "velocities": qd[k].tolist(),
+            "accelerations": qdd[k].tolist(), "time_from_start": float(t[k])}
+           for k in range(len(t))]
+    return TrajectoryResponse.model_validate(
+        {"method": m, "joint_names": stored["joint_names"], "points": pts})
+
+
+PlotKind = Literal["time", "phase"]
+
+
+def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
+    from service import plots
+
+    stored = _stored(request, plan_id)
+    _method(stored, None)
+    data = plots.render(stored, kind, fmt)
+    return Response(data, media_type="image/png" if fmt == "png" else "image/svg+xml")
+
+
+@router.get("/plans/{plan_id}/plot.png", response_class=Response,
+            responses={200: {"content": {"image/png": {}}}, **problems("not_found")})
+def plot_png(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
+    """q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
+    Fig. III.1 phase planes (``kind=phase``), every method overlaid."""
+    return _plot(request, plan_id, "png", kind)
+
+
+@router.get("/plans/{plan_id}/plot.svg", response_class=Response,
+            responses={200: {"content": {"image/svg+xml": {}}}, **problems("not_found")})
+def plot_svg(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
+    """The same plots as SVG."""
+    return _plot(request, plan_id, "svg", kind)
+
+
+@router.get("/plans/{plan_id}/view", response_class=HTMLResponse,
+            responses=problems("not_found"))
+def view(plan_id: str, request: Request) -> HTMLResponse:
+    """One self-contained HTML page: plots, comparison table, segments."""
+    from service import view as view_mod
+
+    return HTMLResponse(view_mod.page(_stored(request, plan_id)))
+
+
+

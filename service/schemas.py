@@ -1,0 +1,299 @@
+"""Request and response models of the HTTP API (pydantic v2).
+
+Numbers are STRICT (``false`` or ``"1"`` is not a float) and finite (a raw
+``NaN``/``Infinity`` token is rejected). Size limits are in the schema as
+``minItems``/``maxItems``/``maxLength``, so they appear in the OpenAPI spec
+and are enforced before any library code runs. SI units throughout.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, model_validator
+
+MAX_DOF = 12
+MAX_WAYPOINTS = 200
+MAX_URDF_CHARS = 200_000
+MAX_DH_ROWS = MAX_DOF
+
+Finite = Annotated[float, Strict(), AllowInfNan(False)]
+Bool = Annotated[bool, Strict()]
+RobotName = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
+JointVector = Annotated[list[Finite], Field(min_length=1, max_length=MAX_DOF)]
+FreeVector = Annotated[list[Finite | None], Field(min_length=1, max_length=MAX_DOF)]
+Vec3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
+Matrix = list[list[float]]
+Row4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
+Method = Literal["switching", "optimal", "topp"]
+DynMethod = Literal["recurrence", "lagrange", "pinocchio"]
+
+
+class Strict_(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+# ---- robots -------------------------------------------------------------------------------
+
+class JointInfo(BaseModel):
+    name: str
+    type: Literal["revolute", "prismatic"]
+    min_position: float
+    max_position: float
+    max_velocity: float
+    max_acceleration: float
+    max_effort: float
+
+
+class RobotInfo(BaseModel):
+    name: str
+    dof: int
+    source: str
+    joints: list[JointInfo]
+
+
+class JointLimitsIn(Strict_):
+    min_position: Finite
+    max_position: Finite
+    max_velocity: Finite = Field(gt=0)
+    max_acceleration: Finite = Field(gt=0)
+    max_effort: Finite = Field(gt=0)
+
+
+class DHRow(Strict_):
+    """One standard DH row, ``A = Rz(theta) Tz(d) Tx(a) Rx(alpha)``, with the
+    link's mass (kg), centre of mass (m, link frame) and inertia about the
+    centre of mass (kg·m²: 3 principal or 6 = xx, yy, zz, xy, yz, xz)."""
+
+    type: Literal["revolute", "prismatic"] = "revolute"
+    a: Finite
+    d: Finite
+    alpha: Finite
+    theta: Finite = 0.0
+    mass: Finite = Field(0.0, ge=0)
+    com: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    inertia: Annotated[list[Finite], Field(min_length=3, max_length=6)] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.0])
+    limits: JointLimitsIn | None = None
+    name: Annotated[str, Field(max_length=64)] = ""
+
+
+class DHTable(Strict_):
+    rows: Annotated[list[DHRow], Field(min_length=1, max_length=MAX_DH_ROWS)]
+    gravity: Vec3 = Field(default_factory=lambda: [0.0, 0.0, -9.81])
+    tool: Annotated[list[Row4], Field(min_length=4, max_length=4)] | None = Field(
+        None, description="4x4 hand frame in the last link frame (default identity)")
+
+
+class RobotCreate(Strict_):
+    """A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF text)."""
+
+    name: RobotName
+    dh: DHTable | None = None
+    urdf: Annotated[str, Field(min_length=1, max_length=MAX_URDF_CHARS)] | None = None
+
+    @model_validator(mode="after")
+    def _one_source(self) -> RobotCreate:
+        if (self.dh is None) == (self.urdf is None):
+            raise ValueError("give exactly one of 'dh' or 'urdf'")
+        return self
+
+
+# ---- kinematics and dynamics ------------------------------------------------------------
+
+class ForwardRequest(Strict_):
+    robot: RobotName
+    q: JointVector
+    qd: JointVector | None = None
+
+
+class Hand(BaseModel):
+    position: list[float]
+    angles: list[float] = Field(description="(phi, theta, psi), R = Rz(psi) Ry(theta) Rx(phi)")
+    velocity: list[float] | None = None
+    angular_velocity: list[float] | None = None
+    angle_rates: list[float] | None = None
+
+
+class ForwardResponse(BaseModel):
+    hand: Hand
+    transform: Matrix
+
+
+class HandPose(Strict_):
+    position: Vec3
+    angles: Vec3 = Field(description="(phi, theta, psi) rad, R = Rz(psi) Ry(theta) Rx(phi)")
+
+
+class InverseRequest(Strict_):
+    robot: RobotName
+    hand: HandPose
+    near: JointVector | None = None
+
+
+class InverseResponse(BaseModel):
+    solutions: list[list[float]]
+
+
+class Payload(Strict_):
+    """A rigid payload in the last link frame: mass kg, com m, inertia about
+    the com kg·m² (3 principal or 6 = xx, yy, zz, xy, yz, xz)."""
+
+    mass: Finite = Field(ge=0, le=1e4)
+    com: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    inertia: Annotated[list[Finite], Field(min_length=3, max_length=6)] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+class InverseDynamicsRequest(Strict_):
+    robot: RobotName
+    q: JointVector
+    qd: JointVector
+    qdd: JointVector
+    method: DynMethod = "recurrence"
+    payload: Payload | None = None
+
+
+class InverseDynamicsResponse(BaseModel):
+    tau: list[float]
+    method: str
+
+
+# ---- plans --------------------------------------------------------------------------------
+
+class WaypointIn(Strict_):
+    """A joint waypoint (``q``, ``null`` = free component) or a hand pose;
+    ``qd`` omitted = free (start and goal default to rest)."""
+
+    q: FreeVector | None = None
+    qd: FreeVector | None = None
+    hand: HandPose | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> WaypointIn:
+        if (self.q is None) == (self.hand is None):
+            raise ValueError("a waypoint has exactly one of 'q' or 'hand'")
+        return self
+
+
+class LimitsIn(Strict_):
+    min_position: JointVector | None = None
+    max_position: JointVector | None = None
+    min_velocity: JointVector | None = None
+    max_velocity: JointVector | None = None
+    min_acceleration: JointVector | None = None
+    max_acceleration: JointVector | None = None
+    max_effort: JointVector | None = None
+
+
+class PlanOptions(Strict_):
+    dynamics: Bool = Field(False, description="attach D, E at every segment start and "
+                                               "the peak torque per joint")
+    allowed_planning_time: Finite = Field(10.0, gt=0, le=600, description="s, per method")
+    velocity_scaling: Finite = Field(1.0, gt=0, le=1)
+    acceleration_scaling: Finite = Field(1.0, gt=0, le=1)
+    torque_limits: Bool = Field(False, description="keep |tau| <= max_effort where the "
+                                                    "method can")
+    payload: Payload | None = None
+
+
+class PlanRequest(Strict_):
+    robot: RobotName
+    waypoints: Annotated[list[WaypointIn], Field(min_length=2, max_length=MAX_WAYPOINTS)]
+    limits: LimitsIn | None = None
+    methods: Annotated[list[Method], Field(min_length=1, max_length=3)] = Field(
+        default_factory=lambda: ["switching"])
+    options: PlanOptions = Field(default_factory=PlanOptions)
+
+    @model_validator(mode="after")
+    def _unique_methods(self) -> PlanRequest:
+        if len(set(self.methods)) != len(self.methods):
+            raise ValueError("methods must not repeat")
+        return self
+
+
+class SegmentDynamicsOut(BaseModel):
+    D: Matrix
+    E: list[float]
+
+
+class SegmentOut(BaseModel):
+    t: float
+    duration: float
+    q: list[float]
+    qd: list[float]
+    qdd: list[float]
+    dynamics: SegmentDynamicsOut | None = None
+
+
+class TorqueOut(BaseModel):
+    peak: list[float]
+    max_effort: list[float]
+    ratio: list[float]
+
+
+class MethodPlan(BaseModel):
+    status: str
+    reason: str = ""
+    duration: float
+    waypoint_times: list[float]
+    segments: list[SegmentOut]
+    compute_time: float
+    solver_status: str | None = None
+    verification: dict[str, Any] | None = None
+    torque: TorqueOut | None = None
+    info: dict[str, Any] = Field(default_factory=dict)
+
+
+class PlanResponse(BaseModel):
+    id: str
+    robot: str
+    joint_names: list[str]
+    plans: dict[str, MethodPlan]
+    comparison: dict[str, Any]
+    limits: dict[str, list[float]] = Field(default_factory=dict,
+                                           description="the limits the plan was made under")
+
+
+class TrajectoryPoint(BaseModel):
+    positions: list[float]
+    velocities: list[float]
+    accelerations: list[float]
+    time_from_start: float
+
+
+class TrajectoryResponse(BaseModel):
+    method: str
+    joint_names: list[str]
+    points: list[TrajectoryPoint]
+
+
+class JobOut(BaseModel):
+    id: str
+    status: Literal["queued", "running", "succeeded", "failed", "cancelled"]
+    created: float
+    updated: float
+    plan_id: str | None = None
+    error: dict[str, Any] | None = None
+
+
+class Health(BaseModel):
+    status: str
+
+
+class Ready(BaseModel):
+    status: str
+    database: bool
+    workers: int
+    queued: int
+
+
+class Problem(BaseModel):
+    """RFC 9457 problem details."""
+
+    type: str
+    title: str
+    status: int
+    detail: str
+    code: str
+    errors: list[dict[str, Any]] = Field(default_factory=list)

@@ -1,0 +1,128 @@
+"""Persistent storage of plans, jobs and user robots: stdlib SQLite in WAL mode.
+
+One short-lived connection per operation (safe across the request thread
+pool and the job threads). Documents are stored as JSON text.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+import time
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS plans (
+    id TEXT PRIMARY KEY, created REAL NOT NULL, robot TEXT NOT NULL,
+    request TEXT NOT NULL, response TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS jobs (
+    id TEXT PRIMARY KEY, status TEXT NOT NULL, created REAL NOT NULL, updated REAL NOT NULL,
+    request TEXT NOT NULL, plan_id TEXT, error TEXT);
+CREATE TABLE IF NOT EXISTS robots (
+    name TEXT PRIMARY KEY, created REAL NOT NULL, definition TEXT NOT NULL);
+"""
+
+ACTIVE = ("queued", "running")
+
+
+def new_id() -> str:
+    return uuid.uuid4().hex
+
+
+class Store:
+    """Plans, jobs and robot definitions in one SQLite file at ``path``."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = str(path)
+        if self.path != ":memory:":
+            Path(self.path).parent.mkdir(parents=True, exist_ok=True)
+        with self._db() as db:
+            db.execute("PRAGMA journal_mode=WAL")
+            db.executescript(_SCHEMA)
+
+    @contextmanager
+    def _db(self) -> Iterator[sqlite3.Connection]:
+        db = sqlite3.connect(self.path, timeout=30.0)
+        try:
+            db.execute("PRAGMA synchronous=NORMAL")
+            with db:
+                yield db
+        finally:
+            db.close()
+
+    def ping(self) -> bool:
+        try:
+            with self._db() as db:
+                db.execute("SELECT 1").fetchone()
+            return True
+        except sqlite3.Error:
+            return False
+
+    # plans ---------------------------------------------------------------------------------
+    def save_plan(self, plan_id: str, robot: str, request: dict[str, Any],
+                  response: dict[str, Any]) -> None:
+        with self._db() as db:
+            db.execute("INSERT OR REPLACE INTO plans VALUES (?, ?, ?, ?, ?)",
+                       (plan_id, time.time(), robot, json.dumps(request), json.dumps(response)))
+
+    def get_plan(self, plan_id: str) -> dict[str, Any] | None:
+        with self._db() as db:
+            row = db.execute("SELECT response FROM plans WHERE id = ?", (plan_id,)).fetchone()
+        return None if row is None else json.loads(row[0])
+
+    # jobs ----------------------------------------------------------------------------------
+    def create_job(self, request: dict[str, Any]) -> dict[str, Any]:
+        now, job_id = time.time(), new_id()
+        with self._db() as db:
+            db.execute("INSERT INTO jobs VALUES (?, 'queued', ?, ?, ?, NULL, NULL)",
+                       (job_id, now, now, json.dumps(request)))
+        return {"id": job_id, "status": "queued", "created": now, "updated": now,
+                "plan_id": None, "error": None}
+
+    def update_job(self, job_id: str, status: str, *, plan_id: str | None = None,
+                   error: dict[str, Any] | None = None, only_if: tuple[str, ...] = ()) -> bool:
+        """Set a job's status; with ``only_if`` only from those states. True if changed."""
+        sql = "UPDATE jobs SET status = ?, updated = ?, plan_id = ?, error = ? WHERE id = ?"
+        args: list[Any] = [status, time.time(), plan_id,
+                           None if error is None else json.dumps(error), job_id]
+        if only_if:
+            sql += f" AND status IN ({', '.join('?' * len(only_if))})"
+            args += list(only_if)
+        with self._db() as db:
+            return db.execute(sql, args).rowcount > 0
+
+    def get_job(self, job_id: str) -> dict[str, Any] | None:
+        with self._db() as db:
+            row = db.execute("SELECT id, status, created, updated, plan_id, error FROM jobs "
+                             "WHERE id = ?", (job_id,)).fetchone()
+        if row is None:
+            return None
+        return {"id": row[0], "status": row[1], "created": row[2], "updated": row[3],
+                "plan_id": row[4], "error": None if row[5] is None else json.loads(row[5])}
+
+    def job_request(self, job_id: str) -> dict[str, Any]:
+        with self._db() as db:
+            row = db.execute("SELECT request FROM jobs WHERE id = ?", (job_id,)).fetchone()
+        return json.loads(row[0])
+
+    def jobs_in(self, statuses: tuple[str, ...]) -> list[str]:
+        with self._db() as db:
+            rows = db.execute(f"SELECT id FROM jobs WHERE status IN "
+                              f"({', '.join('?' * len(statuses))}) ORDER BY created",
+                              statuses).fetchall()
+        return [r[0] for r in rows]
+
+    # robots --------------------------------------------------------------------------------
+    def save_robot(self, name: str, definition: dict[str, Any]) -> None:
+        with self._db() as db:
+            db.execute("INSERT OR REPLACE INTO robots VALUES (?, ?, ?)",
+                       (name, time.time(), json.dumps(definition)))
+
+    def robots(self) -> dict[str, dict[str, Any]]:
+        with self._db() as db:
+            rows = db.execute("SELECT name, definition FROM robots ORDER BY created").fetchall()
+        return {name: json.loads(d) for name, d in rows}

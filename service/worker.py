@@ -1,0 +1,58 @@
+"""The importable unit of work: one plan request -> one outcome dict.
+
+Used by the job worker processes, ``phaseplan plan``/``batch`` and dask
+workers (which import functions by module path, so this must stay a module).
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from dynamics.errors import PhaseplanError
+from planners.solve import solve
+from service import userarms
+from service.errors import library_problem, problem_body
+from service.store import new_id
+
+log = logging.getLogger("phaseplan.worker")
+
+
+def run_request(request: dict[str, Any], robot_def: dict[str, Any] | None = None,
+                plan_id: str | None = None) -> dict[str, Any]:
+    """Solve ``request``; never raises. Returns ``{"status": "ok", "response",
+    "solves": [(method, status, seconds)]}`` or ``{"status": "error", "error":
+    problem}``."""
+    try:
+        arm = userarms.resolve(str(request["robot"]), robot_def)
+        result = solve(arm, request)
+        pid = plan_id or new_id()
+        solves = [(m, r.plan.status, float(r.plan.compute_time))
+                  for m, r in result.results.items()]
+        return {"status": "ok", "response": result.to_dict(pid), "solves": solves}
+    except PhaseplanError as exc:
+        return {"status": "error", "error": library_problem(exc)}
+    except Exception as exc:
+        log.exception("request failed")
+        return {"status": "error",
+                "error": problem_body("internal_error", f"{type(exc).__name__}: {exc}")}
+
+
+def batch_item(line_no: int, text: str) -> dict[str, Any]:
+    """One JSONL line -> one result line (for ``phaseplan batch``)."""
+    from pydantic import ValidationError
+
+    from service.errors import validation_errors
+    from service.schemas import PlanRequest
+
+    try:
+        req = PlanRequest.model_validate_json(text)
+    except ValidationError as exc:
+        errs = validation_errors([{**e, "loc": ("body", *e["loc"])} for e in exc.errors()])
+        code = "malformed_json" if any(e["type"] == "json_invalid" for e in exc.errors()) \
+            else "validation_error"
+        return {"line": line_no, "status": "error",
+                "error": problem_body(code, errs[0]["detail"] if errs else "invalid", errs)}
+    out = run_request(req.model_dump(mode="json"))
+    out.pop("solves", None)
+    return {"line": line_no, **out}
