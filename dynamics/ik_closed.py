@@ -97,6 +97,31 @@ class Decoupled:
         return self.arm.joints[i].axis
 
 
+def _axis_lines(arm: Arm) -> tuple[list[np.ndarray], list[np.ndarray], float]:
+    """Points, unit directions (base frame, q = 0) of every joint axis, and a length scale."""
+    w = link_frames(arm, np.zeros(arm.dof))
+    frames = [w[i] @ j.placement for i, j in enumerate(arm.joints)]
+    dirs = [f[:3, :3] @ j.axis for f, j in zip(frames, arm.joints, strict=True)]
+    return [f[:3, 3] for f in frames], dirs, max(1.0, float(np.max(np.abs(w[:, :3, 3]))))
+
+
+def wrist_point(arm: Arm) -> np.ndarray | None:
+    """Where the last three (revolute) joint axes meet, in the base frame at
+    q = 0, or None when they do not meet in one point (no spherical wrist).
+    The point is fixed in links n-3 .. n, so q = 0 is as good as any q."""
+    if arm.dof < 3 or not all(j.revolute for j in arm.joints[-3:]):
+        return None
+    pts, dirs, scale = _axis_lines(arm)
+    i, k, m = arm.dof - 3, arm.dof - 2, arm.dof - 1
+    if abs(dirs[i] @ dirs[k]) > 1 - 1e-9 or abs(dirs[k] @ dirs[m]) > 1 - 1e-9:
+        return None
+    gap, point = _line_gap(pts[i], dirs[i], pts[k], dirs[k])
+    off = point - pts[m]
+    if max(gap, float(np.linalg.norm(off - dirs[m] * (dirs[m] @ off)))) > 1e-9 * scale:
+        return None
+    return point
+
+
 def decoupled(arm: Arm) -> Decoupled | None:
     """The closed-form geometry of ``arm``, or None when the arm lacks it."""
     if arm.dof != 6 or not all(arm.joints[i].revolute for i in (0, 1, 3, 4, 5)):
@@ -106,21 +131,17 @@ def decoupled(arm: Arm) -> Decoupled | None:
 
 @lru_cache(maxsize=64)
 def _decoupled(arm: Arm) -> Decoupled | None:
+    wrist = wrist_point(arm)
+    if wrist is None:
+        return None
+    pts, dirs, scale = _axis_lines(arm)
+    if abs(dirs[0] @ dirs[1]) > 1 - 1e-9:
+        return None
+    gap12, o_base = _line_gap(pts[0], dirs[0], pts[1], dirs[1])
+    if gap12 > 1e-9 * scale:
+        return None
     w = link_frames(arm, np.zeros(6))
     js = arm.joints
-    frames = [w[i] @ js[i].placement for i in range(6)]
-    pts = [f[:3, 3] for f in frames]
-    dirs = [f[:3, :3] @ j.axis for f, j in zip(frames, js, strict=True)]
-    scale = max(1.0, float(np.max(np.abs(w[:, :3, 3]))))
-    for i, k in ((0, 1), (3, 4), (4, 5)):
-        if abs(dirs[i] @ dirs[k]) > 1 - 1e-9:
-            return None
-    gap12, o_base = _line_gap(pts[0], dirs[0], pts[1], dirs[1])
-    gap45, wrist = _line_gap(pts[3], dirs[3], pts[4], dirs[4])
-    off6 = wrist - pts[5]
-    gap6 = float(np.linalg.norm(off6 - dirs[5] * (dirs[5] @ off6)))
-    if max(gap12, gap45, gap6) > 1e-9 * scale:
-        return None
     inv = np.linalg.inv
     wh = np.append(wrist, 1.0)
     oh = np.append(o_base, 1.0)
