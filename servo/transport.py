@@ -43,8 +43,16 @@ class Transport:
             raise PhaseplanError("service answer is not a JSON object", value=str(body)[:200])
         return body
 
+    def _send(self, method: str, path: str, **kwargs: Any) -> dict[str, Any]:
+        try:
+            response = self._http.request(method, path, **kwargs)
+        except httpx.TransportError as exc:
+            raise PhaseplanError(f"cannot reach the service at {self.url}: {exc}",
+                                 pointer="/url", url=self.url) from exc
+        return self._answer(response)
+
     def post_plan(self, request: dict[str, Any]) -> dict[str, Any]:
-        return self._answer(self._http.post("/plans", json=request))
+        return self._send("POST", "/plans", json=request)
 
     def get_plan(self, plan_id: str) -> dict[str, Any]:
-        return self._answer(self._http.get(f"/plans/{plan_id}"))
+        return self._send("GET", f"/plans/{plan_id}")
