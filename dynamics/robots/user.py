@@ -146,7 +146,7 @@ def arm_from_dh_table(name: str, rows: Sequence[Any], *,
     if dup:
         raise InvalidModel(f"joint names must be unique, got {names}",
                            pointer=f"{pointer_prefix}/{dup[0]}/name", name=names[dup[0]])
-    grav = _array(gravity, ((3,),), "/gravity", "gravity")
+    grav = tuple(_array(gravity, ((3,),), "/gravity", "gravity").tolist())
     tool_t = _tool(tool)
     try:
         arm = arm_from_dh(name, links, gravity=grav, tool=tool_t, strict=True)
