@@ -206,7 +206,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         runner.stop()
 
     app = FastAPI(title="phaseplan", version="0.1.0", lifespan=lifespan, docs_url=None,
-                  redoc_url=None, description=(
+                  redoc_url=None, generate_unique_id_function=lambda route: route.name,
+                  description=(
                       "Time-optimal phase-plane trajectory planning for robot arms "
                       "(after R. C. Waters, Mechanical Arm Control, 1973). SI units. "
                       "Errors are RFC 9457 application/problem+json with a stable `code`."))

@@ -52,37 +52,34 @@ class RobotInfo(BaseModel):
     joints: list[JointInfo]
 
 
-class JointLimitsIn(Strict_):
-    min_position: Finite
-    max_position: Finite
-    max_velocity: Finite = Field(gt=0)
-    max_acceleration: Finite = Field(gt=0)
-    max_effort: Finite = Field(gt=0)
-
-
 class DHRow(Strict_):
-    """One standard DH row, ``A = Rz(theta) Tz(d) Tx(a) Rx(alpha)``, with the
-    link's mass (kg), centre of mass (m, link frame) and inertia about the
-    centre of mass (kg·m²: 3 principal or 6 = xx, yy, zz, xy, yz, xz)."""
+    """One standard DH row, ``A = Rz(theta) Tz(d) Tx(a) Rx(alpha)`` (the joint
+    value adds to theta, or to d if prismatic), with the link's mass (kg),
+    centre of mass (m, link frame), inertia about the centre of mass (kg·m²:
+    [Ixx, Iyy, Izz] or 3x3) and the joint's limits. Omitted = the library's
+    default (docs/service.md)."""
 
     type: Literal["revolute", "prismatic"] = "revolute"
-    a: Finite
-    d: Finite
-    alpha: Finite
+    a: Finite = 0.0
+    d: Finite = 0.0
+    alpha: Finite = 0.0
     theta: Finite = 0.0
-    mass: Finite = Field(0.0, ge=0)
-    com: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    inertia: Annotated[list[Finite], Field(min_length=3, max_length=6)] = Field(
-        default_factory=lambda: [0.0, 0.0, 0.0])
-    limits: JointLimitsIn | None = None
-    name: Annotated[str, Field(max_length=64)] = ""
+    mass: Finite | None = None
+    com: Vec3 | None = None
+    inertia: Vec3 | Annotated[list[Vec3], Field(min_length=3, max_length=3)] | None = None
+    min_position: Finite | None = None
+    max_position: Finite | None = None
+    max_velocity: Finite | None = None
+    max_acceleration: Finite | None = None
+    max_effort: Finite | None = None
+    name: Annotated[str, Field(min_length=1, max_length=64)] | None = None
 
 
 class DHTable(Strict_):
     rows: Annotated[list[DHRow], Field(min_length=1, max_length=MAX_DH_ROWS)]
     gravity: Vec3 = Field(default_factory=lambda: [0.0, 0.0, -9.81])
-    tool: Annotated[list[Row4], Field(min_length=4, max_length=4)] | None = Field(
-        None, description="4x4 hand frame in the last link frame (default identity)")
+    tool: Vec3 | Annotated[list[Row4], Field(min_length=4, max_length=4)] | None = Field(
+        None, description="hand point offset (3,) m or 4x4 hand frame in the last link frame")
 
 
 class RobotCreate(Strict_):

@@ -25,7 +25,8 @@ def build(definition: dict[str, Any]) -> Arm:
     tool = dh.get("tool")
     return user.arm_from_dh_table(name, list(dh["rows"]),
                                   gravity=tuple(dh.get("gravity", (0.0, 0.0, -9.81))),
-                                  tool=None if tool is None else np.asarray(tool, dtype=float))
+                                  tool=None if tool is None else np.asarray(tool, dtype=float),
+                                  pointer_prefix="/dh/rows")
 
 
 def register(definition: dict[str, Any]) -> Arm:

@@ -1,0 +1,199 @@
+from http import HTTPStatus
+from typing import Any
+from urllib.parse import quote
+
+import httpx
+
+from ... import errors
+from ...client import AuthenticatedClient, Client
+from ...models.http_validation_error import HTTPValidationError
+from ...models.plot_png_kind import PlotPngKind
+from ...models.problem import Problem
+from ...types import UNSET, Response, Unset
+
+
+def _get_kwargs(
+    plan_id: str,
+    *,
+    kind: PlotPngKind | Unset = PlotPngKind.TIME,
+) -> dict[str, Any]:
+
+    params: dict[str, Any] = {}
+
+    json_kind: str | Unset = UNSET
+    if not isinstance(kind, Unset):
+        json_kind = kind.value
+
+    params["kind"] = json_kind
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
+    _kwargs: dict[str, Any] = {
+        "method": "get",
+        "url": "/plans/{plan_id}/plot.png".format(
+            plan_id=quote(str(plan_id), safe=""),
+        ),
+        "params": params,
+    }
+
+    return _kwargs
+
+
+def _parse_response(
+    *, client: AuthenticatedClient | Client, response: httpx.Response
+) -> HTTPValidationError | Problem | None:
+    if response.status_code == 404:
+        response_404 = Problem.from_dict(response.json())
+
+        return response_404
+
+    if response.status_code == 422:
+        response_422 = HTTPValidationError.from_dict(response.json())
+
+        return response_422
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(
+    *, client: AuthenticatedClient | Client, response: httpx.Response
+) -> Response[HTTPValidationError | Problem]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    plan_id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    kind: PlotPngKind | Unset = PlotPngKind.TIME,
+) -> Response[HTTPValidationError | Problem]:
+    """Plot Png
+
+     q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
+    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+
+    Args:
+        plan_id (str):
+        kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[HTTPValidationError | Problem]
+    """
+
+    kwargs = _get_kwargs(
+        plan_id=plan_id,
+        kind=kind,
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+
+def sync(
+    plan_id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    kind: PlotPngKind | Unset = PlotPngKind.TIME,
+) -> HTTPValidationError | Problem | None:
+    """Plot Png
+
+     q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
+    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+
+    Args:
+        plan_id (str):
+        kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        HTTPValidationError | Problem
+    """
+
+    return sync_detailed(
+        plan_id=plan_id,
+        client=client,
+        kind=kind,
+    ).parsed
+
+
+async def asyncio_detailed(
+    plan_id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    kind: PlotPngKind | Unset = PlotPngKind.TIME,
+) -> Response[HTTPValidationError | Problem]:
+    """Plot Png
+
+     q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
+    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+
+    Args:
+        plan_id (str):
+        kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[HTTPValidationError | Problem]
+    """
+
+    kwargs = _get_kwargs(
+        plan_id=plan_id,
+        kind=kind,
+    )
+
+    response = await client.get_async_httpx_client().request(**kwargs)
+
+    return _build_response(client=client, response=response)
+
+
+async def asyncio(
+    plan_id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    kind: PlotPngKind | Unset = PlotPngKind.TIME,
+) -> HTTPValidationError | Problem | None:
+    """Plot Png
+
+     q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
+    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+
+    Args:
+        plan_id (str):
+        kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        HTTPValidationError | Problem
+    """
+
+    return (
+        await asyncio_detailed(
+            plan_id=plan_id,
+            client=client,
+            kind=kind,
+        )
+    ).parsed

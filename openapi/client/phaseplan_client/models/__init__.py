@@ -1,0 +1,103 @@
+"""Contains all the data models used in inputs/outputs"""
+
+from .dh_row import DHRow
+from .dh_row_type import DHRowType
+from .dh_table import DHTable
+from .forward_request import ForwardRequest
+from .forward_response import ForwardResponse
+from .hand import Hand
+from .hand_pose import HandPose
+from .health import Health
+from .http_validation_error import HTTPValidationError
+from .inverse_dynamics_request import InverseDynamicsRequest
+from .inverse_dynamics_request_method import InverseDynamicsRequestMethod
+from .inverse_dynamics_response import InverseDynamicsResponse
+from .inverse_request import InverseRequest
+from .inverse_response import InverseResponse
+from .job_out import JobOut
+from .job_out_error_type_0 import JobOutErrorType0
+from .job_out_status import JobOutStatus
+from .joint_info import JointInfo
+from .joint_info_type import JointInfoType
+from .joint_limits_in import JointLimitsIn
+from .limits_in import LimitsIn
+from .method_plan import MethodPlan
+from .method_plan_info import MethodPlanInfo
+from .method_plan_verification_type_0 import MethodPlanVerificationType0
+from .opcount_route_response_opcount_route import OpcountRouteResponseOpcountRoute
+from .payload import Payload
+from .plan_options import PlanOptions
+from .plan_request import PlanRequest
+from .plan_request_methods_item import PlanRequestMethodsItem
+from .plan_response import PlanResponse
+from .plan_response_comparison import PlanResponseComparison
+from .plan_response_limits import PlanResponseLimits
+from .plan_response_plans import PlanResponsePlans
+from .plot_png_kind import PlotPngKind
+from .plot_svg_kind import PlotSvgKind
+from .problem import Problem
+from .problem_errors_item import ProblemErrorsItem
+from .ready import Ready
+from .robot_create import RobotCreate
+from .robot_info import RobotInfo
+from .segment_dynamics_out import SegmentDynamicsOut
+from .segment_out import SegmentOut
+from .torque_out import TorqueOut
+from .trajectory_method_type_0 import TrajectoryMethodType0
+from .trajectory_point import TrajectoryPoint
+from .trajectory_response import TrajectoryResponse
+from .validation_error import ValidationError
+from .validation_error_context import ValidationErrorContext
+from .waypoint_in import WaypointIn
+
+__all__ = (
+    "DHRow",
+    "DHRowType",
+    "DHTable",
+    "ForwardRequest",
+    "ForwardResponse",
+    "HTTPValidationError",
+    "Hand",
+    "HandPose",
+    "Health",
+    "InverseDynamicsRequest",
+    "InverseDynamicsRequestMethod",
+    "InverseDynamicsResponse",
+    "InverseRequest",
+    "InverseResponse",
+    "JobOut",
+    "JobOutErrorType0",
+    "JobOutStatus",
+    "JointInfo",
+    "JointInfoType",
+    "JointLimitsIn",
+    "LimitsIn",
+    "MethodPlan",
+    "MethodPlanInfo",
+    "MethodPlanVerificationType0",
+    "OpcountRouteResponseOpcountRoute",
+    "Payload",
+    "PlanOptions",
+    "PlanRequest",
+    "PlanRequestMethodsItem",
+    "PlanResponse",
+    "PlanResponseComparison",
+    "PlanResponseLimits",
+    "PlanResponsePlans",
+    "PlotPngKind",
+    "PlotSvgKind",
+    "Problem",
+    "ProblemErrorsItem",
+    "Ready",
+    "RobotCreate",
+    "RobotInfo",
+    "SegmentDynamicsOut",
+    "SegmentOut",
+    "TorqueOut",
+    "TrajectoryMethodType0",
+    "TrajectoryPoint",
+    "TrajectoryResponse",
+    "ValidationError",
+    "ValidationErrorContext",
+    "WaypointIn",
+)

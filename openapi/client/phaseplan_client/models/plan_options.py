@@ -1,0 +1,116 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.payload import Payload
+
+
+T = TypeVar("T", bound="PlanOptions")
+
+
+@_attrs_define
+class PlanOptions:
+    """
+    Attributes:
+        acceleration_scaling (float | Unset):  Default: 1.0.
+        allowed_planning_time (float | Unset): s, per method Default: 10.0.
+        dynamics (bool | Unset): attach D, E at every segment start and the peak torque per joint Default: False.
+        payload (None | Payload | Unset):
+        torque_limits (bool | Unset): keep |tau| <= max_effort where the method can Default: False.
+        velocity_scaling (float | Unset):  Default: 1.0.
+    """
+
+    acceleration_scaling: float | Unset = 1.0
+    allowed_planning_time: float | Unset = 10.0
+    dynamics: bool | Unset = False
+    payload: Payload | Unset | None = UNSET
+    torque_limits: bool | Unset = False
+    velocity_scaling: float | Unset = 1.0
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.payload import Payload
+
+        acceleration_scaling = self.acceleration_scaling
+
+        allowed_planning_time = self.allowed_planning_time
+
+        dynamics = self.dynamics
+
+        payload: dict[str, Any] | Unset | None
+        if isinstance(self.payload, Unset):
+            payload = UNSET
+        elif isinstance(self.payload, Payload):
+            payload = self.payload.to_dict()
+        else:
+            payload = self.payload
+
+        torque_limits = self.torque_limits
+
+        velocity_scaling = self.velocity_scaling
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if acceleration_scaling is not UNSET:
+            field_dict["acceleration_scaling"] = acceleration_scaling
+        if allowed_planning_time is not UNSET:
+            field_dict["allowed_planning_time"] = allowed_planning_time
+        if dynamics is not UNSET:
+            field_dict["dynamics"] = dynamics
+        if payload is not UNSET:
+            field_dict["payload"] = payload
+        if torque_limits is not UNSET:
+            field_dict["torque_limits"] = torque_limits
+        if velocity_scaling is not UNSET:
+            field_dict["velocity_scaling"] = velocity_scaling
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.payload import Payload
+
+        d = dict(src_dict)
+        acceleration_scaling = d.pop("acceleration_scaling", UNSET)
+
+        allowed_planning_time = d.pop("allowed_planning_time", UNSET)
+
+        dynamics = d.pop("dynamics", UNSET)
+
+        def _parse_payload(data: object) -> Payload | Unset | None:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                payload_type_0 = Payload.from_dict(data)
+
+                return payload_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | Payload | Unset, data)
+
+        payload = _parse_payload(d.pop("payload", UNSET))
+
+        torque_limits = d.pop("torque_limits", UNSET)
+
+        velocity_scaling = d.pop("velocity_scaling", UNSET)
+
+        plan_options = cls(
+            acceleration_scaling=acceleration_scaling,
+            allowed_planning_time=allowed_planning_time,
+            dynamics=dynamics,
+            payload=payload,
+            torque_limits=torque_limits,
+            velocity_scaling=velocity_scaling,
+        )
+
+        return plan_options

@@ -1,0 +1,140 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+
+from ..models.plan_request_methods_item import PlanRequestMethodsItem
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.limits_in import LimitsIn
+    from ..models.plan_options import PlanOptions
+    from ..models.waypoint_in import WaypointIn
+
+
+T = TypeVar("T", bound="PlanRequest")
+
+
+@_attrs_define
+class PlanRequest:
+    """
+    Attributes:
+        robot (str):
+        waypoints (list[WaypointIn]):
+        limits (LimitsIn | None | Unset):
+        methods (list[PlanRequestMethodsItem] | Unset):
+        options (PlanOptions | Unset):
+    """
+
+    robot: str
+    waypoints: list[WaypointIn]
+    limits: LimitsIn | Unset | None = UNSET
+    methods: list[PlanRequestMethodsItem] | Unset = UNSET
+    options: PlanOptions | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.limits_in import LimitsIn
+
+        robot = self.robot
+
+        waypoints = []
+        for waypoints_item_data in self.waypoints:
+            waypoints_item = waypoints_item_data.to_dict()
+            waypoints.append(waypoints_item)
+
+        limits: dict[str, Any] | Unset | None
+        if isinstance(self.limits, Unset):
+            limits = UNSET
+        elif isinstance(self.limits, LimitsIn):
+            limits = self.limits.to_dict()
+        else:
+            limits = self.limits
+
+        methods: list[str] | Unset = UNSET
+        if not isinstance(self.methods, Unset):
+            methods = []
+            for methods_item_data in self.methods:
+                methods_item = methods_item_data.value
+                methods.append(methods_item)
+
+        options: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.options, Unset):
+            options = self.options.to_dict()
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update(
+            {
+                "robot": robot,
+                "waypoints": waypoints,
+            }
+        )
+        if limits is not UNSET:
+            field_dict["limits"] = limits
+        if methods is not UNSET:
+            field_dict["methods"] = methods
+        if options is not UNSET:
+            field_dict["options"] = options
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.limits_in import LimitsIn
+        from ..models.plan_options import PlanOptions
+        from ..models.waypoint_in import WaypointIn
+
+        d = dict(src_dict)
+        robot = d.pop("robot")
+
+        waypoints = []
+        _waypoints = d.pop("waypoints")
+        for waypoints_item_data in _waypoints:
+            waypoints_item = WaypointIn.from_dict(waypoints_item_data)
+
+            waypoints.append(waypoints_item)
+
+        def _parse_limits(data: object) -> LimitsIn | Unset | None:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                limits_type_0 = LimitsIn.from_dict(data)
+
+                return limits_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(LimitsIn | None | Unset, data)
+
+        limits = _parse_limits(d.pop("limits", UNSET))
+
+        _methods = d.pop("methods", UNSET)
+        methods: list[PlanRequestMethodsItem] | Unset = UNSET
+        if _methods is not UNSET:
+            methods = []
+            for methods_item_data in _methods:
+                methods_item = PlanRequestMethodsItem(methods_item_data)
+
+                methods.append(methods_item)
+
+        _options = d.pop("options", UNSET)
+        options: PlanOptions | Unset
+        if isinstance(_options, Unset):
+            options = UNSET
+        else:
+            options = PlanOptions.from_dict(_options)
+
+        plan_request = cls(
+            robot=robot,
+            waypoints=waypoints,
+            limits=limits,
+            methods=methods,
+            options=options,
+        )
+
+        return plan_request

@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class PlotPngKind(StrEnum):
+    PHASE = "phase"
+    TIME = "time"
+
+    def __str__(self) -> str:
+        return str(self.value)

@@ -1,0 +1,166 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.hand_pose import HandPose
+
+
+T = TypeVar("T", bound="WaypointIn")
+
+
+@_attrs_define
+class WaypointIn:
+    """A joint waypoint (``q``, ``null`` = free component) or a hand pose;
+    ``qd`` omitted = free (start and goal default to rest).
+
+        Attributes:
+            hand (HandPose | None | Unset):
+            q (list[float | None] | None | Unset):
+            qd (list[float | None] | None | Unset):
+    """
+
+    hand: HandPose | Unset | None = UNSET
+    q: list[float | None] | Unset | None = UNSET
+    qd: list[float | None] | Unset | None = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.hand_pose import HandPose
+
+        hand: dict[str, Any] | Unset | None
+        if isinstance(self.hand, Unset):
+            hand = UNSET
+        elif isinstance(self.hand, HandPose):
+            hand = self.hand.to_dict()
+        else:
+            hand = self.hand
+
+        q: list[float | None] | Unset | None
+        if isinstance(self.q, Unset):
+            q = UNSET
+        elif isinstance(self.q, list):
+            q = []
+            for q_type_0_item_data in self.q:
+                q_type_0_item: float | None
+                q_type_0_item = q_type_0_item_data
+                q.append(q_type_0_item)
+
+        else:
+            q = self.q
+
+        qd: list[float | None] | Unset | None
+        if isinstance(self.qd, Unset):
+            qd = UNSET
+        elif isinstance(self.qd, list):
+            qd = []
+            for qd_type_0_item_data in self.qd:
+                qd_type_0_item: float | None
+                qd_type_0_item = qd_type_0_item_data
+                qd.append(qd_type_0_item)
+
+        else:
+            qd = self.qd
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if hand is not UNSET:
+            field_dict["hand"] = hand
+        if q is not UNSET:
+            field_dict["q"] = q
+        if qd is not UNSET:
+            field_dict["qd"] = qd
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.hand_pose import HandPose
+
+        d = dict(src_dict)
+
+        def _parse_hand(data: object) -> HandPose | Unset | None:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                hand_type_0 = HandPose.from_dict(data)
+
+                return hand_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(HandPose | None | Unset, data)
+
+        hand = _parse_hand(d.pop("hand", UNSET))
+
+        def _parse_q(data: object) -> list[float | None] | Unset | None:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                q_type_0 = []
+                _q_type_0 = data
+                for q_type_0_item_data in _q_type_0:
+
+                    def _parse_q_type_0_item(data: object) -> float | None:
+                        if data is None:
+                            return data
+                        return cast(float | None, data)
+
+                    q_type_0_item = _parse_q_type_0_item(q_type_0_item_data)
+
+                    q_type_0.append(q_type_0_item)
+
+                return q_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[float | None] | None | Unset, data)
+
+        q = _parse_q(d.pop("q", UNSET))
+
+        def _parse_qd(data: object) -> list[float | None] | Unset | None:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                qd_type_0 = []
+                _qd_type_0 = data
+                for qd_type_0_item_data in _qd_type_0:
+
+                    def _parse_qd_type_0_item(data: object) -> float | None:
+                        if data is None:
+                            return data
+                        return cast(float | None, data)
+
+                    qd_type_0_item = _parse_qd_type_0_item(qd_type_0_item_data)
+
+                    qd_type_0.append(qd_type_0_item)
+
+                return qd_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[float | None] | None | Unset, data)
+
+        qd = _parse_qd(d.pop("qd", UNSET))
+
+        waypoint_in = cls(
+            hand=hand,
+            q=q,
+            qd=qd,
+        )
+
+        return waypoint_in

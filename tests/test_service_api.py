@@ -1,0 +1,198 @@
+"""The HTTP API in-process (FastAPI TestClient): answers checked against
+independent computations (Pinocchio through dynamics.oracle, exact
+constant-acceleration integration written here)."""
+
+from __future__ import annotations
+
+import re
+import warnings
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    from fastapi.testclient import TestClient
+
+from dynamics import oracle, robots
+from service.app import create_app
+from service.settings import Settings
+from tests import service_cases as cases
+
+
+@pytest.fixture(scope="module")
+def api(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    db = tmp_path_factory.mktemp("api") / "db.sqlite3"
+    app = create_app(Settings(db_path=db, start_workers=False))
+    with TestClient(app) as c:
+        yield c
+
+
+def test_health_and_robots(api: TestClient) -> None:
+    assert api.get("/health").json() == {"status": "ok"}
+    listed = {r["name"]: r for r in api.get("/robots").json()}
+    assert {"puma560", "stanford", "ur5", "panda"} <= set(listed)
+    puma = robots.get("puma560")
+    assert listed["puma560"]["dof"] == 6
+    assert [j["max_velocity"] for j in listed["puma560"]["joints"]] == puma.max_velocity.tolist()
+    assert listed["panda"]["dof"] == 7
+
+
+@pytest.mark.parametrize("robot", ["puma560", "stanford", "ur5"])
+def test_forward_matches_pinocchio(api: TestClient, robot: str) -> None:
+    arm = robots.get(robot)
+    rng = np.random.default_rng(7)
+    q = rng.uniform(arm.min_position, arm.max_position) * 0.8
+    r = api.post("/kinematics/forward", json={"robot": robot, "q": q.tolist(),
+                                              "qd": [0.1] * arm.dof})
+    assert r.status_code == 200, r.text
+    t = oracle.for_arm(arm).hand_transform(q)
+    np.testing.assert_allclose(r.json()["transform"], t, atol=1e-9, err_msg=f"q={q}")
+    np.testing.assert_allclose(r.json()["hand"]["position"], t[:3, 3], atol=1e-9)
+    assert len(r.json()["hand"]["velocity"]) == 3
+
+
+def test_inverse_round_trip(api: TestClient) -> None:
+    arm = robots.get("puma560")
+    q = np.array([0.3, 0.5, -0.4, 0.2, 0.6, -0.3])
+    hand = api.post("/kinematics/forward", json={"robot": "puma560", "q": q.tolist()}).json()
+    r = api.post("/kinematics/inverse", json={"robot": "puma560", "hand": {
+        "position": hand["hand"]["position"], "angles": hand["hand"]["angles"]},
+        "near": q.tolist()})
+    assert r.status_code == 200, r.text
+    sols = np.array(r.json()["solutions"])
+    target = oracle.for_arm(arm).hand_transform(q)
+    for s in sols:
+        np.testing.assert_allclose(oracle.for_arm(arm).hand_transform(s), target, atol=1e-6,
+                                   err_msg=f"solution {s}")
+    np.testing.assert_allclose(sols[0], q, atol=1e-6)  # nearest first
+
+
+@pytest.mark.parametrize("method", ["recurrence", "lagrange", "pinocchio"])
+def test_inverse_dynamics_matches_pinocchio(api: TestClient, method: str) -> None:
+    arm = robots.get("puma560")
+    rng = np.random.default_rng(3)
+    q, qd, qdd = (rng.uniform(-1, 1, 6) for _ in range(3))
+    r = api.post("/dynamics/inverse", json={"robot": "puma560", "q": q.tolist(),
+                                            "qd": qd.tolist(), "qdd": qdd.tolist(),
+                                            "method": method})
+    assert r.status_code == 200, r.text
+    np.testing.assert_allclose(r.json()["tau"], oracle.for_arm(arm).rnea(q, qd, qdd),
+                               atol=1e-8, err_msg=f"q={q} qd={qd} qdd={qdd}")
+
+
+def _integrate_check(segments: list[dict]) -> None:
+    for a, b in zip(segments, segments[1:], strict=False):
+        tau = a["duration"]
+        q = np.array(a["q"]) + np.array(a["qd"]) * tau + 0.5 * np.array(a["qdd"]) * tau**2
+        qd = np.array(a["qd"]) + np.array(a["qdd"]) * tau
+        assert b["t"] == pytest.approx(a["t"] + tau, abs=1e-12)
+        np.testing.assert_allclose(b["q"], q, atol=1e-9)
+        np.testing.assert_allclose(b["qd"], qd, atol=1e-9)
+
+
+def test_switching_plan_is_synchronous_and_consistent(api: TestClient) -> None:
+    req = cases.switching()
+    r = api.post("/plans", json=req)
+    assert r.status_code == 201, r.text
+    body = r.json()
+    assert r.headers["location"] == f"/plans/{body['id']}"
+    plan = body["plans"]["switching"]
+    assert plan["status"] == "ok", plan
+    segs = plan["segments"]
+    _integrate_check(segs)
+    last = segs[-1]
+    tau = last["duration"]
+    end = np.array(last["q"]) + np.array(last["qd"]) * tau + 0.5 * np.array(last["qdd"]) * tau**2
+    np.testing.assert_allclose(end, cases.Q2, atol=1e-9)
+    lim = robots.get("puma560")
+    qdd = np.array([s["qdd"] for s in segs])
+    assert np.all(np.abs(qdd) <= lim.max_acceleration * (1 + 1e-9))
+    assert plan["duration"] == pytest.approx(plan["waypoint_times"][-1])
+    assert api.get(f"/plans/{body['id']}").json() == body
+
+
+def test_trajectory_samples_match_segments(api: TestClient) -> None:
+    body = api.post("/plans", json=cases.switching()).json()
+    r = api.get(f"/plans/{body['id']}/trajectory", params={"dt": 0.05})
+    assert r.status_code == 200, r.text
+    pts = r.json()["points"]
+    segs = body["plans"]["switching"]["segments"]
+    starts = np.array([s["t"] for s in segs])
+    for p in pts[:-1]:
+        t = p["time_from_start"]
+        k = int(np.searchsorted(starts, t, side="right") - 1)
+        s, tau = segs[k], t - segs[k]["t"]
+        q = np.array(s["q"]) + np.array(s["qd"]) * tau + 0.5 * np.array(s["qdd"]) * tau**2
+        np.testing.assert_allclose(p["positions"], q, atol=1e-9, err_msg=f"t={t}")
+    assert pts[-1]["time_from_start"] == pytest.approx(body["plans"]["switching"]["duration"])
+    np.testing.assert_allclose(pts[-1]["positions"], cases.Q2, atol=1e-9)
+
+
+def test_dynamics_terms_match_pinocchio(api: TestClient) -> None:
+    body = api.post("/plans", json=cases.switching(dynamics=True)).json()
+    arm = robots.get("puma560")
+    orc = oracle.for_arm(arm)
+    plan = body["plans"]["switching"]
+    for s in plan["segments"]:
+        q, qd = np.array(s["q"]), np.array(s["qd"])
+        np.testing.assert_allclose(s["dynamics"]["D"], orc.crba(q), atol=1e-8)
+        np.testing.assert_allclose(s["dynamics"]["E"], orc.nle(q, qd), atol=1e-8)
+        tau = orc.rnea(q, qd, np.array(s["qdd"]))
+        assert np.all(np.abs(tau) <= np.array(plan["torque"]["peak"]) + 1e-9)
+    np.testing.assert_allclose(plan["torque"]["max_effort"], arm.max_effort)
+
+
+def test_plots_and_view(api: TestClient) -> None:
+    pid = api.post("/plans", json=cases.switching(dynamics=True)).json()["id"]
+    png = api.get(f"/plans/{pid}/plot.png")
+    assert png.status_code == 200 and png.content[:8] == b"\x89PNG\r\n\x1a\n"
+    svg = api.get(f"/plans/{pid}/plot.svg", params={"kind": "phase"})
+    assert svg.status_code == 200 and b"<svg" in svg.content
+    page = api.get(f"/plans/{pid}/view")
+    assert page.status_code == 200 and "<svg" in page.text and "id='comparison'" in page.text
+    assert not re.search(r"(src|href)=[\"']?(https?:)?//", page.text)  # self-contained
+
+
+def test_user_robot_from_dh(api: TestClient) -> None:
+    rows = [{"a": 0.5, "mass": 1.0, "com": [-0.25, 0, 0], "inertia": [0.01, 0.02, 0.02]},
+            {"a": 0.4, "mass": 0.5, "com": [-0.2, 0, 0], "inertia": [0.01, 0.01, 0.01]}]
+    r = api.post("/robots", json={"name": "two_link", "dh": {"rows": rows}})
+    assert r.status_code == 201, r.text
+    assert r.json()["dof"] == 2
+    fk = api.post("/kinematics/forward", json={"robot": "two_link", "q": [0.0, np.pi / 2]})
+    np.testing.assert_allclose(fk.json()["hand"]["position"], [0.5, 0.4, 0.0], atol=1e-12)
+    plan = api.post("/plans", json={"robot": "two_link",
+                                    "waypoints": [{"q": [0, 0]}, {"q": [0.5, -0.5]}]})
+    assert plan.status_code == 201 and plan.json()["plans"]["switching"]["status"] == "ok"
+
+
+def test_metrics_and_opcount(api: TestClient) -> None:
+    api.post("/plans", json=cases.switching())
+    text = api.get("/metrics").text
+    assert 'phaseplan_solves_total{method="switching",status="ok"}' in text
+    assert 'phaseplan_http_request_duration_seconds_bucket{method="POST",route="/plans",le="600.0"}' in text
+    oc = api.get("/dynamics/opcount", params={"robot": "puma560"})
+    assert oc.status_code == 200 and {"recurrence", "lagrange"} <= set(oc.json())
+
+
+def test_api_key(tmp_path: object) -> None:
+    from pathlib import Path
+
+    app = create_app(Settings(db_path=Path(str(tmp_path)) / "k.sqlite3", api_key="s3cret",
+                              start_workers=False))
+    with TestClient(app) as c:
+        assert c.get("/health").status_code == 200
+        r = c.get("/robots")
+        assert r.status_code == 401 and r.json()["code"] == "unauthorized"
+        assert r.headers["content-type"] == "application/problem+json"
+        assert c.get("/robots", headers={"Authorization": "Bearer wrong"}).status_code == 401
+        assert c.get("/robots", headers={"Authorization": "Bearer s3cret"}).status_code == 200
+
+
+def test_docs_offline(api: TestClient) -> None:
+    page = api.get("/docs").text
+    assert "/static/swagger/swagger-ui-bundle.js" in page and "cdn" not in page
+    assert api.get("/static/swagger/swagger-ui-bundle.js").status_code == 200
+    assert "/plans" in api.get("/redoc").text
