@@ -1,0 +1,129 @@
+"""The phase-space switching-point planner (the paper's section III).
+
+Per waypoint segment every joint runs one accelerate–coast–accelerate
+profile (``phase.py``) and all joints take the same duration: the smallest
+T that every joint can meet *exactly* (T >= each joint's minimum and outside
+each joint's infeasible gap). Each joint then runs the profile of duration
+T whose coast velocity is nearest its straight-line velocity D/T.
+
+Free via velocities (and free via positions) are chosen by ``freevia.py``
+to minimise the total time; the plan is the union of all joints' switching
+points: contiguous segments of constant acceleration.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from planners import freevia, phase
+from planners.plan import Plan, Segment
+from planners.problem import Limits, Problem
+
+#: Switching times closer than this (relative to the segment duration) merge.
+MERGE_TOL = 1e-12
+
+
+def plan(problem: Problem) -> Plan:
+    """Minimum-time plan through the waypoints (method "switching").
+    ``info``: ``search`` (free-via search facts), ``stop_duration`` (the
+    stop-at-every-via duration), ``path_deviation`` (max joint-space distance
+    from the polyline, rad or m, and relative to the segment length), and a
+    note when torque limits were requested (this method ignores them)."""
+    start = time.perf_counter()
+    q, v, search = freevia.choose(problem)
+    lim = problem.limits
+    durations, profiles = synchronize(q[:-1], v[:-1], q[1:], v[1:], lim)
+    segments, times = _segments(q, v, durations, profiles)
+    info: dict[str, object] = {"search": search}
+    info["path_deviation"] = path_deviation(profiles, q, v, durations)
+    if problem.torque_limits:
+        info["note"] = "torque limits are not enforced by the switching planner"
+    return Plan("switching", "ok", segments, times, time.perf_counter() - start, "", info)
+
+
+def segment_pieces(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
+                   lim: Limits) -> phase.Pieces:
+    """Profile families for segments (..., n)."""
+    return phase.pieces(q0, v0, q1, v1, lim.min_velocity, lim.max_velocity,
+                        lim.min_acceleration, lim.max_acceleration)
+
+
+def common_duration(t_min: np.ndarray, gap_lo: np.ndarray, gap_hi: np.ndarray) -> np.ndarray:
+    """Smallest T >= max_j t_min that lies in no joint's open gap; arrays
+    (..., n) -> (...)."""
+    T = np.max(t_min, axis=-1)
+    for _ in range(t_min.shape[-1] + 1):
+        blocked = (gap_lo < T[..., None]) & (T[..., None] < gap_hi)
+        if not np.any(blocked):
+            break
+        T = np.maximum(T, np.max(np.where(blocked, gap_hi, -np.inf), axis=-1))
+    return T
+
+
+def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
+                lim: Limits) -> tuple[np.ndarray, phase.Profile]:
+    """Common durations (K,) and every joint's profile (K, n) for K segments
+    between states (K, n)."""
+    p = segment_pieces(q0, v0, q1, v1, lim)
+    t_min, lo, hi = phase.feasible_durations(p)
+    T = common_duration(t_min, lo, hi)
+    return T, phase.profile_from(p, np.broadcast_to(T[..., None], t_min.shape))
+
+
+def _states(prof: phase.Profile, k: int, x0: np.ndarray, v0: np.ndarray,
+            tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, qd, qdd on the next piece), (S, n) each, of waypoint segment k's
+    joints at local times tau (S,), integrating the profile exactly."""
+    tau = tau[:, None]
+    t1, t2, a1, a3, vc = prof.t1[k], prof.t2[k], prof.a1[k], prof.a3[k], prof.vc[k]
+    s1 = np.minimum(tau, t1)
+    s3 = np.maximum(tau - t1 - t2, 0.0)
+    x = (x0 + v0 * s1 + 0.5 * a1 * s1 * s1 + vc * np.clip(tau - t1, 0.0, t2)
+         + vc * s3 + 0.5 * a3 * s3 * s3)
+    v = np.where(tau <= t1, v0 + a1 * s1, vc + a3 * s3)
+    return x, v, np.where(tau < t1, a1, np.where(tau < t1 + t2, 0.0, a3))
+
+
+def _segments(q: np.ndarray, v: np.ndarray, durations: np.ndarray,
+              prof: phase.Profile) -> tuple[list[Segment], list[float]]:
+    """Constant-acceleration segments at the union of the joints' switches."""
+    segments: list[Segment] = []
+    times = [0.0]
+    t = 0.0
+    for k, T in enumerate(durations.tolist()):
+        switches = np.concatenate(([0.0], prof.t1[k], prof.t1[k] + prof.t2[k], [T]))
+        switches = np.unique(np.clip(switches, 0.0, T))
+        keep = np.diff(switches) > MERGE_TOL * max(T, 1e-300)
+        starts = switches[:-1][keep]
+        ends = np.append(starts[1:], T)
+        x, xd, _ = _states(prof, k, q[k], v[k], starts)
+        _, _, acc = _states(prof, k, q[k], v[k], 0.5 * (starts + ends))
+        if starts.size:
+            x[0], xd[0] = q[k], v[k]
+        for i, (a, b) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
+            segments.append(Segment(t + a, b - a, x[i], xd[i], acc[i]))
+        t += T
+        times.append(t)
+    if not segments:  # every waypoint equal and at rest: one empty segment
+        segments.append(Segment(0.0, 0.0, q[0].copy(), v[0].copy(), np.zeros(q.shape[1])))
+    return segments, times
+
+
+def path_deviation(prof: phase.Profile, q: np.ndarray, v: np.ndarray, durations: np.ndarray,
+                   samples: int = 16) -> dict[str, float]:
+    """Largest joint-space distance of the motion from the polyline through
+    the waypoint positions q (W, n), sampled ``samples`` times per waypoint
+    segment: ``max`` (rad or m) and ``relative`` (to the length of the
+    waypoint segment where it occurs)."""
+    worst, rel = 0.0, 0.0
+    for k, T in enumerate(durations.tolist()):
+        a, d = q[k], q[k + 1] - q[k]
+        pts, _, _ = _states(prof, k, q[k], v[k], np.linspace(0.0, T, samples))
+        length2 = float(d @ d)
+        s = np.clip((pts - a) @ d / length2, 0.0, 1.0) if length2 > 0 else np.zeros(samples)
+        dist = float(np.sqrt(np.max(np.sum((pts - a - s[:, None] * d) ** 2, axis=1))))
+        if dist > worst:
+            worst, rel = dist, dist / np.sqrt(length2) if length2 > 0 else 0.0
+    return {"max": worst, "relative": float(rel)}

@@ -1,0 +1,146 @@
+"""An independent checker for any plan: integrates the segments exactly and
+measures every limit, the continuity and the waypoints.
+
+It shares no logic with ``phase.py``/``switching.py``: it only reads the
+plan's segments (t, duration, q, qd, qdd) and the problem's limits and
+waypoints. Positions are checked at both ends of every segment and at the
+interior turning point where qd crosses 0 (the only place a quadratic in
+time has an interior extremum); velocities are linear on a segment, so its
+ends suffice; accelerations are constant.
+
+Relative errors: a velocity or acceleration excess is divided by the bound
+it exceeds (|max| or |min|); a position excess, a continuity jump, a
+waypoint miss or a time gap by a scale ``max(1, position range)`` for
+positions, ``max(|min_velocity|, max_velocity)`` for velocities, and
+``max(1, duration)`` for times.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from planners.plan import Plan
+from planners.problem import Problem
+
+
+@dataclass
+class VerifyReport:
+    ok: bool
+    max_violation: float
+    continuity_error: float
+    waypoint_error: float
+    violations: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
+    t = np.array([s.t for s in plan.segments], dtype=float)
+    dur = np.array([s.duration for s in plan.segments], dtype=float)
+    q = np.array([np.asarray(s.q, dtype=float) for s in plan.segments])
+    qd = np.array([np.asarray(s.qd, dtype=float) for s in plan.segments])
+    qdd = np.array([np.asarray(s.qdd, dtype=float) for s in plan.segments])
+    return t, dur, q, qd, qdd
+
+
+def _excess(values: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+            scale_lo: np.ndarray, scale_hi: np.ndarray) -> np.ndarray:
+    """Relative amount by which values (m, n) leave [lo, hi] (0 inside)."""
+    return np.maximum(np.maximum(values - hi, 0.0) / scale_hi,
+                      np.maximum(lo - values, 0.0) / scale_lo)
+
+
+def _state(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+           when: float) -> tuple[np.ndarray, np.ndarray]:
+    """(q, qd) at time ``when`` by exact integration of the segment holding it."""
+    k = int(np.clip(np.searchsorted(t, when, side="right") - 1, 0, len(t) - 1))
+    tau = min(max(when - t[k], 0.0), dur[k])
+    return q[k] + qd[k] * tau + 0.5 * qdd[k] * tau * tau, qd[k] + qdd[k] * tau
+
+
+def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
+    """Check ``plan`` against ``problem``; ``ok`` when every relative error is
+    at most ``tol``. Returns the worst limit violation, the worst continuity
+    error and the worst waypoint error, and readable descriptions."""
+    msgs: list[str] = []
+    if not plan.ok or not plan.segments:
+        return VerifyReport(False, np.inf, np.inf, np.inf, [f"no plan: {plan.reason}"])
+    lim = problem.limits
+    t, dur, q, qd, qdd = _arrays(plan)
+    n = problem.dof
+    if q.shape[1:] != (n,):
+        return VerifyReport(False, np.inf, np.inf, np.inf, [f"segments are not {n}-joint"])
+    pos_scale = np.maximum(1.0, lim.max_position - lim.min_position)
+    vel_scale = np.maximum(-lim.min_velocity, lim.max_velocity)
+    time_scale = max(1.0, float(t[-1] + dur[-1]))
+    q_end = q + qd * dur[:, None] + 0.5 * qdd * dur[:, None] ** 2
+    qd_end = qd + qdd * dur[:, None]
+    # interior extremum of position where qd crosses zero
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tau = np.where(qdd != 0.0, -qd / qdd, -1.0)
+    inside = (tau > 0.0) & (tau < dur[:, None])
+    q_turn = np.where(inside, q + qd * tau + 0.5 * qdd * tau * tau, q)
+    checks = {
+        "position": (np.concatenate([q, q_end, q_turn]), lim.min_position, lim.max_position,
+                     pos_scale, pos_scale),
+        "velocity": (np.concatenate([qd, qd_end]), lim.min_velocity, lim.max_velocity,
+                     -lim.min_velocity, lim.max_velocity),
+        "acceleration": (qdd, lim.min_acceleration, lim.max_acceleration,
+                         -lim.min_acceleration, lim.max_acceleration),
+    }
+    worst = 0.0
+    for name, (vals, lo, hi, slo, shi) in checks.items():
+        exc = _excess(vals, lo, hi, slo, shi)
+        worst = max(worst, float(exc.max(initial=0.0)))
+        if exc.max(initial=0.0) > tol:
+            r, j = np.unravel_index(int(np.argmax(exc)), exc.shape)
+            msgs.append(f"{name} of joint {j} is {vals[r, j]:.12g}, outside "
+                        f"[{lo[j]:.12g}, {hi[j]:.12g}] (relative {exc[r, j]:.3g})")
+    if np.any(dur < 0) or np.any(~np.isfinite(dur)):
+        worst = max(worst, np.inf)
+        msgs.append("a segment has a negative or non-finite duration")
+    # continuity: times, positions, velocities
+    cont = [abs(float(t[0])) / time_scale]
+    if len(t) > 1:
+        cont.append(float(np.max(np.abs(t[1:] - (t[:-1] + dur[:-1])))) / time_scale)
+        cont.append(float(np.max(np.abs(q[1:] - q_end[:-1]) / pos_scale)))
+        cont.append(float(np.max(np.abs(qd[1:] - qd_end[:-1]) / vel_scale)))
+    continuity = max(cont)
+    if continuity > tol:
+        msgs.append(f"segments are not continuous (relative jump {continuity:.3g})")
+    wp_err = _waypoints(plan, problem, (t, dur, q, qd, qdd), pos_scale, vel_scale, tol, msgs)
+    bad = max(worst, continuity, wp_err)
+    return VerifyReport(bool(bad <= tol), worst, continuity, wp_err, msgs)
+
+
+def _waypoints(plan: Plan, problem: Problem, arrays: tuple[np.ndarray, ...],
+               pos_scale: np.ndarray, vel_scale: np.ndarray, tol: float,
+               msgs: list[str]) -> float:
+    """Worst relative miss of a specified waypoint component (and the final state)."""
+    t, dur, q, qd, qdd = arrays
+    wps = problem.waypoints
+    times = list(plan.waypoint_times)
+    if len(times) != len(wps):
+        msgs.append(f"{len(times)} waypoint times for {len(wps)} waypoints")
+        return np.inf
+    end = float(t[-1] + dur[-1])
+    if abs(times[0]) > tol or abs(times[-1] - end) > tol * max(1.0, end) or np.any(
+            np.diff(times) < 0):
+        msgs.append("waypoint times do not run from 0 to the plan's end in order")
+        return np.inf
+    worst = 0.0
+    for i, (wp, when) in enumerate(zip(wps, times, strict=True)):
+        x, v = _state(t, dur, q, qd, qdd, float(when))
+        ex = np.where(np.isnan(wp.q), 0.0, np.abs(x - wp.q) / pos_scale)
+        ev = np.where(np.isnan(wp.qd), 0.0, np.abs(v - wp.qd) / vel_scale)
+        err = float(max(ex.max(), ev.max()))
+        if err > tol:
+            j = int(np.argmax(np.maximum(ex, ev)))
+            msgs.append(f"waypoint {i} missed at t = {when:.9g}: joint {j} at "
+                        f"({x[j]:.12g}, {v[j]:.12g}), wanted ({wp.q[j]:.12g}, {wp.qd[j]:.12g})")
+        worst = max(worst, err)
+    return worst
