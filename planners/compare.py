@@ -1,0 +1,119 @@
+"""Side-by-side comparison of the methods' plans for one problem.
+
+For each method: status, duration, compute time, the worst limit violation
+found by the independent verifier (``planners.verify``), the deviation from
+the piecewise-linear joint path and from its image in hand space, and the
+ratio of the duration to the best (shortest) successful plan.
+
+Deviations are measured against the polyline through the plan's *own*
+waypoint configurations (free components as that method chose them), at
+uniformly spaced times plus every segment start:
+
+- ``joint_deviation``: largest Euclidean joint-space distance (rad; m mixed in
+  for prismatic joints) from the polyline;
+- ``hand_deviation``: largest distance (m) of the hand point
+  (``dynamics.kinematics.hand_state`` positions) from the hand's path along
+  that joint polyline, sampled at ``HAND_PATH_SAMPLES`` points per piece.
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Any
+
+import numpy as np
+
+from dynamics.kinematics import hand_state
+from planners.plan import Plan
+from planners.problem import Problem
+from planners.verify import verify
+
+TIME_SAMPLES = 1000
+HAND_PATH_SAMPLES = 100
+_CHUNK = 512
+
+
+def polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Distance (P,) from each point (P, d) to the polyline through vertices (V, d)."""
+    a, b = vertices[:-1], vertices[1:]
+    d = b - a
+    dd = np.maximum(np.einsum("md,md->m", d, d), 1e-300)
+    out = np.empty(len(points))
+    for i in range(0, len(points), _CHUNK):
+        x = points[i:i + _CHUNK, None, :] - a[None]
+        s = np.clip(np.einsum("pmd,md->pm", x, d) / dd, 0.0, 1.0)
+        r = x - s[..., None] * d
+        out[i:i + _CHUNK] = np.sqrt(np.min(np.einsum("pmd,pmd->pm", r, r), axis=1))
+    return out
+
+
+def _sample_times(plan: Plan) -> np.ndarray:
+    starts = np.array([s.t for s in plan.segments])
+    if len(starts) > 4 * TIME_SAMPLES:
+        starts = starts[:: len(starts) // (4 * TIME_SAMPLES) + 1]
+    return np.union1d(np.linspace(0.0, plan.duration, TIME_SAMPLES + 1), starts)
+
+
+def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
+    """Joint (rad) and hand (m) deviation of an ok plan from its waypoint polyline."""
+    traj = plan.trajectory()
+    q = traj.at_time(_sample_times(plan))[0]
+    vertices = traj.at_time(np.asarray(plan.waypoint_times, float))[0]
+    s = np.linspace(0.0, 1.0, HAND_PATH_SAMPLES + 1)[:-1]
+    dense = np.concatenate([a + s[:, None] * (b - a) for a, b in itertools.pairwise(vertices)]
+                           + [vertices[-1:]])
+    hand_path = hand_state(problem.arm, dense).position
+    hand = hand_state(problem.arm, q).position
+    return {"joint_deviation": float(np.max(polyline_distance(q, vertices))),
+            "hand_deviation": float(np.max(polyline_distance(hand, hand_path)))}
+
+
+def _row(name: str, plan: Plan, problem: Problem) -> dict[str, Any]:
+    row: dict[str, Any] = {"method": name, "status": plan.status, "reason": plan.reason,
+                           "duration": None, "compute_time": float(plan.compute_time),
+                           "max_violation": None, "verified": False, "joint_deviation": None,
+                           "hand_deviation": None, "duration_ratio": None}
+    if not plan.ok or not plan.segments:
+        return row
+    rep = verify(plan, problem)
+    row.update(duration=plan.duration, max_violation=float(rep.max_violation),
+               verified=bool(rep.ok), continuity_error=float(rep.continuity_error),
+               waypoint_error=float(rep.waypoint_error), violations=list(rep.violations))
+    row.update(deviations(plan, problem))
+    return row
+
+
+def compare(plans: dict[str, Plan], problem: Problem) -> dict[str, Any]:
+    """JSON-ready comparison: ``{"rows": [one per method], "best": name | None,
+    "best_duration": s | None}``; ``duration_ratio`` = duration / best."""
+    rows = [_row(name, plan, problem) for name, plan in plans.items()]
+    done = [r for r in rows if r["duration"] is not None]
+    best = min(done, key=lambda r: r["duration"]) if done else None
+    for r in done:
+        r["duration_ratio"] = (r["duration"] / best["duration"] if best and best["duration"] > 0
+                               else 1.0)
+    return {"rows": rows, "best": best["method"] if best else None,
+            "best_duration": best["duration"] if best else None}
+
+
+def _fmt(value: Any, spec: str) -> str:
+    return "-" if value is None else format(value, spec)
+
+
+def format_table(comparison: dict[str, Any]) -> str:
+    """The comparison as a fixed-width text table (what the CLI prints)."""
+    head = ("method", "status", "duration s", "ratio", "compute ms", "max violation",
+            "joint dev rad", "hand dev mm")
+    lines = [head]
+    for r in comparison["rows"]:
+        ms = r["compute_time"] * 1e3
+        hand = None if r["hand_deviation"] is None else r["hand_deviation"] * 1e3
+        lines.append((r["method"], r["status"], _fmt(r["duration"], ".4f"),
+                      _fmt(r["duration_ratio"], ".4f"), _fmt(ms, ".1f"),
+                      _fmt(r["max_violation"], ".2e"), _fmt(r["joint_deviation"], ".4f"),
+                      _fmt(hand, ".1f")))
+    widths = [max(len(line[i]) for line in lines) for i in range(len(head))]
+    out = ["  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip()
+           for line in lines]
+    out.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(out)
