@@ -30,6 +30,10 @@ forces F_i), which the paper does not state. The ratio to the recurrence is
 With the three hand joints locked (q̇ = q̈ = 0, their forces not computed): the
 recurrence drops to 34 products, Uicker/Kahn to 332.
 
+URDF arms: a joint whose frame origin is off its axis has Q_j = p Q_axis p⁻¹
+with a translation column — not a selector — so Q_j·X counts as a full product
+(UR5: 57 recurrence products, 1062 Uicker/Kahn; Panda, 7 joints: 74 and 1925).
+
 Newton–Euler reference (Hollerbach 1980, for comparison only): 150n − 48
 multiplications and 131n − 48 additions (852 and 738 at n = 6); the
 recurrence's dense totals are ~3900 and ~3200, Uicker/Kahn's ~71000 and ~55000.

@@ -74,11 +74,13 @@ class Shuffle:
         self.m = m
 
 
-def is_selector(m: np.ndarray) -> bool:
-    """Entries in {0, ±1}, at most one nonzero per row and per column."""
-    nz = m != 0
-    return bool(np.all(np.isin(m, (-1.0, 0.0, 1.0)))
-                and np.all(nz.sum(axis=0) <= 1) and np.all(nz.sum(axis=1) <= 1))
+def is_selector(m: np.ndarray, tol: float = 1e-12) -> bool:
+    """Entries in {0, ±1} (to ``tol``), at most one nonzero per row and column."""
+    r = np.round(m)
+    if not np.allclose(m, r, rtol=0.0, atol=tol) or np.any(np.abs(r) > 1):
+        return False
+    nz = r != 0
+    return bool(np.all(nz.sum(axis=0) <= 1) and np.all(nz.sum(axis=1) <= 1))
 
 
 class Ops:

@@ -164,3 +164,27 @@ def test_bad_input_raises_invalid_request() -> None:
     assert exc.value.pointer == "/locked"
     with pytest.raises(InvalidRequest):
         fast.compiled(arm).torques(np.zeros((3, 5)), np.zeros((3, 5)), np.zeros((3, 5)))
+
+
+def test_compiled_falls_back_to_numpy_without_compiler(monkeypatch: pytest.MonkeyPatch,
+                                                        tmp_path: object) -> None:
+    arm = robots.get("puma560")
+    monkeypatch.setenv("PHASEPLAN_CACHE", str(tmp_path))
+    monkeypatch.setattr(fast, "compiler", lambda: None)
+    with pytest.warns(RuntimeWarning, match="numpy"):
+        comp = fast.Compiled(arm)
+    assert comp.backend == "numpy" and "compiler" in comp.reason
+    with pytest.warns(RuntimeWarning, match="compilation failed"):
+        broken = fast.Compiled(arm, cc="false")  # a "compiler" that always fails
+    assert broken.backend == "numpy"
+    q, qd, qdd = states(arm, 50, seed=15)
+    ref = rnea(arm, q, qd, qdd)
+    assert_close(comp.torques(q, qd, qdd), ref, q, "fallback torques")
+    assert_close(broken.torques(q[0], qd[0], qdd[0])[None], ref[:1], q, "fallback single")
+
+
+def test_compiled_cache_key_depends_on_the_model() -> None:
+    puma = robots.get("puma560")
+    heavier = puma.with_payload(robots.get("stanford").bodies[-1])
+    assert fast.arm_key(puma) != fast.arm_key(heavier)
+    assert fast.arm_key(puma) == fast.arm_key(dataclasses.replace(puma))
