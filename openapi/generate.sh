@@ -8,4 +8,4 @@ export PATH="$PWD/$BIN:$PATH"   # the generator's post-hooks call ruff
 $BIN/python -m service.openapi_export openapi/openapi.json
 rm -rf openapi/client/phaseplan_client
 $BIN/openapi-python-client generate --path openapi/openapi.json --output-path openapi/client/phaseplan_client \
-    --meta none --overwrite
+    --meta none --overwrite --config openapi/config.yaml

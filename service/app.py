@@ -176,6 +176,33 @@ def _meta_routes(app: FastAPI) -> None:
         return PlainTextResponse(text, media_type=CONTENT_TYPE)
 
 
+def _openapi(app: FastAPI) -> Any:
+    """The spec with every error response as application/problem+json (Problem)."""
+    from fastapi.openapi.utils import get_openapi
+
+    def build() -> dict[str, Any]:
+        if app.openapi_schema:
+            return app.openapi_schema
+        spec = get_openapi(title=app.title, version=app.version, description=app.description,
+                           routes=app.routes)
+        ref = {"$ref": "#/components/schemas/Problem"}
+        for item in spec.get("paths", {}).values():
+            for op in item.values():
+                responses = op.setdefault("responses", {})
+                for status, resp in responses.items():
+                    if status[0] in "45":
+                        resp["content"] = {errors.MEDIA_TYPE: {"schema": ref}}
+                        if status == "422" and resp.get("description") == "Validation Error":
+                            resp["description"] = "validation_error, ..."
+        schemas = spec.get("components", {}).get("schemas", {})
+        for name in ("HTTPValidationError", "ValidationError"):
+            schemas.pop(name, None)
+        app.openapi_schema = spec
+        return spec
+
+    return build
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A service instance; nothing starts until the ASGI lifespan runs."""
     settings = settings or Settings()
@@ -215,6 +242,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.jobs, app.state.robot_defs = runner, robot_def
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
+    app.openapi = _openapi(app)  # type: ignore[method-assign]
     for r in (robots, kinematics, dynamics, plans, jobs):
         app.include_router(r.router)
     _meta_routes(app)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing as mp
+import os
 import queue
 import threading
 import time
@@ -33,10 +34,18 @@ Payload = tuple[dict[str, Any], dict[str, Any] | None, str]
 OnSolves = Callable[[list[tuple[str, str, float]]], None]
 
 
-def _worker_main(conn: Connection) -> None:
+def _orphan_watch(parent: int) -> None:
+    """Exit when the service process dies (e.g. SIGKILL), not after the solve."""
+    while os.getppid() == parent:
+        time.sleep(0.5)
+    os._exit(0)
+
+
+def _worker_main(conn: Connection, parent: int) -> None:
     """Worker process: receive (request, robot_def, plan_id), send the outcome."""
     from service.worker import run_request
 
+    threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
     conn.send("ready")
     while True:
         try:
@@ -60,7 +69,8 @@ class _Slot:
         if self.proc is not None and self.proc.is_alive():
             return
         parent, child = self.ctx.Pipe()
-        self.proc = self.ctx.Process(target=_worker_main, args=(child,), daemon=True)
+        self.proc = self.ctx.Process(target=_worker_main, args=(child, os.getpid()),
+                                     daemon=True)
         self.proc.start()
         child.close()
         self.conn = parent

@@ -25,6 +25,7 @@ from service.worker import run_request
 
 router = APIRouter(tags=["plans"])
 MAX_POINTS = 100_000
+BINARY = {"type": "string", "format": "binary"}
 PlanErrors = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
                       "infeasible_problem", "busy", "body_too_large", "malformed_json")
 
@@ -140,7 +141,7 @@ def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
 
 
 @router.get("/plans/{plan_id}/plot.png", response_class=Response,
-            responses={200: {"content": {"image/png": {}}}, **problems("not_found")})
+            responses={200: {"content": {"image/png": {"schema": BINARY}}}, **problems("not_found")})
 def plot_png(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
     """q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
     Fig. III.1 phase planes (``kind=phase``), every method overlaid."""
@@ -148,7 +149,7 @@ def plot_png(plan_id: str, request: Request, kind: PlotKind = "time") -> Respons
 
 
 @router.get("/plans/{plan_id}/plot.svg", response_class=Response,
-            responses={200: {"content": {"image/svg+xml": {}}}, **problems("not_found")})
+            responses={200: {"content": {"image/svg+xml": {"schema": BINARY}}}, **problems("not_found")})
 def plot_svg(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
     """The same plots as SVG."""
     return _plot(request, plan_id, "svg", kind)

@@ -8,7 +8,6 @@ from .forward_response import ForwardResponse
 from .hand import Hand
 from .hand_pose import HandPose
 from .health import Health
-from .http_validation_error import HTTPValidationError
 from .inverse_dynamics_request import InverseDynamicsRequest
 from .inverse_dynamics_request_method import InverseDynamicsRequestMethod
 from .inverse_dynamics_response import InverseDynamicsResponse
@@ -19,7 +18,6 @@ from .job_out_error_type_0 import JobOutErrorType0
 from .job_out_status import JobOutStatus
 from .joint_info import JointInfo
 from .joint_info_type import JointInfoType
-from .joint_limits_in import JointLimitsIn
 from .limits_in import LimitsIn
 from .method_plan import MethodPlan
 from .method_plan_info import MethodPlanInfo
@@ -46,8 +44,6 @@ from .torque_out import TorqueOut
 from .trajectory_method_type_0 import TrajectoryMethodType0
 from .trajectory_point import TrajectoryPoint
 from .trajectory_response import TrajectoryResponse
-from .validation_error import ValidationError
-from .validation_error_context import ValidationErrorContext
 from .waypoint_in import WaypointIn
 
 __all__ = (
@@ -56,7 +52,6 @@ __all__ = (
     "DHTable",
     "ForwardRequest",
     "ForwardResponse",
-    "HTTPValidationError",
     "Hand",
     "HandPose",
     "Health",
@@ -70,7 +65,6 @@ __all__ = (
     "JobOutStatus",
     "JointInfo",
     "JointInfoType",
-    "JointLimitsIn",
     "LimitsIn",
     "MethodPlan",
     "MethodPlanInfo",
@@ -97,7 +91,5 @@ __all__ = (
     "TrajectoryMethodType0",
     "TrajectoryPoint",
     "TrajectoryResponse",
-    "ValidationError",
-    "ValidationErrorContext",
     "WaypointIn",
 )

@@ -20,12 +20,13 @@ class DHTable:
     Attributes:
         rows (list[DHRow]):
         gravity (list[float] | Unset):
-        tool (list[list[float]] | None | Unset): 4x4 hand frame in the last link frame (default identity)
+        tool (list[float] | list[list[float]] | None | Unset): hand point offset (3,) m or 4x4 hand frame in the last
+            link frame
     """
 
     rows: list[DHRow]
     gravity: list[float] | Unset = UNSET
-    tool: list[list[float]] | Unset | None = UNSET
+    tool: list[float] | list[list[float]] | Unset | None = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         rows = []
@@ -37,15 +38,18 @@ class DHTable:
         if not isinstance(self.gravity, Unset):
             gravity = self.gravity
 
-        tool: list[list[float]] | Unset | None
+        tool: list[float] | list[list[float]] | Unset | None
         if isinstance(self.tool, Unset):
             tool = UNSET
         elif isinstance(self.tool, list):
-            tool = []
-            for tool_type_0_item_data in self.tool:
-                tool_type_0_item = tool_type_0_item_data
+            tool = self.tool
 
-                tool.append(tool_type_0_item)
+        elif isinstance(self.tool, list):
+            tool = []
+            for tool_type_1_item_data in self.tool:
+                tool_type_1_item = tool_type_1_item_data
+
+                tool.append(tool_type_1_item)
 
         else:
             tool = self.tool
@@ -78,7 +82,7 @@ class DHTable:
 
         gravity = cast(list[float], d.pop("gravity", UNSET))
 
-        def _parse_tool(data: object) -> list[list[float]] | Unset | None:
+        def _parse_tool(data: object) -> list[float] | list[list[float]] | Unset | None:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -86,17 +90,25 @@ class DHTable:
             try:
                 if not isinstance(data, list):
                     raise TypeError()
-                tool_type_0 = []
-                _tool_type_0 = data
-                for tool_type_0_item_data in _tool_type_0:
-                    tool_type_0_item = cast(list[float], tool_type_0_item_data)
-
-                    tool_type_0.append(tool_type_0_item)
+                tool_type_0 = cast(list[float], data)
 
                 return tool_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(list[list[float]] | None | Unset, data)
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                tool_type_1 = []
+                _tool_type_1 = data
+                for tool_type_1_item_data in _tool_type_1:
+                    tool_type_1_item = cast(list[float], tool_type_1_item_data)
+
+                    tool_type_1.append(tool_type_1_item)
+
+                return tool_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[float] | list[list[float]] | None | Unset, data)
 
         tool = _parse_tool(d.pop("tool", UNSET))
 

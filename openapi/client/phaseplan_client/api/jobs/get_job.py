@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.job_out import JobOut
 from ...models.problem import Problem
 from ...types import Response
@@ -28,7 +27,7 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | JobOut | Problem | None:
+) -> JobOut | Problem | None:
     if response.status_code == 200:
         response_200 = JobOut.from_dict(response.json())
 
@@ -40,7 +39,7 @@ def _parse_response(
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = Problem.from_dict(response.json())
 
         return response_422
 
@@ -52,7 +51,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | JobOut | Problem]:
+) -> Response[JobOut | Problem]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -65,7 +64,7 @@ def sync_detailed(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[HTTPValidationError | JobOut | Problem]:
+) -> Response[JobOut | Problem]:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -78,7 +77,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | JobOut | Problem]
+        Response[JobOut | Problem]
     """
 
     kwargs = _get_kwargs(
@@ -96,7 +95,7 @@ def sync(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> HTTPValidationError | JobOut | Problem | None:
+) -> JobOut | Problem | None:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -109,7 +108,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | JobOut | Problem
+        JobOut | Problem
     """
 
     return sync_detailed(
@@ -122,7 +121,7 @@ async def asyncio_detailed(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[HTTPValidationError | JobOut | Problem]:
+) -> Response[JobOut | Problem]:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -135,7 +134,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | JobOut | Problem]
+        Response[JobOut | Problem]
     """
 
     kwargs = _get_kwargs(
@@ -151,7 +150,7 @@ async def asyncio(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> HTTPValidationError | JobOut | Problem | None:
+) -> JobOut | Problem | None:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -164,7 +163,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | JobOut | Problem
+        JobOut | Problem
     """
 
     return (

@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.plan_response import PlanResponse
 from ...models.problem import Problem
 from ...types import Response
@@ -28,7 +27,7 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | PlanResponse | Problem | None:
+) -> PlanResponse | Problem | None:
     if response.status_code == 200:
         response_200 = PlanResponse.from_dict(response.json())
 
@@ -40,7 +39,7 @@ def _parse_response(
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = Problem.from_dict(response.json())
 
         return response_422
 
@@ -52,7 +51,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | PlanResponse | Problem]:
+) -> Response[PlanResponse | Problem]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -65,7 +64,7 @@ def sync_detailed(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[HTTPValidationError | PlanResponse | Problem]:
+) -> Response[PlanResponse | Problem]:
     """Get Plan
 
      The stored plan response.
@@ -78,7 +77,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | PlanResponse | Problem]
+        Response[PlanResponse | Problem]
     """
 
     kwargs = _get_kwargs(
@@ -96,7 +95,7 @@ def sync(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> HTTPValidationError | PlanResponse | Problem | None:
+) -> PlanResponse | Problem | None:
     """Get Plan
 
      The stored plan response.
@@ -109,7 +108,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | PlanResponse | Problem
+        PlanResponse | Problem
     """
 
     return sync_detailed(
@@ -122,7 +121,7 @@ async def asyncio_detailed(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[HTTPValidationError | PlanResponse | Problem]:
+) -> Response[PlanResponse | Problem]:
     """Get Plan
 
      The stored plan response.
@@ -135,7 +134,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | PlanResponse | Problem]
+        Response[PlanResponse | Problem]
     """
 
     kwargs = _get_kwargs(
@@ -151,7 +150,7 @@ async def asyncio(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> HTTPValidationError | PlanResponse | Problem | None:
+) -> PlanResponse | Problem | None:
     """Get Plan
 
      The stored plan response.
@@ -164,7 +163,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | PlanResponse | Problem
+        PlanResponse | Problem
     """
 
     return (

@@ -1,4 +1,5 @@
 from http import HTTPStatus
+from io import BytesIO
 from typing import Any
 from urllib.parse import quote
 
@@ -6,10 +7,9 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.plot_png_kind import PlotPngKind
 from ...models.problem import Problem
-from ...types import UNSET, Response, Unset
+from ...types import UNSET, File, Response, Unset
 
 
 def _get_kwargs(
@@ -41,14 +41,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | Problem | None:
+) -> File | Problem | None:
+    if response.status_code == 200:
+        response_200 = File(payload=BytesIO(response.content))
+
+        return response_200
+
     if response.status_code == 404:
         response_404 = Problem.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = Problem.from_dict(response.json())
 
         return response_422
 
@@ -60,7 +65,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | Problem]:
+) -> Response[File | Problem]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -74,7 +79,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> Response[HTTPValidationError | Problem]:
+) -> Response[File | Problem]:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -89,7 +94,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | Problem]
+        Response[File | Problem]
     """
 
     kwargs = _get_kwargs(
@@ -109,7 +114,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> HTTPValidationError | Problem | None:
+) -> File | Problem | None:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -124,7 +129,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | Problem
+        File | Problem
     """
 
     return sync_detailed(
@@ -139,7 +144,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> Response[HTTPValidationError | Problem]:
+) -> Response[File | Problem]:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -154,7 +159,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | Problem]
+        Response[File | Problem]
     """
 
     kwargs = _get_kwargs(
@@ -172,7 +177,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> HTTPValidationError | Problem | None:
+) -> File | Problem | None:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -187,7 +192,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | Problem
+        File | Problem
     """
 
     return (

@@ -5,6 +5,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
+from ...models.problem import Problem
 from ...models.ready import Ready
 from ...types import Response
 
@@ -21,14 +22,14 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Ready | None:
+) -> Problem | Ready | None:
     if response.status_code == 200:
         response_200 = Ready.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 503:
-        response_503 = Ready.from_dict(response.json())
+        response_503 = Problem.from_dict(response.json())
 
         return response_503
 
@@ -40,7 +41,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Ready]:
+) -> Response[Problem | Ready]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -52,7 +53,7 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Ready]:
+) -> Response[Problem | Ready]:
     """Ready
 
      Readiness: the database answers and the job workers are alive.
@@ -62,7 +63,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Ready]
+        Response[Problem | Ready]
     """
 
     kwargs = _get_kwargs()
@@ -77,7 +78,7 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> Ready | None:
+) -> Problem | Ready | None:
     """Ready
 
      Readiness: the database answers and the job workers are alive.
@@ -87,7 +88,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Ready
+        Problem | Ready
     """
 
     return sync_detailed(
@@ -98,7 +99,7 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Ready]:
+) -> Response[Problem | Ready]:
     """Ready
 
      Readiness: the database answers and the job workers are alive.
@@ -108,7 +109,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Ready]
+        Response[Problem | Ready]
     """
 
     kwargs = _get_kwargs()
@@ -121,7 +122,7 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> Ready | None:
+) -> Problem | Ready | None:
     """Ready
 
      Readiness: the database answers and the job workers are alive.
@@ -131,7 +132,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Ready
+        Problem | Ready
     """
 
     return (
