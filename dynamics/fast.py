@@ -219,6 +219,8 @@ def compiled(arm: Arm) -> Compiled:
     """A cached :class:`Compiled` per arm object."""
     hit = _COMPILED.get(id(arm))
     if hit is None or hit[0] is not arm:
+        if len(_COMPILED) >= 64:  # arms made per request (payloads) must not pile up
+            _COMPILED.pop(next(iter(_COMPILED)))
         hit = (arm, Compiled(arm))
         _COMPILED[id(arm)] = hit
     return hit[1]

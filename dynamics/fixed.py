@@ -121,7 +121,7 @@ def torques(arm: Arm, q: Any, qd: Any, qdd: Any, frac_bits: int = 16) -> np.ndar
     ops = fixed_ops(int(frac_bits))
     sw = recurrence.sweep(arm, q, qd, qdd, ops)
     m = [ops.add(sw.p[j], sw.lacc[j]) for j in range(arm.dof)]
-    forces = recurrence._forces(arm, sw, m, ops, frozenset())
+    forces = recurrence.forces(arm, sw, m, ops, frozenset())
     shape = np.broadcast_shapes(q.shape, qd.shape, qdd.shape)[:-1]
     return np.stack([np.zeros(shape) if x is O.ZERO else np.broadcast_to(ops.value(x), shape)
                      for x in forces], axis=-1)

@@ -26,7 +26,7 @@ import numpy as np
 
 from dynamics import ops as O
 from dynamics.model import Arm
-from dynamics.recurrence import _collect, _locked_set, constants
+from dynamics.recurrence import collect, constants, locked_set
 
 
 def _transforms(arm: Arm, q: Any, ops: O.Ops) -> list[Any]:
@@ -70,7 +70,7 @@ def torques(arm: Arm, q: Any, qd: Any, qdd: Any, *, ops: O.Ops = O.NUMPY,
         for name, value in (("q", q), ("qd", qd), ("qdd", qdd)):
             arm.check_q(value, name)
     n, c = arm.dof, constants(arm, ops)
-    lock = _locked_set(arm, locked)
+    lock = locked_set(arm, locked)
     a = _transforms(arm, q, ops)
 
     def comp(x: Any, k: int) -> Any:
@@ -104,4 +104,4 @@ def torques(arm: Arm, q: Any, qd: Any, qdd: Any, *, ops: O.Ops = O.NUMPY,
                     f = ops.sadd(f, ops.smul(ops.smul(t, comp(qd, k)), comp(qd, m)))
             f = ops.ssub(f, ops.trace(u(j, i), c.g[j]))
         out.append(f)
-    return _collect(ops, out, q)
+    return collect(ops, out, q)

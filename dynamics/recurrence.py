@@ -88,7 +88,8 @@ def constants(arm: Arm, ops: O.Ops) -> _Consts:
     return c
 
 
-def _locked_set(arm: Arm, locked: Iterable[int]) -> frozenset[int]:
+def locked_set(arm: Arm, locked: Iterable[int]) -> frozenset[int]:
+    """Validated 0-based locked joint indices (raises InvalidRequest at /locked)."""
     out = frozenset(int(i) for i in locked)
     bad = [i for i in out if not 0 <= i < arm.dof]
     if bad:
@@ -116,7 +117,7 @@ def sweep(arm: Arm, q: Any, qd: Any, qdd: Any | None, ops: O.Ops = O.NUMPY,
     """The outward recurrences. ``qdd=None`` skips P (for E). ``need_all_u``
     keeps U_ji of locked i (for D)."""
     n, c = arm.dof, constants(arm, ops)
-    lock = _locked_set(arm, locked)
+    lock = locked_set(arm, locked)
     free = [j for j in range(n) if j not in lock]
     last_free = max(free) if free else -1
     w, v, p, lacc = c.base, O.ZERO, O.ZERO, O.ZERO
@@ -158,7 +159,7 @@ def sweep(arm: Arm, q: Any, qd: Any, qdd: Any | None, ops: O.Ops = O.NUMPY,
 
 
 
-def _collect(ops: O.Ops, values: Sequence[Any], like: Any) -> Any:
+def collect(ops: O.Ops, values: Sequence[Any], like: Any) -> Any:
     """Stack per-joint scalars into a (..., n) array / SX column."""
     if isinstance(ops, O.CasadiOps):
         return ops.ca.vertcat(*[ops.ca.SX(0.0 if x is O.ZERO else x) for x in values])
@@ -167,7 +168,9 @@ def _collect(ops: O.Ops, values: Sequence[Any], like: Any) -> Any:
                      for x in values], axis=-1)
 
 
-def _forces(arm: Arm, sw: Sweep, m: list[Any], ops: O.Ops, lock: frozenset[int]) -> list[Any]:
+def forces(arm: Arm, sw: Sweep, m: list[Any], ops: O.Ops, lock: frozenset[int]) -> list[Any]:
+    """F_i = Σ_{j≥i} tr(U_ji (M_j J_j − G_j)ᵀ) per joint (backend scalars; NaN
+    for locked i), given M_j (P_j + L_j for τ, L_j for E)."""
     c = constants(arm, ops)
     nmat = [ops.sub(ops.mul(m[j], c.j[j]), c.g[j]) for j in range(arm.dof)]
     out: list[Any] = []
@@ -195,10 +198,10 @@ def torques(arm: Arm, q: Any, qd: Any, qdd: Any, *, ops: O.Ops = O.NUMPY,
     or a batch (numpy); SX columns for the casadi backend. ``locked``: 0-based
     indices of locked joints (their entries are NaN: held by the brake)."""
     _check(arm, ops, q=q, qd=qd, qdd=qdd)
-    lock = _locked_set(arm, locked)
+    lock = locked_set(arm, locked)
     sw = sweep(arm, q, qd, qdd, ops, lock)
     m = [ops.add(sw.p[j], sw.lacc[j]) for j in range(arm.dof)]
-    return _collect(ops, _forces(arm, sw, m, ops, lock), q)
+    return collect(ops, forces(arm, sw, m, ops, lock), q)
 
 
 def terms(arm: Arm, q: Any, qd: Any, *, ops: O.Ops = O.NUMPY) -> tuple[Any, Any]:
@@ -207,7 +210,7 @@ def terms(arm: Arm, q: Any, qd: Any, *, ops: O.Ops = O.NUMPY) -> tuple[Any, Any]
     _check(arm, ops, q=q, qd=qd)
     n, c = arm.dof, constants(arm, ops)
     sw = sweep(arm, q, qd, None, ops)
-    e = _forces(arm, sw, sw.lacc, ops, frozenset())
+    e = forces(arm, sw, sw.lacc, ops, frozenset())
     y = [[ops.mul(sw.u[j][k], c.j[j]) for k in range(j + 1)] for j in range(n)]
     d: list[list[Any]] = [[O.ZERO] * n for _ in range(n)]
     for i in range(n):
@@ -216,11 +219,11 @@ def terms(arm: Arm, q: Any, qd: Any, *, ops: O.Ops = O.NUMPY) -> tuple[Any, Any]
             for j in range(k, n):
                 acc = ops.sadd(acc, ops.trace(sw.u[j][i], y[j][k]))
             d[i][k] = d[k][i] = acc
-    e_out = _collect(ops, e, q)
+    e_out = collect(ops, e, q)
     if isinstance(ops, O.CasadiOps):
         rows = [ops.ca.horzcat(*[ops.ca.SX(0) if x is O.ZERO else x for x in r]) for r in d]
         return ops.ca.vertcat(*rows), e_out
-    d_out = np.stack([_collect(ops, row, q) for row in d], axis=-2)
+    d_out = np.stack([collect(ops, row, q) for row in d], axis=-2)
     return d_out, e_out
 
 
