@@ -114,13 +114,19 @@ class ExactFast(Exact):
 
 
 class FixedPoint(Exact):
-    """The exact controller on the fixed-point recurrence (:mod:`dynamics.fixed`)."""
+    """The exact controller on the fixed-point recurrence (:mod:`dynamics.fixed`)
+    with ``frac_bits`` fraction bits (16: the wrist's J, ~1e-4 kg·m², is then
+    resolved to only ~15 %, which shows in the wrist's tracking)."""
 
     name = "fixed-point"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "fixed") -> None:
+                 backend: Backend = "fixed", frac_bits: int = 16) -> None:
+        self.frac_bits = frac_bits
         super().__init__(arm, ref, gains=gains, backend=backend)
+
+    def prepare(self) -> None:
+        self.dyn.frac_bits = self.frac_bits
 
 
 class Linearised(Controller):

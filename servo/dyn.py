@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from dynamics import fast, recurrence
+from dynamics import fast, fixed, recurrence
 from dynamics.model import Arm
 
 Backend = Literal["recurrence", "fixed", "fast"]
@@ -39,7 +39,7 @@ class Dynamics:
         if self._fast is not None and not locked:
             return self._fast.torques(q, qd, qdd)
         if self.backend == "fixed":
-            return _fixed_torques(self.arm, q, qd, qdd, self.frac_bits)
+            return np.asarray(fixed.torques(self.arm, q, qd, qdd, frac_bits=self.frac_bits))
         return np.asarray(recurrence.torques(self.arm, q, qd, qdd, locked=tuple(locked)))
 
     def torques_batch(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
@@ -72,11 +72,3 @@ class Dynamics:
         zero = np.zeros(self.arm.dof)
         return self.torques(q, zero, zero)
 
-
-def _fixed_torques(arm: Arm, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
-                   frac_bits: int) -> np.ndarray:
-    try:
-        from dynamics import fixed
-    except ImportError:  # TEMPORARY until dynamics.fixed lands: remove.
-        return np.asarray(recurrence.torques(arm, q, qd, qdd))
-    return np.asarray(fixed.torques(arm, q, qd, qdd, frac_bits=frac_bits))

@@ -63,7 +63,12 @@ def test_costs_and_accuracy_order(puma_runs: dict[str, dict]) -> None:  # type: 
 
 def test_fixed_point_and_compiled_match_exact(puma_runs: dict[str, dict]) -> None:  # type: ignore[type-arg]
     r = puma_runs
-    assert r["fixed-point"]["max_error_overall"] < EXACT_TOLERANCE
+    # Q.16 resolves the wrist's ~1e-4 kg·m² pseudo-inertias coarsely: mrad-level error.
+    assert EXACT_TOLERANCE < r["fixed-point"]["max_error_overall"] < 2e-2
+    arm = robots.get("puma560")
+    ref = sample(plans.random_plan(arm, seed=3, n_moves=1), hold=0.05)
+    fine = simulate.simulate(arm, methods.make("fixed-point", arm, ref, frac_bits=24))
+    assert np.abs(fine.error).max() < EXACT_TOLERANCE
     if "exact-fast" in r:
         assert r["exact-fast"]["max_error"] == pytest.approx(r["exact"]["max_error"], rel=1e-6)
 

@@ -1,0 +1,94 @@
+"""The servo client end to end against a real server started here
+(uvicorn in a subprocess on a free loopback port, its own SQLite file)."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import httpx
+import numpy as np
+import pytest
+
+from dynamics import robots
+from dynamics.errors import InvalidRequest, PhaseplanError
+from servo import client
+
+pytestmark = pytest.mark.integration
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    port = _free_port()
+    env = {**os.environ, "PHASEPLAN_DB_PATH": str(tmp_path_factory.mktemp("db") / "p.sqlite3")}
+    proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "service.app:app", "--host",
+                             "127.0.0.1", "--port", str(port)], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                if httpx.get(f"{url}/health", timeout=1.0).status_code == 200:
+                    break
+            except httpx.TransportError:
+                pass
+            if proc.poll() is not None or time.monotonic() > deadline:
+                err = proc.stderr.read().decode() if proc.stderr else ""
+                raise RuntimeError(f"server did not start: {err[-2000:]}")
+            time.sleep(0.2)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+def test_run_exact_and_paul_through_the_service(server: str, tmp_path: Path) -> None:
+    arm = robots.get("puma560")
+    request = client.default_request(arm, seed=4)
+    exact = client.run(server, "puma560", "exact", request)
+    assert exact["plan"]["method"] == "switching" and exact["plan"]["segments"] >= 2
+    assert exact["report"]["max_error_overall"] < 1e-5
+    png = tmp_path / "paul.png"
+    paul = client.run(server, "puma560", "paul", request, plot=str(png))
+    assert paul["plan"]["has_dynamics"]  # options.dynamics was asked for: the service's D/E
+    assert paul["report"]["evaluations_per_second"] == 0
+    assert paul["report"]["max_error_overall"] > exact["report"]["max_error_overall"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert abs(paul["plan"]["duration"] - exact["plan"]["duration"]) < 1e-12
+
+
+def test_compare_every_controller(server: str) -> None:
+    out = client.compare(server, "stanford")
+    names = [r["controller"] for r in out["controllers"]]
+    assert {"exact", "paul", "predictor-corrector", "pd-gravity", "joint-locking"} <= set(names)
+    assert out["table"].count("\n") == len(names) + 1
+    for row in out["controllers"]:
+        assert np.isfinite(row["max_error_overall"]), row["controller"]
+
+
+def test_bad_input_is_reported(server: str) -> None:
+    with pytest.raises(InvalidRequest) as exc:
+        client.run(server, "puma560", "telepathy")
+    assert exc.value.pointer == "/controller"
+    bad = {"robot": "puma560", "waypoints": [{"q": [0.0] * 5}, {"q": [0.1] * 6}]}
+    with pytest.raises(PhaseplanError):
+        client.run(server, "puma560", "exact", bad)
+    with pytest.raises(PhaseplanError) as unreachable:
+        client.run(f"http://127.0.0.1:{_free_port()}", "puma560", "exact")
+    assert unreachable.value.pointer == "/url"
