@@ -188,3 +188,17 @@ def test_compiled_cache_key_depends_on_the_model() -> None:
     heavier = puma.with_payload(robots.get("stanford").bodies[-1])
     assert fast.arm_key(puma) != fast.arm_key(heavier)
     assert fast.arm_key(puma) == fast.arm_key(dataclasses.replace(puma))
+
+
+def test_uicker_kahn_on_casadi_symbols() -> None:
+    import casadi as ca
+
+    from dynamics import ops
+
+    arm = robots.get("stanford")
+    q, qd, qdd = (ca.SX.sym(s, arm.dof) for s in ("q", "qd", "qdd"))
+    f = ca.Function("f", [q, qd, qdd], [lagrange.torques(arm, q, qd, qdd, ops=ops.casadi_ops())])
+    x, v, a = states(arm, 3, seed=16)
+    ref = rnea(arm, x, v, a)
+    got = np.array([np.asarray(f(x[k], v[k], a[k])).ravel() for k in range(3)])
+    assert_close(got, ref, x, "Uicker/Kahn on casadi")
