@@ -108,13 +108,9 @@ def cmd_servo(args: argparse.Namespace) -> int:
 
     request = _read_json(args.request) if args.request else None
     if args.compare:
-        report = client.compare(args.url, args.robot, request)
+        report = client.compare(args.url, args.robot, request, plot=args.plot)
     else:
-        report = client.run(args.url, args.robot, args.controller, request)
-    if args.plot:
-        from servo import report as report_mod
-
-        report_mod.plot(report, args.plot)
+        report = client.run(args.url, args.robot, args.controller, request, plot=args.plot)
     json.dump(report, sys.stdout, default=float)
     sys.stdout.write("\n")
     return 0

@@ -53,6 +53,10 @@ def batch_item(line_no: int, text: str) -> dict[str, Any]:
             else "validation_error"
         return {"line": line_no, "status": "error",
                 "error": problem_body(code, errs[0]["detail"] if errs else "invalid", errs)}
-    out = run_request(req.model_dump(mode="json"))
+    import hashlib
+
+    # the id is a digest of the line, so every executor gives identical results
+    out = run_request(req.model_dump(mode="json", exclude_none=True),
+                      plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
     out.pop("solves", None)
     return {"line": line_no, **out}

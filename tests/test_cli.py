@@ -1,0 +1,118 @@
+"""The ``phaseplan`` command: plan, batch (process pool and dask give the
+same results), opcount, servo against a real server, one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from service import batch
+from tests import service_cases as cases
+from tests.service_fixtures import ROOT, Server, server
+
+__all__ = ["server"]
+
+
+def _cli(*args: str, stdin: str | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "service.cli", *args], cwd=ROOT, text=True,
+                          capture_output=True, input=stdin, timeout=120)
+
+
+def test_plan_to_stdout_with_plot(tmp_path: Path) -> None:
+    req = tmp_path / "req.json"
+    req.write_text(json.dumps(cases.switching()))
+    out = _cli("plan", str(req), "--plot", str(tmp_path / "p.png"))
+    assert out.returncode == 0, out.stderr
+    body = json.loads(out.stdout)
+    seg = body["plans"]["switching"]["segments"][-1]
+    end = (np.array(seg["q"]) + np.array(seg["qd"]) * seg["duration"]
+           + 0.5 * np.array(seg["qdd"]) * seg["duration"] ** 2)
+    np.testing.assert_allclose(end, cases.Q2, atol=1e-9)
+    assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(("content", "code"), [
+    ("{not json", "malformed_json"),
+    (json.dumps({**cases.switching(), "robot": "r2d2"}), "unknown_robot"),
+    (json.dumps({**cases.switching(), "waypoints": []}), "validation_error"),
+    (json.dumps({**cases.switching(), "waypoints": [{"q": [0.0] * 5}, {"q": [0.0] * 6}]}),
+     "invalid_request"),
+])
+def test_errors_are_one_line(tmp_path: Path, content: str, code: str) -> None:
+    req = tmp_path / "bad.json"
+    req.write_text(content)
+    out = _cli("plan", str(req))
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"phaseplan: {code}: "), out.stderr
+    assert "Traceback" not in out.stderr and out.stdout == ""
+
+
+def test_missing_file_is_one_line() -> None:
+    out = _cli("plan", "/nonexistent/req.json")
+    assert out.returncode == 2 and out.stderr.count("\n") == 1 and "io_error" in out.stderr
+
+
+def _lines() -> list[str]:
+    good = [json.dumps(cases.switching()), json.dumps(cases.five_waypoints()),
+            json.dumps(cases.switching(robot="stanford") | {"waypoints": [
+                {"q": [0.0, 0.0, 0.5, 0.0, 0.0, 0.0]}, {"q": [0.3, -0.2, 0.6, 0.2, 0.1, 0.0]}]})]
+    return [good[0], "{broken", good[1], json.dumps({**cases.switching(), "robot": "r2d2"}),
+            good[2]]
+
+
+def _strip(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {k: _strip(v) for k, v in x.items() if k not in ("compute_time", "info")}
+    if isinstance(x, list):
+        return [_strip(v) for v in x]
+    return x
+
+
+def test_batch_process_and_dask_agree(tmp_path: Path) -> None:
+    from dask.distributed import LocalCluster
+
+    lines = _lines()
+    inp = tmp_path / "in.jsonl"
+    inp.write_text("\n".join(lines) + "\n")
+    out = _cli("batch", str(inp), "-o", str(tmp_path / "proc.jsonl"), "--workers", "2")
+    assert out.returncode == 0, out.stderr
+    assert "it/s" not in out.stderr and "plan/s" not in out.stderr  # no bar when piped
+    proc = [json.loads(x) for x in (tmp_path / "proc.jsonl").read_text().splitlines()]
+    assert [r["status"] for r in proc] == ["ok", "error", "ok", "error", "ok"]
+    assert proc[1]["error"]["code"] == "malformed_json"
+    assert proc[3]["error"]["code"] == "unknown_robot"
+    assert [r["line"] for r in proc] == [1, 2, 3, 4, 5]
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        batch.run(lines, tmp_path / "dask.jsonl", executor="dask",
+                  address=cluster.scheduler_address)
+    dsk = [json.loads(x) for x in (tmp_path / "dask.jsonl").read_text().splitlines()]
+    assert _strip(dsk) == _strip(proc)
+
+
+def test_opcount_table() -> None:
+    out = _cli("opcount", "--robot", "puma560")
+    assert out.returncode == 0, out.stderr
+    from dynamics import opcount, robots
+
+    assert "| recurrence |" in out.stdout and "Uicker/Kahn" in out.stdout
+    assert out.stdout.strip() == opcount.format_table(
+        opcount.counts(robots.get("puma560"))).strip()
+
+
+def test_servo_against_server(server: Server, tmp_path: Path) -> None:
+    req = tmp_path / "req.json"
+    req.write_text(json.dumps(cases.switching()))
+    out = _cli("servo", "--url", server.url, "--robot", "puma560", str(req))
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["robot"] == "puma560" and report["plan"]["segments"] > 0
+    bad = _cli("servo", "--url", server.url, "--robot", "puma560", "--controller", "nope")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
