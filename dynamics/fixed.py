@@ -59,6 +59,10 @@ class FixedOps(O.Ops):
         self.half = 1 << (frac_bits - 1)
         self.limit = 2.0 ** (61 - frac_bits)
 
+    @property
+    def const_key(self) -> tuple[object, ...]:
+        return ("fixed", self.f)
+
     def quantize(self, x: Any) -> np.ndarray:
         return np.rint(np.asarray(x, dtype=float) * self.one).astype(np.int64)
 

@@ -89,6 +89,12 @@ class Ops:
 
     name = "abstract"
 
+    @property
+    def const_key(self) -> tuple[object, ...]:
+        """Backends with equal keys represent model constants identically
+        (``recurrence.constants`` caches by it)."""
+        return (type(self).__name__,)
+
     # --- primitives (backend) -------------------------------------------
     def _mul(self, a: Any, b: Any) -> Any:
         raise NotImplementedError

@@ -60,7 +60,7 @@ class _Consts:
     revolute: tuple[bool, ...]
 
 
-_CONST_CACHE: dict[tuple[int, int], tuple[Arm, _Consts]] = {}
+_CONST_CACHE: dict[tuple[object, ...], tuple[Arm, _Consts]] = {}
 
 
 def gravity_matrices(arm: Arm) -> np.ndarray:
@@ -71,7 +71,7 @@ def gravity_matrices(arm: Arm) -> np.ndarray:
 
 def constants(arm: Arm, ops: O.Ops) -> _Consts:
     """The model constants of ``arm`` converted for ``ops`` (cached per arm and backend)."""
-    key = (id(arm), id(ops))
+    key = (id(arm), *ops.const_key)
     hit = _CONST_CACHE.get(key)
     if hit is not None and hit[0] is arm:
         return hit[1]
