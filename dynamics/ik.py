@@ -30,10 +30,10 @@ import numpy as np
 from dynamics import ik_closed
 from dynamics.errors import InvalidRequest, SingularConfiguration, UnreachablePose
 from dynamics.kinematics import (
-    geometric_jacobian,
     hand_coordinates_jacobian,
     hand_frame,
     hand_state,
+    link_frames,
     rotation_from_rpy,
 )
 from dynamics.model import Arm
@@ -61,10 +61,7 @@ def hand_transform(position: np.ndarray, angles: np.ndarray) -> np.ndarray:
     return t
 
 
-def pose_error(arm: Arm, q: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Twist error (..., 6) from hand(q) to ``target`` (..., 4, 4): the
-    position difference (m) and the rotation vector of R_target R(q)ᵀ (rad)."""
-    t = hand_frame(arm, q)
+def _twist_error(t: np.ndarray, target: np.ndarray) -> np.ndarray:
     dp = target[..., :3, 3] - t[..., :3, 3]
     re = target[..., :3, :3] @ np.swapaxes(t[..., :3, :3], -1, -2)
     s = 0.5 * np.stack([re[..., 2, 1] - re[..., 1, 2], re[..., 0, 2] - re[..., 2, 0],
@@ -73,6 +70,12 @@ def pose_error(arm: Arm, q: np.ndarray, target: np.ndarray) -> np.ndarray:
     ang = np.arctan2(sin, 0.5 * (np.trace(re, axis1=-2, axis2=-1) - 1.0))
     scale = np.where(sin > 1e-12, ang / np.where(sin > 1e-12, sin, 1.0), 1.0)
     return np.concatenate([dp, s * scale[..., None]], axis=-1)
+
+
+def pose_error(arm: Arm, q: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Twist error (..., 6) from hand(q) to ``target`` (..., 4, 4): the
+    position difference (m) and the rotation vector of R_target R(q)ᵀ (rad)."""
+    return _twist_error(hand_frame(arm, q), target)
 
 
 def _pose_ok(arm: Arm, q: np.ndarray, target: np.ndarray, tol: float) -> np.ndarray:
@@ -87,7 +90,7 @@ def _default_near(arm: Arm) -> np.ndarray:
 
 def into_limits(arm: Arm, q: np.ndarray, near: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Shift revolute components of q (k, n) by multiples of 2π into the limits,
-    nearest ``near`` (n,); returns (shifted q, mask (k,) of in-limits rows)."""
+    nearest ``near`` (n,) or (k, n); returns (shifted q, mask (k,) of in-limits rows)."""
     lo, hi = arm.min_position - 1e-10, arm.max_position + 1e-10
     rev = ~arm.prismatic
     k = np.arange(-3, 4)[:, None, None] * TWO_PI * rev
@@ -123,7 +126,30 @@ def _finish(arm: Arm, q: np.ndarray, valid: np.ndarray, target: np.ndarray,
     return _sorted_unique(arm, q, near)
 
 
-def numeric(arm: Arm, target: np.ndarray, seeds: np.ndarray, *, iterations: int = 150,
+def _frames_error(arm: Arm, q: np.ndarray, target: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Link frames W_0..W_n (s, n+1, 4, 4) and the pose error (s, 6) at q (s, n)."""
+    w = link_frames(arm, q)
+    return w, _twist_error(w[:, -1] @ arm.tool, target)
+
+
+def _jacobian(arm: Arm, w: np.ndarray) -> np.ndarray:
+    """Geometric Jacobian (s, 6, n) from link frames: column j is (z_j × (p − o_j), z_j)
+    (revolute) or (z_j, 0) (prismatic), z_j and o_j the joint's axis line in the base."""
+    placements = np.stack([j.placement for j in arm.joints])
+    axes = np.stack([j.axis for j in arm.joints])
+    frames = w[:, :-1] @ placements  # (s, n, 4, 4)
+    z = np.einsum("snab,nb->sna", frames[..., :3, :3], axes)
+    r = (w[:, -1] @ arm.tool)[:, None, :3, 3] - frames[..., :3, 3]
+    lin = np.stack([z[..., 1] * r[..., 2] - z[..., 2] * r[..., 1],
+                    z[..., 2] * r[..., 0] - z[..., 0] * r[..., 2],
+                    z[..., 0] * r[..., 1] - z[..., 1] * r[..., 0]], axis=-1)
+    prismatic = arm.prismatic[:, None]
+    jac = np.concatenate([np.where(prismatic, z, lin), np.where(prismatic, 0.0, z)], axis=-1)
+    return np.swapaxes(jac, -1, -2)
+
+
+def numeric(arm: Arm, target: np.ndarray, seeds: np.ndarray, *, iterations: int = 100,
             tol: float = NUMERIC_TOL) -> tuple[np.ndarray, np.ndarray]:
     """Levenberg–Marquardt damped least squares from every seed (s, n) at once.
     A joint at a position limit whose step points outwards is frozen for that
@@ -132,26 +158,25 @@ def numeric(arm: Arm, target: np.ndarray, seeds: np.ndarray, *, iterations: int 
     lo, hi = arm.min_position, arm.max_position
     q = np.clip(np.array(seeds, dtype=float), lo, hi)
     mu = np.full(q.shape[0], 1e-3)
-    err = pose_error(arm, q, target)
+    w, err = _frames_error(arm, q, target)
     cost = np.sum(err**2, axis=-1)
     eye = np.eye(6)
     for _ in range(iterations):
         active = (np.max(np.abs(err), axis=-1) > 0.5 * tol) & (mu < 1e6)
         if not np.any(active):
             break
-        jac = geometric_jacobian(arm, q[active])
-        e, m = err[active], mu[active]
+        idx = np.flatnonzero(active)
+        jac, e, m = _jacobian(arm, w[idx]), err[idx], mu[idx]
         step = _lm_step(jac, e, m, eye)
-        blocked = ((q[active] <= lo) & (step < 0)) | ((q[active] >= hi) & (step > 0))
+        blocked = ((q[idx] <= lo) & (step < 0)) | ((q[idx] >= hi) & (step > 0))
         if np.any(blocked):
             step = _lm_step(np.where(blocked[:, None, :], 0.0, jac), e, m, eye)
-        trial = np.clip(q[active] + step, lo, hi)
-        terr = pose_error(arm, trial, target)
-        tcost = np.sum(terr**2, axis=-1)
-        better = tcost < cost[active]
-        idx = np.flatnonzero(active)
-        q[idx[better]], err[idx[better]], cost[idx[better]] = (
-            trial[better], terr[better], tcost[better])
+        trial = np.clip(q[idx] + step, lo, hi)
+        tw, terr = _frames_error(arm, trial, target)
+        better = np.sum(terr**2, axis=-1) < cost[idx]
+        keep = idx[better]
+        q[keep], w[keep], err[keep] = trial[better], tw[better], terr[better]
+        cost[keep] = np.sum(terr[better] ** 2, axis=-1)
         mu[idx] = np.where(better, np.maximum(m * 0.1, 1e-12), m * 10.0)
     return q, np.max(np.abs(err), axis=-1) <= tol
 
@@ -198,8 +223,14 @@ def solve_many(arm: Arm, positions: np.ndarray, angles: np.ndarray,
     out: list[list[np.ndarray]] = []
     if geom is not None:
         qs, ok = ik_closed.solve_closed(geom, targets, near_m)
-        for i in range(m):
-            out.append(_finish(arm, qs[i], ok[i], targets[i], near_m[i]))
+        b = qs.shape[1]
+        flat = np.where(ok[..., None], qs, 0.0).reshape(m * b, arm.dof)
+        near_flat = np.repeat(near_m, b, axis=0)
+        shifted, inside = into_limits(arm, flat, near_flat)
+        good = ok.ravel() & inside & _pose_ok(arm, shifted, np.repeat(targets, b, axis=0),
+                                              POSE_TOL)
+        shifted, good = shifted.reshape(m, b, arm.dof), good.reshape(m, b)
+        out = [_sorted_unique(arm, shifted[i][good[i]], near_m[i]) for i in range(m)]
     else:
         out = [[] for _ in range(m)]
     for i in range(m):
@@ -262,5 +293,8 @@ def finite_difference_rate(arm: Arm, q: np.ndarray, hand_velocity: np.ndarray,
     s = hand_state(arm, q)
     p1 = s.position + dt * _vec3(hand_velocity, "velocity")
     a1 = s.angles + dt * _vec3(angle_rates, "angle_rates")
-    q1 = solve(arm, p1, a1, near=q)[0]
+    try:  # the nearest solution: numeric IK from Q alone suffices for small steps
+        q1 = solve(arm, p1, a1, near=q, restarts=0)[0]
+    except UnreachablePose:
+        q1 = solve(arm, p1, a1, near=q)[0]
     return joint_difference(arm, q1, q) / dt

@@ -223,7 +223,10 @@ def wrist_branches(d: Decoupled, r36: np.ndarray, q4_near: np.ndarray
     z = (alpha[..., None, None] * a + beta[..., None, None] * b
          + (sign * gamma[..., None])[..., None] * axb)  # (..., 2, 3)
     tgt2 = np.broadcast_to(target[..., None, :], z.shape)
-    q4, singular = angle_about(a, z, tgt2)
+    q4, _ = angle_about(a, z, tgt2)
+    # Axes 4 and 6 aligned (to rounding): only q4 + q6 matters; take q4 = near's.
+    off_axis = np.linalg.norm(target - a * (target @ a)[..., None], axis=-1)
+    singular = np.broadcast_to((off_axis < 1e-12)[..., None], q4.shape)
     q4 = np.where(singular, q4_near[..., None], q4)
     z = np.where(singular[..., None], rotate(a, -q4, tgt2), z)
     q5, _ = angle_about(b, np.broadcast_to(c, z.shape), z)
