@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Regenerate the OpenAPI spec and the Python client (offline).
-#   bash openapi/generate.sh        (make openapi runs this after the export)
+#   bash openapi/generate.sh        (make openapi runs the export, then this)
+# The client is generated outside the repo (so the generator's ruff post-hooks
+# format it with ruff's defaults, not the repo's excludes) and copied in.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=.venv/bin
-export PATH="$PWD/$BIN:$PATH"   # the generator's post-hooks call ruff
-$BIN/python -m service.openapi_export openapi/openapi.json
+BIN="$PWD/.venv/bin"
+export PATH="$BIN:$PATH"   # the generator's post-hooks call ruff
+"$BIN/python" -m service.openapi_export openapi/openapi.json
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+"$BIN/openapi-python-client" generate --path openapi/openapi.json \
+    --output-path "$tmp/phaseplan_client" --meta none --config openapi/config.yaml
+rm -rf "$tmp/phaseplan_client/.ruff_cache"
 rm -rf openapi/client/phaseplan_client
-$BIN/openapi-python-client generate --path openapi/openapi.json --output-path openapi/client/phaseplan_client \
-    --meta none --overwrite --config openapi/config.yaml
+mkdir -p openapi/client
+cp -r "$tmp/phaseplan_client" openapi/client/phaseplan_client

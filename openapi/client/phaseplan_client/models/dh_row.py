@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -38,16 +38,16 @@ class DHRow:
 
     a: float | Unset = 0.0
     alpha: float | Unset = 0.0
-    com: list[float] | Unset | None = UNSET
+    com: list[float] | None | Unset = UNSET
     d: float | Unset = 0.0
-    inertia: list[float] | list[list[float]] | Unset | None = UNSET
-    mass: float | Unset | None = UNSET
-    max_acceleration: float | Unset | None = UNSET
-    max_effort: float | Unset | None = UNSET
-    max_position: float | Unset | None = UNSET
-    max_velocity: float | Unset | None = UNSET
-    min_position: float | Unset | None = UNSET
-    name: str | Unset | None = UNSET
+    inertia: list[float] | list[list[float]] | None | Unset = UNSET
+    mass: float | None | Unset = UNSET
+    max_acceleration: float | None | Unset = UNSET
+    max_effort: float | None | Unset = UNSET
+    max_position: float | None | Unset = UNSET
+    max_velocity: float | None | Unset = UNSET
+    min_position: float | None | Unset = UNSET
+    name: None | str | Unset = UNSET
     theta: float | Unset = 0.0
     type_: DHRowType | Unset = DHRowType.REVOLUTE
 
@@ -56,7 +56,7 @@ class DHRow:
 
         alpha = self.alpha
 
-        com: list[float] | Unset | None
+        com: list[float] | None | Unset
         if isinstance(self.com, Unset):
             com = UNSET
         elif isinstance(self.com, list):
@@ -67,7 +67,7 @@ class DHRow:
 
         d = self.d
 
-        inertia: list[float] | list[list[float]] | Unset | None
+        inertia: list[float] | list[list[float]] | None | Unset
         if isinstance(self.inertia, Unset):
             inertia = UNSET
         elif isinstance(self.inertia, list):
@@ -83,43 +83,43 @@ class DHRow:
         else:
             inertia = self.inertia
 
-        mass: float | Unset | None
+        mass: float | None | Unset
         if isinstance(self.mass, Unset):
             mass = UNSET
         else:
             mass = self.mass
 
-        max_acceleration: float | Unset | None
+        max_acceleration: float | None | Unset
         if isinstance(self.max_acceleration, Unset):
             max_acceleration = UNSET
         else:
             max_acceleration = self.max_acceleration
 
-        max_effort: float | Unset | None
+        max_effort: float | None | Unset
         if isinstance(self.max_effort, Unset):
             max_effort = UNSET
         else:
             max_effort = self.max_effort
 
-        max_position: float | Unset | None
+        max_position: float | None | Unset
         if isinstance(self.max_position, Unset):
             max_position = UNSET
         else:
             max_position = self.max_position
 
-        max_velocity: float | Unset | None
+        max_velocity: float | None | Unset
         if isinstance(self.max_velocity, Unset):
             max_velocity = UNSET
         else:
             max_velocity = self.max_velocity
 
-        min_position: float | Unset | None
+        min_position: float | None | Unset
         if isinstance(self.min_position, Unset):
             min_position = UNSET
         else:
             min_position = self.min_position
 
-        name: str | Unset | None
+        name: None | str | Unset
         if isinstance(self.name, Unset):
             name = UNSET
         else:
@@ -166,13 +166,13 @@ class DHRow:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
         a = d.pop("a", UNSET)
 
         alpha = d.pop("alpha", UNSET)
 
-        def _parse_com(data: object) -> list[float] | Unset | None:
+        def _parse_com(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -191,7 +191,9 @@ class DHRow:
 
         d = d.pop("d", UNSET)
 
-        def _parse_inertia(data: object) -> list[float] | list[list[float]] | Unset | None:
+        def _parse_inertia(
+            data: object,
+        ) -> list[float] | list[list[float]] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -221,7 +223,7 @@ class DHRow:
 
         inertia = _parse_inertia(d.pop("inertia", UNSET))
 
-        def _parse_mass(data: object) -> float | Unset | None:
+        def _parse_mass(data: object) -> float | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -230,7 +232,7 @@ class DHRow:
 
         mass = _parse_mass(d.pop("mass", UNSET))
 
-        def _parse_max_acceleration(data: object) -> float | Unset | None:
+        def _parse_max_acceleration(data: object) -> float | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -239,7 +241,7 @@ class DHRow:
 
         max_acceleration = _parse_max_acceleration(d.pop("max_acceleration", UNSET))
 
-        def _parse_max_effort(data: object) -> float | Unset | None:
+        def _parse_max_effort(data: object) -> float | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -248,7 +250,7 @@ class DHRow:
 
         max_effort = _parse_max_effort(d.pop("max_effort", UNSET))
 
-        def _parse_max_position(data: object) -> float | Unset | None:
+        def _parse_max_position(data: object) -> float | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -257,7 +259,7 @@ class DHRow:
 
         max_position = _parse_max_position(d.pop("max_position", UNSET))
 
-        def _parse_max_velocity(data: object) -> float | Unset | None:
+        def _parse_max_velocity(data: object) -> float | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -266,7 +268,7 @@ class DHRow:
 
         max_velocity = _parse_max_velocity(d.pop("max_velocity", UNSET))
 
-        def _parse_min_position(data: object) -> float | Unset | None:
+        def _parse_min_position(data: object) -> float | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -275,7 +277,7 @@ class DHRow:
 
         min_position = _parse_min_position(d.pop("min_position", UNSET))
 
-        def _parse_name(data: object) -> str | Unset | None:
+        def _parse_name(data: object) -> None | str | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

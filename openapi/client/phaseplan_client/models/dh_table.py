@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -26,7 +26,7 @@ class DHTable:
 
     rows: list[DHRow]
     gravity: list[float] | Unset = UNSET
-    tool: list[float] | list[list[float]] | Unset | None = UNSET
+    tool: list[float] | list[list[float]] | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         rows = []
@@ -38,7 +38,7 @@ class DHTable:
         if not isinstance(self.gravity, Unset):
             gravity = self.gravity
 
-        tool: list[float] | list[list[float]] | Unset | None
+        tool: list[float] | list[list[float]] | None | Unset
         if isinstance(self.tool, Unset):
             tool = UNSET
         elif isinstance(self.tool, list):
@@ -69,7 +69,7 @@ class DHTable:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.dh_row import DHRow
 
         d = dict(src_dict)
@@ -82,7 +82,7 @@ class DHTable:
 
         gravity = cast(list[float], d.pop("gravity", UNSET))
 
-        def _parse_tool(data: object) -> list[float] | list[list[float]] | Unset | None:
+        def _parse_tool(data: object) -> list[float] | list[list[float]] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

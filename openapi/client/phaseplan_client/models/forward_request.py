@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -21,14 +21,14 @@ class ForwardRequest:
 
     q: list[float]
     robot: str
-    qd: list[float] | Unset | None = UNSET
+    qd: list[float] | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         q = self.q
 
         robot = self.robot
 
-        qd: list[float] | Unset | None
+        qd: list[float] | None | Unset
         if isinstance(self.qd, Unset):
             qd = UNSET
         elif isinstance(self.qd, list):
@@ -51,13 +51,13 @@ class ForwardRequest:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
         q = cast(list[float], d.pop("q"))
 
         robot = d.pop("robot")
 
-        def _parse_qd(data: object) -> list[float] | Unset | None:
+        def _parse_qd(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

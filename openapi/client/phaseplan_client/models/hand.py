@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
@@ -24,9 +24,9 @@ class Hand:
 
     angles: list[float]
     position: list[float]
-    angle_rates: list[float] | Unset | None = UNSET
-    angular_velocity: list[float] | Unset | None = UNSET
-    velocity: list[float] | Unset | None = UNSET
+    angle_rates: list[float] | None | Unset = UNSET
+    angular_velocity: list[float] | None | Unset = UNSET
+    velocity: list[float] | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -34,7 +34,7 @@ class Hand:
 
         position = self.position
 
-        angle_rates: list[float] | Unset | None
+        angle_rates: list[float] | None | Unset
         if isinstance(self.angle_rates, Unset):
             angle_rates = UNSET
         elif isinstance(self.angle_rates, list):
@@ -43,7 +43,7 @@ class Hand:
         else:
             angle_rates = self.angle_rates
 
-        angular_velocity: list[float] | Unset | None
+        angular_velocity: list[float] | None | Unset
         if isinstance(self.angular_velocity, Unset):
             angular_velocity = UNSET
         elif isinstance(self.angular_velocity, list):
@@ -52,7 +52,7 @@ class Hand:
         else:
             angular_velocity = self.angular_velocity
 
-        velocity: list[float] | Unset | None
+        velocity: list[float] | None | Unset
         if isinstance(self.velocity, Unset):
             velocity = UNSET
         elif isinstance(self.velocity, list):
@@ -79,13 +79,13 @@ class Hand:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
         angles = cast(list[float], d.pop("angles"))
 
         position = cast(list[float], d.pop("position"))
 
-        def _parse_angle_rates(data: object) -> list[float] | Unset | None:
+        def _parse_angle_rates(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -102,7 +102,7 @@ class Hand:
 
         angle_rates = _parse_angle_rates(d.pop("angle_rates", UNSET))
 
-        def _parse_angular_velocity(data: object) -> list[float] | Unset | None:
+        def _parse_angular_velocity(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -119,7 +119,7 @@ class Hand:
 
         angular_velocity = _parse_angular_velocity(d.pop("angular_velocity", UNSET))
 
-        def _parse_velocity(data: object) -> list[float] | Unset | None:
+        def _parse_velocity(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -31,8 +31,10 @@ class InverseDynamicsRequest:
     qd: list[float]
     qdd: list[float]
     robot: str
-    method: InverseDynamicsRequestMethod | Unset = InverseDynamicsRequestMethod.RECURRENCE
-    payload: Payload | Unset | None = UNSET
+    method: InverseDynamicsRequestMethod | Unset = (
+        InverseDynamicsRequestMethod.RECURRENCE
+    )
+    payload: None | Payload | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.payload import Payload
@@ -49,7 +51,7 @@ class InverseDynamicsRequest:
         if not isinstance(self.method, Unset):
             method = self.method.value
 
-        payload: dict[str, Any] | Unset | None
+        payload: dict[str, Any] | None | Unset
         if isinstance(self.payload, Unset):
             payload = UNSET
         elif isinstance(self.payload, Payload):
@@ -75,7 +77,7 @@ class InverseDynamicsRequest:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.payload import Payload
 
         d = dict(src_dict)
@@ -94,7 +96,7 @@ class InverseDynamicsRequest:
         else:
             method = InverseDynamicsRequestMethod(_method)
 
-        def _parse_payload(data: object) -> Payload | Unset | None:
+        def _parse_payload(data: object) -> None | Payload | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -25,14 +25,14 @@ class InverseRequest:
 
     hand: HandPose
     robot: str
-    near: list[float] | Unset | None = UNSET
+    near: list[float] | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         hand = self.hand.to_dict()
 
         robot = self.robot
 
-        near: list[float] | Unset | None
+        near: list[float] | None | Unset
         if isinstance(self.near, Unset):
             near = UNSET
         elif isinstance(self.near, list):
@@ -55,7 +55,7 @@ class InverseRequest:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.hand_pose import HandPose
 
         d = dict(src_dict)
@@ -63,7 +63,7 @@ class InverseRequest:
 
         robot = d.pop("robot")
 
-        def _parse_near(data: object) -> list[float] | Unset | None:
+        def _parse_near(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
@@ -32,8 +32,8 @@ class JobOut:
     id: str
     status: JobOutStatus
     updated: float
-    error: JobOutErrorType0 | Unset | None = UNSET
-    plan_id: str | Unset | None = UNSET
+    error: JobOutErrorType0 | None | Unset = UNSET
+    plan_id: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -47,7 +47,7 @@ class JobOut:
 
         updated = self.updated
 
-        error: dict[str, Any] | Unset | None
+        error: dict[str, Any] | None | Unset
         if isinstance(self.error, Unset):
             error = UNSET
         elif isinstance(self.error, JobOutErrorType0):
@@ -55,7 +55,7 @@ class JobOut:
         else:
             error = self.error
 
-        plan_id: str | Unset | None
+        plan_id: None | str | Unset
         if isinstance(self.plan_id, Unset):
             plan_id = UNSET
         else:
@@ -79,7 +79,7 @@ class JobOut:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.job_out_error_type_0 import JobOutErrorType0
 
         d = dict(src_dict)
@@ -91,7 +91,7 @@ class JobOut:
 
         updated = d.pop("updated")
 
-        def _parse_error(data: object) -> JobOutErrorType0 | Unset | None:
+        def _parse_error(data: object) -> JobOutErrorType0 | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -108,7 +108,7 @@ class JobOut:
 
         error = _parse_error(d.pop("error", UNSET))
 
-        def _parse_plan_id(data: object) -> str | Unset | None:
+        def _parse_plan_id(data: object) -> None | str | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

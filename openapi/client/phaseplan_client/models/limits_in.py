@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -23,16 +23,16 @@ class LimitsIn:
         min_velocity (list[float] | None | Unset):
     """
 
-    max_acceleration: list[float] | Unset | None = UNSET
-    max_effort: list[float] | Unset | None = UNSET
-    max_position: list[float] | Unset | None = UNSET
-    max_velocity: list[float] | Unset | None = UNSET
-    min_acceleration: list[float] | Unset | None = UNSET
-    min_position: list[float] | Unset | None = UNSET
-    min_velocity: list[float] | Unset | None = UNSET
+    max_acceleration: list[float] | None | Unset = UNSET
+    max_effort: list[float] | None | Unset = UNSET
+    max_position: list[float] | None | Unset = UNSET
+    max_velocity: list[float] | None | Unset = UNSET
+    min_acceleration: list[float] | None | Unset = UNSET
+    min_position: list[float] | None | Unset = UNSET
+    min_velocity: list[float] | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        max_acceleration: list[float] | Unset | None
+        max_acceleration: list[float] | None | Unset
         if isinstance(self.max_acceleration, Unset):
             max_acceleration = UNSET
         elif isinstance(self.max_acceleration, list):
@@ -41,7 +41,7 @@ class LimitsIn:
         else:
             max_acceleration = self.max_acceleration
 
-        max_effort: list[float] | Unset | None
+        max_effort: list[float] | None | Unset
         if isinstance(self.max_effort, Unset):
             max_effort = UNSET
         elif isinstance(self.max_effort, list):
@@ -50,7 +50,7 @@ class LimitsIn:
         else:
             max_effort = self.max_effort
 
-        max_position: list[float] | Unset | None
+        max_position: list[float] | None | Unset
         if isinstance(self.max_position, Unset):
             max_position = UNSET
         elif isinstance(self.max_position, list):
@@ -59,7 +59,7 @@ class LimitsIn:
         else:
             max_position = self.max_position
 
-        max_velocity: list[float] | Unset | None
+        max_velocity: list[float] | None | Unset
         if isinstance(self.max_velocity, Unset):
             max_velocity = UNSET
         elif isinstance(self.max_velocity, list):
@@ -68,7 +68,7 @@ class LimitsIn:
         else:
             max_velocity = self.max_velocity
 
-        min_acceleration: list[float] | Unset | None
+        min_acceleration: list[float] | None | Unset
         if isinstance(self.min_acceleration, Unset):
             min_acceleration = UNSET
         elif isinstance(self.min_acceleration, list):
@@ -77,7 +77,7 @@ class LimitsIn:
         else:
             min_acceleration = self.min_acceleration
 
-        min_position: list[float] | Unset | None
+        min_position: list[float] | None | Unset
         if isinstance(self.min_position, Unset):
             min_position = UNSET
         elif isinstance(self.min_position, list):
@@ -86,7 +86,7 @@ class LimitsIn:
         else:
             min_position = self.min_position
 
-        min_velocity: list[float] | Unset | None
+        min_velocity: list[float] | None | Unset
         if isinstance(self.min_velocity, Unset):
             min_velocity = UNSET
         elif isinstance(self.min_velocity, list):
@@ -116,10 +116,10 @@ class LimitsIn:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
 
-        def _parse_max_acceleration(data: object) -> list[float] | Unset | None:
+        def _parse_max_acceleration(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -136,7 +136,7 @@ class LimitsIn:
 
         max_acceleration = _parse_max_acceleration(d.pop("max_acceleration", UNSET))
 
-        def _parse_max_effort(data: object) -> list[float] | Unset | None:
+        def _parse_max_effort(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -153,7 +153,7 @@ class LimitsIn:
 
         max_effort = _parse_max_effort(d.pop("max_effort", UNSET))
 
-        def _parse_max_position(data: object) -> list[float] | Unset | None:
+        def _parse_max_position(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -170,7 +170,7 @@ class LimitsIn:
 
         max_position = _parse_max_position(d.pop("max_position", UNSET))
 
-        def _parse_max_velocity(data: object) -> list[float] | Unset | None:
+        def _parse_max_velocity(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -187,7 +187,7 @@ class LimitsIn:
 
         max_velocity = _parse_max_velocity(d.pop("max_velocity", UNSET))
 
-        def _parse_min_acceleration(data: object) -> list[float] | Unset | None:
+        def _parse_min_acceleration(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -204,7 +204,7 @@ class LimitsIn:
 
         min_acceleration = _parse_min_acceleration(d.pop("min_acceleration", UNSET))
 
-        def _parse_min_position(data: object) -> list[float] | Unset | None:
+        def _parse_min_position(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -221,7 +221,7 @@ class LimitsIn:
 
         min_position = _parse_min_position(d.pop("min_position", UNSET))
 
-        def _parse_min_velocity(data: object) -> list[float] | Unset | None:
+        def _parse_min_velocity(data: object) -> list[float] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

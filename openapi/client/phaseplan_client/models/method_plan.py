@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
@@ -41,9 +41,9 @@ class MethodPlan:
     waypoint_times: list[float]
     info: MethodPlanInfo | Unset = UNSET
     reason: str | Unset = ""
-    solver_status: str | Unset | None = UNSET
-    torque: TorqueOut | Unset | None = UNSET
-    verification: MethodPlanVerificationType0 | Unset | None = UNSET
+    solver_status: None | str | Unset = UNSET
+    torque: None | TorqueOut | Unset = UNSET
+    verification: MethodPlanVerificationType0 | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -69,13 +69,13 @@ class MethodPlan:
 
         reason = self.reason
 
-        solver_status: str | Unset | None
+        solver_status: None | str | Unset
         if isinstance(self.solver_status, Unset):
             solver_status = UNSET
         else:
             solver_status = self.solver_status
 
-        torque: dict[str, Any] | Unset | None
+        torque: dict[str, Any] | None | Unset
         if isinstance(self.torque, Unset):
             torque = UNSET
         elif isinstance(self.torque, TorqueOut):
@@ -83,7 +83,7 @@ class MethodPlan:
         else:
             torque = self.torque
 
-        verification: dict[str, Any] | Unset | None
+        verification: dict[str, Any] | None | Unset
         if isinstance(self.verification, Unset):
             verification = UNSET
         elif isinstance(self.verification, MethodPlanVerificationType0):
@@ -116,7 +116,7 @@ class MethodPlan:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.method_plan_info import MethodPlanInfo
         from ..models.method_plan_verification_type_0 import MethodPlanVerificationType0
         from ..models.segment_out import SegmentOut
@@ -147,7 +147,7 @@ class MethodPlan:
 
         reason = d.pop("reason", UNSET)
 
-        def _parse_solver_status(data: object) -> str | Unset | None:
+        def _parse_solver_status(data: object) -> None | str | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -156,7 +156,7 @@ class MethodPlan:
 
         solver_status = _parse_solver_status(d.pop("solver_status", UNSET))
 
-        def _parse_torque(data: object) -> TorqueOut | Unset | None:
+        def _parse_torque(data: object) -> None | TorqueOut | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -173,7 +173,9 @@ class MethodPlan:
 
         torque = _parse_torque(d.pop("torque", UNSET))
 
-        def _parse_verification(data: object) -> MethodPlanVerificationType0 | Unset | None:
+        def _parse_verification(
+            data: object,
+        ) -> MethodPlanVerificationType0 | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

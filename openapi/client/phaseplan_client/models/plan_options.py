@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -29,7 +29,7 @@ class PlanOptions:
     acceleration_scaling: float | Unset = 1.0
     allowed_planning_time: float | Unset = 10.0
     dynamics: bool | Unset = False
-    payload: Payload | Unset | None = UNSET
+    payload: None | Payload | Unset = UNSET
     torque_limits: bool | Unset = False
     velocity_scaling: float | Unset = 1.0
 
@@ -42,7 +42,7 @@ class PlanOptions:
 
         dynamics = self.dynamics
 
-        payload: dict[str, Any] | Unset | None
+        payload: dict[str, Any] | None | Unset
         if isinstance(self.payload, Unset):
             payload = UNSET
         elif isinstance(self.payload, Payload):
@@ -73,7 +73,7 @@ class PlanOptions:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.payload import Payload
 
         d = dict(src_dict)
@@ -83,7 +83,7 @@ class PlanOptions:
 
         dynamics = d.pop("dynamics", UNSET)
 
-        def _parse_payload(data: object) -> Payload | Unset | None:
+        def _parse_payload(data: object) -> None | Payload | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -30,7 +30,7 @@ class PlanRequest:
 
     robot: str
     waypoints: list[WaypointIn]
-    limits: LimitsIn | Unset | None = UNSET
+    limits: LimitsIn | None | Unset = UNSET
     methods: list[PlanRequestMethodsItem] | Unset = UNSET
     options: PlanOptions | Unset = UNSET
 
@@ -44,7 +44,7 @@ class PlanRequest:
             waypoints_item = waypoints_item_data.to_dict()
             waypoints.append(waypoints_item)
 
-        limits: dict[str, Any] | Unset | None
+        limits: dict[str, Any] | None | Unset
         if isinstance(self.limits, Unset):
             limits = UNSET
         elif isinstance(self.limits, LimitsIn):
@@ -81,7 +81,7 @@ class PlanRequest:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.limits_in import LimitsIn
         from ..models.plan_options import PlanOptions
         from ..models.waypoint_in import WaypointIn
@@ -96,7 +96,7 @@ class PlanRequest:
 
             waypoints.append(waypoints_item)
 
-        def _parse_limits(data: object) -> LimitsIn | Unset | None:
+        def _parse_limits(data: object) -> LimitsIn | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -25,15 +25,15 @@ class RobotCreate:
     """
 
     name: str
-    dh: DHTable | Unset | None = UNSET
-    urdf: str | Unset | None = UNSET
+    dh: DHTable | None | Unset = UNSET
+    urdf: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.dh_table import DHTable
 
         name = self.name
 
-        dh: dict[str, Any] | Unset | None
+        dh: dict[str, Any] | None | Unset
         if isinstance(self.dh, Unset):
             dh = UNSET
         elif isinstance(self.dh, DHTable):
@@ -41,7 +41,7 @@ class RobotCreate:
         else:
             dh = self.dh
 
-        urdf: str | Unset | None
+        urdf: None | str | Unset
         if isinstance(self.urdf, Unset):
             urdf = UNSET
         else:
@@ -62,13 +62,13 @@ class RobotCreate:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.dh_table import DHTable
 
         d = dict(src_dict)
         name = d.pop("name")
 
-        def _parse_dh(data: object) -> DHTable | Unset | None:
+        def _parse_dh(data: object) -> DHTable | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -85,7 +85,7 @@ class RobotCreate:
 
         dh = _parse_dh(d.pop("dh", UNSET))
 
-        def _parse_urdf(data: object) -> str | Unset | None:
+        def _parse_urdf(data: object) -> None | str | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
@@ -32,7 +32,7 @@ class SegmentOut:
     qd: list[float]
     qdd: list[float]
     t: float
-    dynamics: SegmentDynamicsOut | Unset | None = UNSET
+    dynamics: None | SegmentDynamicsOut | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -48,7 +48,7 @@ class SegmentOut:
 
         t = self.t
 
-        dynamics: dict[str, Any] | Unset | None
+        dynamics: dict[str, Any] | None | Unset
         if isinstance(self.dynamics, Unset):
             dynamics = UNSET
         elif isinstance(self.dynamics, SegmentDynamicsOut):
@@ -73,7 +73,7 @@ class SegmentOut:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.segment_dynamics_out import SegmentDynamicsOut
 
         d = dict(src_dict)
@@ -87,7 +87,7 @@ class SegmentOut:
 
         t = d.pop("t")
 
-        def _parse_dynamics(data: object) -> SegmentDynamicsOut | Unset | None:
+        def _parse_dynamics(data: object) -> None | SegmentDynamicsOut | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -25,14 +25,14 @@ class WaypointIn:
             qd (list[float | None] | None | Unset):
     """
 
-    hand: HandPose | Unset | None = UNSET
-    q: list[float | None] | Unset | None = UNSET
-    qd: list[float | None] | Unset | None = UNSET
+    hand: HandPose | None | Unset = UNSET
+    q: list[float | None] | None | Unset = UNSET
+    qd: list[float | None] | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.hand_pose import HandPose
 
-        hand: dict[str, Any] | Unset | None
+        hand: dict[str, Any] | None | Unset
         if isinstance(self.hand, Unset):
             hand = UNSET
         elif isinstance(self.hand, HandPose):
@@ -40,7 +40,7 @@ class WaypointIn:
         else:
             hand = self.hand
 
-        q: list[float | None] | Unset | None
+        q: list[float | None] | None | Unset
         if isinstance(self.q, Unset):
             q = UNSET
         elif isinstance(self.q, list):
@@ -53,7 +53,7 @@ class WaypointIn:
         else:
             q = self.q
 
-        qd: list[float | None] | Unset | None
+        qd: list[float | None] | None | Unset
         if isinstance(self.qd, Unset):
             qd = UNSET
         elif isinstance(self.qd, list):
@@ -79,12 +79,12 @@ class WaypointIn:
         return field_dict
 
     @classmethod
-    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.hand_pose import HandPose
 
         d = dict(src_dict)
 
-        def _parse_hand(data: object) -> HandPose | Unset | None:
+        def _parse_hand(data: object) -> HandPose | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -101,7 +101,7 @@ class WaypointIn:
 
         hand = _parse_hand(d.pop("hand", UNSET))
 
-        def _parse_q(data: object) -> list[float | None] | Unset | None:
+        def _parse_q(data: object) -> list[float | None] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -129,7 +129,7 @@ class WaypointIn:
 
         q = _parse_q(d.pop("q", UNSET))
 
-        def _parse_qd(data: object) -> list[float | None] | Unset | None:
+        def _parse_qd(data: object) -> list[float | None] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):

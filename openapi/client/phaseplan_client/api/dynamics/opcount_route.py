@@ -5,7 +5,9 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.opcount_route_response_opcount_route import OpcountRouteResponseOpcountRoute
+from ...models.opcount_route_response_opcount_route import (
+    OpcountRouteResponseOpcountRoute,
+)
 from ...models.problem import Problem
 from ...types import UNSET, Response, Unset
 

@@ -23,7 +23,7 @@ def _get_kwargs(
 
     params["dt"] = dt
 
-    json_method: str | Unset | None
+    json_method: None | str | Unset
     if isinstance(method, Unset):
         json_method = UNSET
     elif isinstance(method, TrajectoryMethodType0):
