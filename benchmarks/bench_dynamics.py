@@ -34,6 +34,22 @@ def _median_us(fn: Callable[[], object], number: int, repeat: int = 7) -> float:
     return statistics.median(runs)
 
 
+def _paired_ratio(fn: Callable[[], object], anchor: Callable[[], object], number: int,
+                  repeat: int = 9) -> float:
+    """Median over ``repeat`` interleaved runs of time(fn) / time(anchor) (the
+    machine is shared: pairing cancels most of the load drift)."""
+    ratios = []
+    for _ in range(repeat):
+        times = []
+        for f in (fn, anchor):
+            t0 = time.perf_counter()
+            for _ in range(number):
+                f()
+            times.append(time.perf_counter() - t0)
+        ratios.append(times[0] / times[1])
+    return statistics.median(ratios)
+
+
 def _states(arm: Arm, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rng = np.random.default_rng(0)
     lo, hi = np.clip(arm.min_position, -np.pi, np.pi), np.clip(arm.max_position, -np.pi, np.pi)
@@ -76,19 +92,34 @@ def timing_rows(arm: Arm) -> list[tuple[str, float]]:
     ]
 
 
+def goal_ratios(arm: Arm) -> tuple[float, float]:
+    """Paired ratios: compiled single / pin.rnea single, and compiled batch of
+    1000 / pin.rnea looped over the same 1000 states."""
+    orc, comp = oracle.for_arm(arm), fast.compiled(arm)
+    q, qd, qdd = _states(arm, STATES)
+    a, b, c = q[0], qd[0], qdd[0]
+
+    def pin_loop() -> None:
+        for k in range(STATES):
+            orc.rnea(q[k], qd[k], qdd[k])
+
+    single = _paired_ratio(lambda: comp.torques(a, b, c), lambda: orc.rnea(a, b, c), 2000)
+    batch = _paired_ratio(lambda: comp.torques(q, qd, qdd), pin_loop, 3)
+    return single, batch
+
+
 def timing_table(arm: Arm) -> str:
     rows = timing_rows(arm)
+    r_single, r_batch = goal_ratios(arm)
     single, looped = rows[0][1], rows[1][1]
     lines = [f"### Timings, {arm.name} ({arm.dof} joints), µs per state", "",
              "| method | µs | / pin.rnea single | / pin.rnea per state (loop) |",
              "|---|---:|---:|---:|"]
     for label, us in rows:
         lines.append(f"| {label} | {us:.2f} | {us / single:.2f} | {us / looped:.2f} |")
-    comp_single, comp_batch = rows[2][1], rows[3][1]
-    lines += ["", f"Goals: compiled single ≤ 5x pin.rnea single: {comp_single / single:.2f}x "
-              f"({'met' if comp_single <= 5 * single else 'NOT met'}); compiled batched ≤ 2x "
-              f"pin.rnea per state: {comp_batch / looped:.2f}x "
-              f"({'met' if comp_batch <= 2 * looped else 'NOT met'})."]
+    lines += ["", "Goals (paired, interleaved medians): compiled single ≤ 5x pin.rnea single: "
+              f"{r_single:.2f}x ({'met' if r_single <= 5 else 'NOT met'}); compiled batched ≤ 2x "
+              f"pin.rnea per state: {r_batch:.2f}x ({'met' if r_batch <= 2 else 'NOT met'})."]
     counts = opcount.counts(arm)
     rec, lag = counts["recurrence"], counts["lagrange"]
     t_ratio_single = rows[7][1] / rows[5][1]
