@@ -47,11 +47,19 @@ def _line_gap(p1: np.ndarray, d1: np.ndarray, p2: np.ndarray, d2: np.ndarray
     return float(np.linalg.norm(c1 - c2)), 0.5 * (c1 + c2)
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for broadcastable (..., 3) arrays (np.cross is slow on small arrays)."""
+    a, b = np.broadcast_arrays(a, b)
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
 def rotate(axis: np.ndarray, q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Rodrigues: Rot(axis, q) v, broadcasting over leading axes (..., 3)."""
     c, s = np.cos(q)[..., None], np.sin(q)[..., None]
     par = axis * np.sum(axis * v, axis=-1, keepdims=True)
-    return par + c * (v - par) + s * np.cross(np.broadcast_to(axis, v.shape), v)
+    return par + c * (v - par) + s * cross(axis, v)
 
 
 def rotation(axis: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -66,7 +74,7 @@ def angle_about(axis: np.ndarray, p: np.ndarray, q: np.ndarray) -> tuple[np.ndar
     (..., 3) -> (...); also a mask where p has no component off the axis."""
     pp = p - axis * np.sum(axis * p, axis=-1, keepdims=True)
     qp = q - axis * np.sum(axis * q, axis=-1, keepdims=True)
-    ang = np.arctan2(np.sum(axis * np.cross(pp, qp), axis=-1), np.sum(pp * qp, axis=-1))
+    ang = np.arctan2(np.sum(axis * cross(pp, qp), axis=-1), np.sum(pp * qp, axis=-1))
     return ang, np.linalg.norm(pp, axis=-1) < 1e-9 * np.maximum(1.0, np.linalg.norm(p, axis=-1))
 
 
@@ -160,7 +168,7 @@ def _q3_roots(d: Decoupled, dist2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if d.arm.joints[2].revolute:
         zpar = ax3 * (ax3 @ z)
         a = np.full_like(dist2, o3 @ (z - zpar))
-        b = np.full_like(dist2, o3 @ np.cross(ax3, z))
+        b = np.full_like(dist2, o3 @ cross(ax3, z))
         c = 0.5 * (z @ z + o3 @ o3 - dist2) - o3 @ zpar
         return _trig_roots(a, b, c)
     w0 = z - o3
@@ -190,7 +198,7 @@ def position_branches(d: Decoupled, w_base: np.ndarray, q1_near: np.ndarray
     rg, tg = d.g[:3, :3], d.g[:3, 3]
     n = rg.T @ ax1
     ypar = ax2 * (y @ ax2)[..., None]
-    a, b = (y - ypar) @ n, np.cross(ax2, y) @ n
+    a, b = (y - ypar) @ n, cross(ax2, y) @ n
     c = (t1 @ ax1)[:, None] - ax1 @ tg - ypar @ n
     q2, ok2 = _trig_roots(a, b, c)  # (m, 2, 2)
     y4 = np.repeat(y[:, :, None, :], 2, axis=2)
@@ -215,7 +223,7 @@ def wrist_branches(d: Decoupled, r36: np.ndarray, q4_near: np.ndarray
     at = target @ a
     den = ab * ab - 1.0
     alpha, beta = (ab * bc - at) / den, (ab * at - bc) / den
-    axb = np.cross(a, b)
+    axb = cross(a, b)
     g2 = (1.0 - alpha**2 - beta**2 - 2 * alpha * beta * ab) / (axb @ axb)
     ok = g2 >= -1e-9
     gamma = np.sqrt(np.maximum(g2, 0.0))
