@@ -44,7 +44,7 @@ def _states(arm: Arm, count: int, seed: int = 1973
     """(q, hand velocity, angle rates, Whitney's q̇) for non-singular states."""
     rng = np.random.default_rng(seed)
     lo, hi = arm.min_position, arm.max_position
-    out = []
+    out: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
     while len(out) < count:
         q = lo + (hi - lo) * rng.uniform(0.2, 0.8, arm.dof)
         v, rates = rng.normal(0, 0.1, 3), rng.normal(0, 0.1, 3)
