@@ -120,14 +120,18 @@ class _PathTracker(Controller):
 
 class PredictorCorrector(_PathTracker):
     """Exact terms at each segment start and whenever max |e| > ``threshold``
-    (rad or m); in between, D and E move linearly with the path length
-    travelled towards their planned values at the segment end."""
+    (rad or m), at most once every ``cooldown`` ticks; in between, D and E
+    move linearly with the path length travelled towards their planned
+    values at the segment end. (With ``cooldown=1`` a model error that keeps
+    the error above the threshold turns it into the exact controller.)"""
 
     name = "predictor-corrector"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence", threshold: float = 2e-3) -> None:
+                 backend: Backend = "recurrence", threshold: float = 2e-3,
+                 cooldown: int = 1) -> None:
         self.threshold = threshold
+        self.cooldown = cooldown
         super().__init__(arm, ref, gains=gains, backend=backend)
 
     def prepare(self) -> None:
@@ -141,8 +145,10 @@ class PredictorCorrector(_PathTracker):
         seg = r.segment
         self.end_tick = np.searchsorted(seg, seg, side="right") - 1  # last tick of its segment
         self.recomputes = 0
+        self.anchored = -(10**9)
 
     def anchor(self, k: int, q: np.ndarray, qd: np.ndarray) -> None:
+        self.anchored = k
         self.D0, self.E0 = self.dyn.terms(q, qd)
         self.s0 = self.s
         r = self.ref
@@ -152,7 +158,8 @@ class PredictorCorrector(_PathTracker):
         new = self.advance(k, qd)
         if new:
             self.anchor(k, q, qd)
-        elif np.max(np.abs(self.ref.q[k] - q)) > self.threshold:
+        elif (k - self.anchored >= self.cooldown
+              and np.max(np.abs(self.ref.q[k] - q)) > self.threshold):
             self.anchor(k, q, qd)
             self.recomputes += 1
         seg = int(self.ref.segment[k])
