@@ -279,9 +279,11 @@ def polish(problem: Problem, layout: Layout, h: np.ndarray, a: np.ndarray) -> np
         for m, node in enumerate(nodes, start=1):
             wp = problem.waypoints[m]
             if not np.isnan(wp.q[j]):
-                rows.append(pmat[node]), rhs.append(wp.q[j] - q[node])
+                rows.append(pmat[node])
+                rhs.append(wp.q[j] - q[node])
             if not np.isnan(wp.qd[j]):
-                rows.append(vmat[node]), rhs.append(wp.qd[j] - v[node])
+                rows.append(vmat[node])
+                rhs.append(wp.qd[j] - v[node])
         if not rows:
             continue
         amp = np.maximum(lim.max_acceleration[j], -lim.min_acceleration[j])

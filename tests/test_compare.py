@@ -1,0 +1,91 @@
+"""The comparison table: hand-checkable distances, the verifier's numbers passed
+through unchanged, JSON-ready rows, ratios to the best."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from dynamics import robots
+from dynamics.kinematics import hand_state
+from planners import compare, optimal, switching, topp
+from planners.plan import Plan, Segment
+from planners.problem import Limits, Problem, Waypoint
+from planners.verify import verify
+
+ARM = robots.get("puma560")
+LIM = Limits.from_arm(ARM)
+
+
+def _problem() -> Problem:
+    rng = np.random.default_rng(12)
+    lo, hi = LIM.min_position, LIM.max_position
+    qs = [lo + (hi - lo) * (0.2 + 0.6 * rng.random(6)) for _ in range(3)]
+    return Problem(ARM, (Waypoint(qs[0], np.zeros(6)), Waypoint(qs[1], np.full(6, np.nan)),
+                         Waypoint(qs[2], np.zeros(6))), LIM)
+
+
+def test_polyline_distance_hand_checked() -> None:
+    vertices = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]])
+    points = np.array([[1.0, 1.0], [3.0, 1.0], [-1.0, 0.0], [2.0, 3.0], [1.5, 0.0]])
+    np.testing.assert_allclose(compare.polyline_distance(points, vertices),
+                               [1.0, 1.0, 1.0, 1.0, 0.0], atol=1e-15)
+
+
+def test_rows_are_json_ready_and_carry_the_verifier_numbers() -> None:
+    prob = _problem()
+    sw = switching.plan(prob)
+    plans = {"switching": sw, "optimal": optimal.plan(prob, warm_start=sw),
+             "topp": topp.plan(prob, reference=sw),
+             "broken": Plan.failed("broken", "failed", "on purpose")}
+    out = compare.compare(plans, prob)
+    json.dumps(out, allow_nan=False)
+    rows = {r["method"]: r for r in out["rows"]}
+    assert list(rows) == list(plans)
+    best = min(p.duration for p in plans.values() if p.ok)
+    assert out["best_duration"] == pytest.approx(best)
+    assert rows[out["best"]]["duration_ratio"] == pytest.approx(1.0)
+    for name, plan in plans.items():
+        row = rows[name]
+        assert row["status"] == plan.status
+        if not plan.ok:
+            assert row["duration"] is None and row["duration_ratio"] is None
+            assert row["reason"] == "on purpose"
+            continue
+        rep = verify(plan, prob)
+        assert row["max_violation"] == rep.max_violation and row["verified"] == rep.ok
+        assert row["duration_ratio"] == pytest.approx(plan.duration / best)
+        assert row["duration_ratio"] >= 1.0
+    # The stop-at-every-corner linear TOPP plan lies on the polyline; the others do not.
+    assert rows["topp"]["joint_deviation"] < 1e-9
+    assert rows["topp"]["hand_deviation"] < 1e-3  # the hand path is sampled (100 per piece)
+    assert rows["switching"]["joint_deviation"] > 1e-3
+    table = compare.format_table(out)
+    for name in plans:
+        assert name in table
+    assert "max violation" in table.splitlines()[0]
+
+
+def test_hand_deviation_of_a_known_detour() -> None:
+    """A straight joint move, then a detour of one joint and back: the plan's
+    hand deviation is the detour's largest hand distance from the straight path."""
+    prob = _problem()
+    q0 = prob.waypoints[0].q
+    q1 = q0.copy()
+    q1[0] += 0.3
+    # 2 s along the line at constant speed, waypoints at both ends; joint 2 bulges.
+    seg = [Segment(0.0, 1.0, q0, np.r_[0.3, 0.2, 0, 0, 0, 0], np.r_[0, -0.4, 0, 0, 0, 0])]
+    plan = Plan("detour", "ok", seg, [0.0, 1.0])
+    dev = compare.deviations(plan, prob)
+    # The joint detour peaks at tau = 0.5: q2 offset 0.2*0.5 - 0.2*0.25 = 0.05 rad.
+    assert dev["joint_deviation"] == pytest.approx(0.05, rel=1e-9)
+    # Hand: recompute independently at a finer resolution (2001 samples of both).
+    end = seg[0].end_state()[0]
+    line = q0 + np.linspace(0, 1, 2001)[:, None] * (end - q0)
+    hand_line = hand_state(ARM, line).position
+    hand = hand_state(ARM, seg[0].state_at(np.linspace(0, 1, 2001))[0]).position
+    fine = float(np.max(compare.polyline_distance(hand, hand_line)))
+    assert fine > 1e-2
+    assert dev["hand_deviation"] == pytest.approx(fine, abs=1e-5)
