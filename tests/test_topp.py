@@ -41,7 +41,7 @@ def _line_time(q0: np.ndarray, q1: np.ndarray) -> float:
     d = np.abs(q1 - q0)
     v = float(np.min(LIM.max_velocity / np.maximum(d, 1e-300)))
     a = float(np.min(LIM.max_acceleration / np.maximum(d, 1e-300)))
-    return 2 * np.sqrt(1 / a) if 1 <= v * v / a else 1 / v + v / a
+    return 2 * np.sqrt(1 / a) if v * v / a >= 1 else 1 / v + v / a
 
 
 @pytest.mark.parametrize("seed", [0, 1])
