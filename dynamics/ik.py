@@ -192,6 +192,7 @@ def _seeds(arm: Arm, near: np.ndarray, restarts: int, round_: int = 0) -> np.nda
     rev = ~arm.prismatic
     lo[rev], hi[rev] = np.maximum(lo[rev], -np.pi), np.minimum(hi[rev], np.pi)
     lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+    lo, hi = np.where(np.isfinite(lo), lo, near - 1.0), np.where(np.isfinite(hi), hi, near + 1.0)
     return np.vstack([near[None], rng.uniform(lo, hi, size=(restarts, arm.dof))])
 
 
