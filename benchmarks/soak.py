@@ -15,6 +15,7 @@ the unit tests.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import sys
 import time
@@ -23,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from dynamics import robots
+from dynamics import kinematics, robots
 from dynamics.model import Arm
 from planners import problem as pb
 from planners import switching, verify
@@ -31,12 +32,7 @@ from planners import switching, verify
 ARMS = ("puma560", "stanford")
 
 
-def _have_ik() -> bool:
-    try:
-        from dynamics import ik  # noqa: F401
-    except ImportError:
-        return False
-    return True
+HAVE_IK = importlib.util.find_spec("dynamics.ik") is not None
 
 
 def random_limits(arm: Arm, rng: np.random.Generator) -> dict[str, list[float]]:
@@ -95,6 +91,14 @@ def random_request(rng: np.random.Generator) -> dict[str, Any]:
                 keep = (rng.random(n) < 0.5) & ~free_q
                 wp["qd"] = [float(x) if k else None for k, x in zip(keep, v, strict=True)]
         wps.append(wp)
+    if HAVE_IK and rng.random() < 0.1:  # a hand-coordinate waypoint (arm's position limits)
+        limits.pop("min_position")
+        limits.pop("max_position")
+        i = int(rng.integers(1, count))
+        if "qd" in wps[i]:
+            wps[i].pop("qd")  # the hand waypoint's velocity: free (via) or rest (goal)
+        hand = kinematics.hand_state(arm, np.clip(qs[i], arm.min_position, arm.max_position))
+        wps[i] = {"hand": {"position": hand.position.tolist(), "angles": hand.angles.tolist()}}
     return {"robot": name, "waypoints": wps, "limits": limits, "velocity_scaling": vs,
             "acceleration_scaling": acs}
 

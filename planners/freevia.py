@@ -1,29 +1,32 @@
 """Choosing free via velocities and free via positions to minimise the total
 time of the switching planner.
 
-The total time is a sum of segment times T_k, and via k only changes the two
-segments beside it. The search is a block coordinate descent over vias in
-red–black order (odd vias together, then even ones: their neighbours are
-fixed, so all of them are updated in one vectorised step):
+Every via gets, per joint, m candidate states (a grid over the allowed
+velocity window, a 2-D grid when the position is free too, the current
+state first) and every segment a table M_k[a, b, j] = joint j's minimum time
+(closed form, ``phase.min_time``) from candidate a to candidate b. In the
+epigraph form
 
-1. start from the stop-at-every-via solution (free velocities 0; free
-   positions interpolated between the joint's given positions and moved
-   where a given velocity can still be braked), so the result is never worse
+    min sum_k tau_k   s.t. for every joint a chain of candidates with
+                           M_k[a_{k-1}, a_k, j] <= tau_k for all k
+
+the joints decouple for fixed tau: reachability is a boolean forward /
+backward pass over the chain, and the least tau_k with the others fixed is
+exactly  max_j min { M_k[a, b, j] : a reachable from the start, b reaching
+the goal }.  The search:
+
+1. start from the stop-at-every-via solution (free velocities 0, free
+   positions interpolated between given ones), so the result is never worse
    than stopping;
-2. per via, m candidates per joint (a grid over the allowed velocity window,
-   around the current value, shrinking each sweep; a 2-D grid when the
-   position is free too); A_ij, B_ij = joint j's minimum times into and out
-   of the via with candidate i (closed form, ``phase.min_time``);
-3. the via subproblem min_v [max_j A_j(v_j) + max_j B_j(v_j)] is solved
-   exactly on the grid: for every threshold tau among the A values, each
-   joint takes its candidate with least B among those with A <= tau; the
-   best tau + max_j B wins;
-4. the move is kept only if the exact synchronized times (which also respect
-   the joints' infeasible-duration gaps) of the two segments decrease.
+2. Gauss–Seidel sweeps over the tau_k (forward, then backward), each exact
+   over all velocity combinations on the grid, plus pair exchanges (raise
+   tau_k over a few values, re-minimise tau_{k+1});
+3. read one chain per joint back (nearest the straight-line velocity), take
+   the exact synchronized durations (these respect the joints' gaps), keep
+   the result only if it is better, re-centre a finer grid, repeat.
 
-Cost: ``sweeps`` x 2 vectorised steps; each is two ``min_time`` calls on
-(vias, m, n) arrays, an (vias, m n, m, n) threshold table and one exact
-evaluation of every segment.
+Cost per level: one min_time call on (K, m, m, n) and O(K) boolean array
+operations per sweep.
 """
 
 from __future__ import annotations
@@ -35,41 +38,141 @@ import numpy as np
 from planners import phase
 from planners.problem import Limits, Problem, velocity_window
 
-SWEEPS = 5
-CANDIDATES = 16
-SHRINK = 0.35
-REL_STOP = 1e-7
+LEVELS = 3
+CANDIDATES = 9
+SHRINK = 0.25
+SWEEPS = 3
 
 
-def choose(problem: Problem, sweeps: int = SWEEPS,
+def choose(problem: Problem, levels: int = LEVELS,
            m: int = CANDIDATES) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     """Waypoint positions and velocities (W, n), free components chosen, and
-    facts about the search (sweeps, steps, stop-at-every-via duration)."""
+    facts about the search (levels, sweeps, stop-at-every-via duration)."""
     lim = problem.limits
     q = np.stack([w.q for w in problem.waypoints])
     v = np.stack([w.qd for w in problem.waypoints])
     free_q, free_v = np.isnan(q), np.isnan(v)
     q = _initial_positions(q, v, free_q, lim)
     v = np.where(free_v, 0.0, v)
-    info: dict[str, Any] = {"sweeps": 0, "steps": 0, "free_velocities": int(free_v.sum()),
+    info: dict[str, Any] = {"levels": 0, "sweeps": 0, "free_velocities": int(free_v.sum()),
                             "free_positions": int(free_q.sum())}
-    free_any = np.flatnonzero(np.any(free_v | free_q, axis=1))
-    if free_any.size == 0:
+    if not np.any(free_v | free_q):
         return q, v, info
     seg = _segment_times(q, v, lim)
     info["stop_duration"] = float(seg.sum())
-    for s in range(sweeps):
-        before = float(seg.sum())
-        for parity in (1, 0):
-            vias = free_any[free_any % 2 == parity]
-            if vias.size:
-                q, v, seg = _step(q, v, seg, vias, free_q, free_v, lim, SHRINK ** s, m)
-                info["steps"] += 1
-        info["sweeps"] = s + 1
-        if before - float(seg.sum()) <= REL_STOP * before:
-            break
+    width = 1.0
+    for _ in range(levels):
+        X, V = _candidates(q, v, np.arange(1, q.shape[0] - 1), free_q, free_v, lim, width, m)
+        X = np.concatenate((np.broadcast_to(q[0], X[:1].shape), X,
+                            np.broadcast_to(q[-1], X[:1].shape)))
+        V = np.concatenate((np.broadcast_to(v[0], V[:1].shape), V,
+                            np.broadcast_to(v[-1], V[:1].shape)))
+        p = phase.pieces(X[:-1, :, None], V[:-1, :, None], X[1:, None], V[1:, None],
+                         lim.min_velocity, lim.max_velocity, lim.min_acceleration,
+                         lim.max_acceleration)
+        M = np.stack(phase.feasible_durations(p))  # (3, K, m, m, n): t_min, gap_lo, gap_hi
+        tau, sweeps = _descend(M, seg.copy())
+        info["sweeps"] += sweeps
+        pick = _read_back(M, tau, q, v, V)
+        q_new, v_new = X[np.arange(len(X))[:, None], pick, np.arange(q.shape[1])], \
+            V[np.arange(len(V))[:, None], pick, np.arange(q.shape[1])]
+        seg_new = _segment_times(q_new, v_new, lim)
+        if seg_new.sum() < seg.sum():
+            q, v, seg = q_new, v_new, seg_new
+        info["levels"] += 1
+        width *= SHRINK
     info["duration"] = float(seg.sum())
     return q, v, info
+
+
+def _edge(M: np.ndarray, tau: np.ndarray | float) -> np.ndarray:
+    """Whether duration tau is feasible from candidate a to b for joint j:
+    M (3, ..., m, m, n) = (t_min, gap_lo, gap_hi); tau broadcast on the left."""
+    tau = np.asarray(tau)[..., None, None, None]
+    return (M[0] <= tau) & ~((M[1] < tau) & (tau < M[2]))
+
+
+def _forward(M: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Rf[k] (K+1, m, n): candidates of via k reachable from the start."""
+    _, K, m, _, n = M.shape
+    R = np.empty((K + 1, m, n), dtype=bool)
+    R[0] = True
+    for k in range(K):
+        R[k + 1] = np.any(R[k][:, None, :] & _edge(M[:, k], tau[k]), axis=0)
+    return R
+
+
+def _backward(M: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Rb[k] (K+1, m, n): candidates of via k from which the goal is reachable."""
+    _, K, m, _, n = M.shape
+    R = np.empty((K + 1, m, n), dtype=bool)
+    R[K] = True
+    for k in range(K - 1, -1, -1):
+        R[k] = np.any(R[k + 1][None, :, :] & _edge(M[:, k], tau[k]), axis=1)
+    return R
+
+
+def _least(Mk: np.ndarray, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
+    """The least common duration of one segment given the reachable sets
+    ra (..., m, n) before and rb (..., m, n) after it: the smallest tau with,
+    for every joint, a pair (a, b) for which tau is feasible. Mk (3, m, m, n)."""
+    ok = ra[..., :, None, :] & rb[..., None, :, :]
+    t_min, lo, hi = Mk[0], Mk[1], Mk[2]
+    tau = np.max(np.min(np.where(ok, t_min, np.inf), axis=(-3, -2)), axis=-1)
+    for _ in range(2 * Mk.shape[-1] + 2):
+        t = tau[..., None, None, None]
+        nxt = np.where(t_min > t, t_min, np.where((lo < t) & (t < hi), hi, t))
+        new = np.max(np.min(np.where(ok, nxt, np.inf), axis=(-3, -2)), axis=-1)
+        if np.all(new <= tau):
+            break
+        tau = np.maximum(tau, new)
+    return tau
+
+
+def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
+    """Gauss–Seidel over tau_k and pair exchanges; tau (K,) stays feasible."""
+    K = M.shape[1]
+    sweeps = 0
+    for _ in range(SWEEPS):
+        before = float(tau.sum())
+        Rb = _backward(M, tau)
+        Rf = np.ones((M.shape[2], M.shape[4]), dtype=bool)
+        for k in range(K):  # forward sweep: exact least tau_k
+            tau[k] = min(tau[k], float(_least(M[:, k], Rf, Rb[k + 1])))
+            Rf = np.any(Rf[:, None, :] & _edge(M[:, k], tau[k]), axis=0)
+        Rf_all = _forward(M, tau)
+        for k in range(K - 2, -1, -1):  # pair exchange: raise tau_k, re-minimise tau_{k+1}
+            Rb = _backward(M, tau)
+            trial = tau[k] * np.array([1.0, 1.02, 1.05, 1.1, 1.2, 1.4])
+            Rk = np.any(Rf_all[k][None, :, None, :] & _edge(M[:, k], trial), axis=1)
+            nxt = _least(M[:, k + 1], Rk, np.broadcast_to(Rb[k + 2], Rk.shape))
+            best = int(np.argmin(trial + nxt))
+            if trial[best] + nxt[best] < tau[k] + tau[k + 1]:
+                tau[k], tau[k + 1] = trial[best], nxt[best]
+            Rf_all = _forward(M, tau)
+        sweeps += 1
+        if before - float(tau.sum()) <= 1e-12 * before:
+            break
+    return tau, sweeps
+
+
+def _read_back(M: np.ndarray, tau: np.ndarray, q: np.ndarray, v: np.ndarray,
+               V: np.ndarray) -> np.ndarray:
+    """One chain per joint meeting tau: candidate indices (W, n), each via's
+    candidate nearest the straight-line velocity among the admissible ones."""
+    _, K, _m, _, n = M.shape
+    Rf = _forward(M, tau)
+    pick = np.zeros((K + 1, n), dtype=int)
+    cols = np.arange(n)
+    for k in range(K - 1, 0, -1):
+        edge = _edge(M[:, k], tau[k])[:, pick[k + 1], cols]  # (m, n): a -> chosen b
+        ok = Rf[k] & edge
+        line = q[k + 1] - q[k - 1]
+        target = line / max(float(tau[k - 1] + tau[k]), 1e-300)
+        score = np.where(ok, np.abs(V[k] - target), np.inf)
+        score[0] = np.where(ok[0], score[0] - 1e-300, np.inf)  # prefer the current on ties
+        pick[k] = np.argmin(score, axis=0)
+    return pick
 
 
 def _initial_positions(q: np.ndarray, v: np.ndarray, free_q: np.ndarray,
@@ -119,15 +222,21 @@ def _candidates(q: np.ndarray, v: np.ndarray, vias: np.ndarray, free_q: np.ndarr
                 m: int) -> tuple[np.ndarray, np.ndarray]:
     """Candidate positions and velocities (P, m, n) for the vias."""
     qk, vk, fq, fv = q[vias], v[vias], free_q[vias], free_v[vias]
-    side = round(float(np.sqrt(m)))
+    side = max(1, int(np.sqrt(m)))
+    pad = m - side * side  # pad the 2-D grid with copies of the current state
+
+    def square(grid_x: np.ndarray) -> np.ndarray:
+        return np.concatenate((np.repeat(grid_x[..., :1], pad, -1), grid_x), axis=-1)
+
     xg = _grid(qk, lim.min_position, lim.max_position, width, m)
-    x_both = np.repeat(_grid(qk, lim.min_position, lim.max_position, width, side), side, -1)
+    x_both = square(np.repeat(_grid(qk, lim.min_position, lim.max_position, width, side),
+                              side, -1))
     both = fq & fv
     X = np.where(both[..., None], x_both, np.where(fq[..., None], xg, qk[..., None]))
     X = np.moveaxis(X, -1, -2)  # (P, m, n)
     vlo, vhi = velocity_window(X, lim)
     vg = _grid(vk, lim.min_velocity, lim.max_velocity, width, m)
-    v_both = np.tile(_grid(vk, lim.min_velocity, lim.max_velocity, width, side), side)
+    v_both = square(np.tile(_grid(vk, lim.min_velocity, lim.max_velocity, width, side), side))
     V = np.where(both[..., None], v_both, np.where(fv[..., None], vg, vk[..., None]))
     V = np.moveaxis(V, -1, -2)
     V = np.where(fv[:, None, :], np.clip(V, vlo, np.maximum(vlo, vhi)), V)
@@ -136,32 +245,3 @@ def _candidates(q: np.ndarray, v: np.ndarray, vias: np.ndarray, free_q: np.ndarr
     xhi = lim.max_position + V * V / (2.0 * lim.min_acceleration)
     X = np.where(fq[:, None, :] & ~fv[:, None, :], np.clip(X, xlo, np.maximum(xlo, xhi)), X)
     return X, V
-
-
-def _step(q: np.ndarray, v: np.ndarray, seg: np.ndarray, vias: np.ndarray,
-          free_q: np.ndarray, free_v: np.ndarray, lim: Limits, width: float,
-          m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One vectorised update of the given (mutually non-adjacent) vias."""
-    X, V = _candidates(q, v, vias, free_q, free_v, lim, width, m)
-    args = (lim.min_velocity, lim.max_velocity, lim.min_acceleration, lim.max_acceleration)
-    A = phase.min_time(q[vias - 1][:, None], v[vias - 1][:, None], X, V, *args)
-    B = phase.min_time(X, V, q[vias + 1][:, None], v[vias + 1][:, None], *args)
-    P, _, n = A.shape
-    tau = A.reshape(P, -1)  # thresholds (P, m n)
-    ok = A[:, None, :, :] <= tau[:, :, None, None]  # (P, mn, m, n)
-    best_b = np.min(np.where(ok, B[:, None], np.inf), axis=2)  # (P, mn, n)
-    total = tau + np.max(best_b, axis=-1)
-    t_star = tau[np.arange(P), np.argmin(total, axis=1)]  # (P,)
-    pick = np.argmin(np.where(t_star[:, None, None] >= A, B, np.inf), axis=1)  # (P, n)
-    rows = np.arange(P)[:, None]
-    cols = np.arange(n)[None, :]
-    q_new, v_new = q.copy(), v.copy()
-    q_new[vias] = X[rows, pick, cols]
-    v_new[vias] = V[rows, pick, cols]
-    seg_new = _segment_times(q_new, v_new, lim)
-    better = seg_new[vias - 1] + seg_new[vias] < seg[vias - 1] + seg[vias]
-    keep = vias[better]
-    q_out, v_out, seg_out = q.copy(), v.copy(), seg.copy()
-    q_out[keep], v_out[keep] = q_new[keep], v_new[keep]
-    seg_out[keep - 1], seg_out[keep] = seg_new[keep - 1], seg_new[keep]
-    return q_out, v_out, seg_out

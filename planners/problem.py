@@ -201,7 +201,7 @@ def _hand_waypoint(arm: Arm, hand: object, near: np.ndarray | None,
         rates = _vector(hand.get("angle_rates", [0.0] * 3), 3, f"{where}/angle_rates", False)
         return q, np.asarray(ik.resolved_rate(arm, q, vel, rates), dtype=float)
     except PhaseplanError as exc:
-        if not exc.pointer:
+        if not exc.pointer.startswith("/waypoints"):
             exc.pointer = where
         raise
 

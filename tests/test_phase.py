@@ -1,0 +1,173 @@
+"""One joint in the phase plane: closed-form cases, an independent LP check of
+minimum time and of the infeasible-duration gap, profiles of duration T."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from planners import phase
+
+
+def _random_cases(rng: np.random.Generator, n: int) -> tuple[np.ndarray, ...]:
+    vmax = rng.uniform(0.5, 3, n)
+    vmin = -vmax * rng.uniform(0.3, 1.5, n)
+    amax = rng.uniform(0.5, 10, n)
+    amin = -amax * rng.uniform(0.3, 1.5, n)
+    v0, v1 = rng.uniform(vmin, vmax), rng.uniform(vmin, vmax)
+    v0[::5] = 0
+    v1[::7] = 0
+    v0[::11] = vmax[::11]
+    v1[::13] = vmin[::13]
+    x1 = rng.normal(0, 1, n) * rng.choice([1e-9, 1e-3, 0.1, 1, 3], n)
+    x1[::17] = 0
+    return np.zeros(n), v0, x1, v1, vmin, vmax, amin, amax
+
+
+def _fmt(case: tuple[np.ndarray, ...], i: int) -> str:
+    names = ("x0", "v0", "x1", "v1", "vmin", "vmax", "amin", "amax")
+    return ", ".join(f"{k}={float(np.asarray(c)[i])!r}" for k, c in zip(names, case, strict=True))
+
+
+@pytest.mark.parametrize(("D", "a", "vmax", "expected"), [
+    (1.0, 2.0, 10.0, 2 * np.sqrt(1.0 / 2.0)),  # triangle
+    (4.0, 1.0, 1.0, 4.0 / 1.0 + 1.0 / 1.0),  # trapezoid: D/vmax + vmax/a
+    (-4.0, 1.0, 1.0, 5.0),  # the same backwards
+    (0.0, 1.0, 1.0, 0.0),  # zero-length move at rest
+])
+def test_rest_to_rest_closed_form(D: float, a: float, vmax: float, expected: float) -> None:
+    t = phase.min_time(0.0, 0.0, D, 0.0, -vmax, vmax, -a, a)
+    assert t == pytest.approx(expected, rel=1e-14, abs=1e-15)
+
+
+def test_asymmetric_acceleration_closed_form() -> None:
+    # accelerate at 2, brake at 0.5: D = vp²/4 + vp² = 1.25 vp²
+    D = 5.0
+    vp = np.sqrt(D / 1.25)
+    t = phase.min_time(0.0, 0.0, D, 0.0, -100, 100, -0.5, 2.0)
+    assert t == pytest.approx(vp / 2 + vp / 0.5, rel=1e-14)
+
+
+def test_overshoot_and_come_back() -> None:
+    # v0 = 2 towards a goal 0.1 ahead, a = 1: stop 2 ahead (2 s), come back 1.9 rest-to-rest
+    t = phase.min_time(0.0, 2.0, 0.1, 0.0, -10, 10, -1, 1)
+    assert t == pytest.approx(2.0 + 2 * np.sqrt(1.9), rel=1e-14)
+    # mirrored: negative velocity, negative move
+    t = phase.min_time(0.0, -2.0, -0.1, 0.0, -10, 10, -1, 1)
+    assert t == pytest.approx(2.0 + 2 * np.sqrt(1.9), rel=1e-14)
+
+
+def test_at_the_velocity_bound() -> None:
+    assert phase.min_time(0.0, 1.5, 3.0, 1.5, -1.5, 1.5, -2, 2) == pytest.approx(2.0, rel=1e-14)
+    # from the bound to rest: coast then brake (brake takes 0.75 s, 0.5625 m)
+    t = phase.min_time(0.0, 1.5, 3.0, 0.0, -1.5, 1.5, -2, 2)
+    assert t == pytest.approx((3.0 - 0.5625) / 1.5 + 0.75, rel=1e-14)
+
+
+def test_zero_length_moves() -> None:
+    # already there, moving at the wanted velocity: zero time
+    assert phase.min_time(0.0, 1.0, 0.0, 1.0, -1, 1, -1, 1) == 0.0
+    # at the goal but moving: brake (0.5 ahead, 1 s), come back rest-to-rest
+    t = phase.min_time(0.0, 1.0, 0.0, 0.0, -1, 1, -1, 1)
+    assert t == pytest.approx(1.0 + 2 * np.sqrt(0.5), rel=1e-14)
+
+
+def test_closed_form_equals_piecewise_family() -> None:
+    rng = np.random.default_rng(1)
+    case = _random_cases(rng, 100_000)
+    t_min, _, _ = phase.feasible_durations(phase.pieces(*case))
+    closed = phase.min_time(*case)
+    err = np.abs(t_min - closed) / (1 + closed)
+    i = int(np.argmax(err))
+    assert err[i] < 1e-12, _fmt(case, i)
+
+
+def _lp_feasible(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float,
+                 vmax: float, amin: float, amax: float, steps: int = 240) -> bool:
+    """Independent check: piecewise-constant accelerations on a uniform grid,
+    linear constraints, HiGHS. Feasible here implies feasible in truth."""
+    if T == 0:
+        return x0 == x1 and v0 == v1
+    h = T / steps
+    # v_k = v0 + h sum_{i<k} a_i ;  x(T) = x0 + v0 T + h² sum_i (steps - i - 1/2) a_i
+    lower = np.tril(np.ones((steps, steps))) * h
+    a_eq = np.vstack([np.full(steps, h), h * h * (steps - np.arange(steps) - 0.5)])
+    b_eq = np.array([v1 - v0, x1 - x0 - v0 * T])
+    a_ub = np.vstack([lower, -lower])
+    b_ub = np.concatenate([np.full(steps, vmax - v0), np.full(steps, v0 - vmin)])
+    res = linprog(np.zeros(steps), A_ub=a_ub, b_ub=b_ub, A_eq=a_eq, b_eq=b_eq,
+                  bounds=[(amin, amax)] * steps, method="highs")
+    return bool(res.status == 0)
+
+
+def test_minimum_time_against_lp() -> None:
+    rng = np.random.default_rng(2)
+    case = _random_cases(rng, 40)
+    t_min = phase.min_time(*case)
+    for i in range(40):
+        args = [float(c[i]) for c in case]
+        if t_min[i] < 1e-3:
+            continue
+        assert not _lp_feasible(t_min[i] * (1 - 2e-3), *args), _fmt(case, i)
+        lo, hi = phase.infeasible_interval(*args)
+        above = t_min[i] * (1 + 2e-2)
+        if lo < above < hi:
+            above = float(hi) * 1.02
+        assert _lp_feasible(above, *args), _fmt(case, i)
+
+
+def test_gap_exists_and_matches_lp() -> None:
+    # v0 = v1 = 1, a tiny move: fast (pass at speed) or slow (reverse): in between, nothing
+    args = (0.0, 1.0, 0.2, 1.0, -2.0, 2.0, -1.0, 1.0)
+    lo, hi = phase.infeasible_interval(*args)
+    t_min = phase.min_time(*args)
+    assert t_min < lo < hi
+    # forward branch ends at a bang-bang trough vt = sqrt(1 - 0.2) (t = 2 (1 - vt))
+    vt = np.sqrt(0.8)
+    assert lo == pytest.approx(2 * (1 - vt), rel=1e-12)
+    assert hi == pytest.approx(2 * (1 + vt), rel=1e-12)  # through -vt
+    assert not _lp_feasible(0.5 * (lo + hi), *args)
+    assert _lp_feasible(lo * 0.99, *args)
+    assert _lp_feasible(hi * 1.01, *args)
+
+
+def test_random_gaps_against_lp() -> None:
+    rng = np.random.default_rng(3)
+    case = _random_cases(rng, 20_000)
+    lo, hi = phase.infeasible_interval(*case)
+    wide = np.flatnonzero((hi - lo) > 0.05 * (1 + hi))[:12]
+    assert wide.size >= 5
+    for i in wide:
+        args = [float(c[i]) for c in case]
+        assert not _lp_feasible(0.5 * (lo[i] + hi[i]), *args), _fmt(case, int(i))
+        assert not _lp_feasible(lo[i] + 0.02 * (hi[i] - lo[i]), *args), _fmt(case, int(i))
+        assert _lp_feasible(hi[i] + 0.02 * (hi[i] - lo[i]), *args), _fmt(case, int(i))
+
+
+@pytest.mark.parametrize("factor", [0.0, 1e-9, 1e-3, 0.3, 2.0, 50.0])
+def test_profiles_of_duration_t_are_exact(factor: float) -> None:
+    rng = np.random.default_rng(4)
+    case = _random_cases(rng, 100_000)
+    x0, v0, x1, v1, vmin, vmax, amin, amax = case
+    p = phase.pieces(*case)
+    t_min, lo, hi = phase.feasible_durations(p)
+    T = t_min * (1 + factor) + factor
+    T = np.where((lo < T) & (hi > T), hi, T)
+    prof = phase.profile_from(p, T)
+    x, v = phase.end_state(x0, v0, prof)
+    scale = 1 + np.abs(x1) + np.abs(v0) * T + amax * T * T
+    err = np.maximum(np.abs(x - x1) / scale, np.abs(v - v1) / (vmax - vmin))
+    err = np.maximum(err, np.abs(prof.duration - T) / (1 + T))
+    i = int(np.argmax(err))
+    assert err[i] < 1e-12, _fmt(case, i) + f", T={T[i]!r}"
+    assert np.all((prof.t1 >= 0) & (prof.t2 >= 0) & (prof.t3 >= 0))
+    assert np.all((prof.vc <= vmax) & (prof.vc >= vmin))
+    assert np.all(np.isin(prof.a1, (amin, amax)) | (prof.t1 == 0))
+
+
+def test_profile_prefers_the_straight_line_velocity() -> None:
+    # rest to rest, long duration: the coast velocity is close to D/T
+    prof = phase.profile(10.0, 0.0, 0.0, 1.0, 0.0, -1, 1, -5, 5)
+    assert float(prof.vc) == pytest.approx(0.1, rel=0.01)
+    assert float(prof.t2) > 9.9

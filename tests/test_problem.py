@@ -1,0 +1,129 @@
+"""problem.build: defaults, limits, hand waypoints, and validation errors that
+name the waypoint, the joint, the value and the limit."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from dynamics import ik, kinematics, robots
+from dynamics.errors import InfeasibleProblem, InvalidRequest, UnreachablePose
+from planners import problem as pb
+
+ARM = robots.get("puma560")
+N = ARM.dof
+MID = 0.5 * (ARM.min_position + ARM.max_position)
+
+
+def _wps(*extra: dict[str, Any]) -> list[dict[str, Any]]:
+    return [{"q": MID.tolist()}, *extra, {"q": (MID + 0.1).tolist()}]
+
+
+def test_defaults() -> None:
+    prob = pb.build(ARM, _wps({"q": [None, *(MID[1:] + 0.05).tolist()]}))
+    start, via, goal = prob.waypoints
+    assert np.all(start.qd == 0) and np.all(goal.qd == 0)
+    assert np.all(via.free_qd) and via.free_q.tolist() == [True] + [False] * (N - 1)
+    assert np.allclose(prob.limits.max_velocity, ARM.max_velocity)
+    assert np.allclose(prob.limits.min_acceleration, -ARM.max_acceleration)
+
+
+def test_limits_override_and_scaling() -> None:
+    limits = {"max_velocity": [1.0] * N, "min_velocity": [-0.5] * N}
+    prob = pb.build(ARM, _wps(), limits, velocity_scaling=0.5, acceleration_scaling=0.25)
+    assert np.allclose(prob.limits.max_velocity, 0.5)
+    assert np.allclose(prob.limits.min_velocity, -0.25)
+    assert np.allclose(prob.limits.max_acceleration, 0.25 * ARM.max_acceleration)
+
+
+@pytest.mark.parametrize(("wps", "limits", "kw", "pointer"), [
+    ([{"q": MID.tolist()}], None, {}, "/waypoints"),
+    (_wps({"q": [0.0] * (N - 1)}), None, {}, "/waypoints/1/q"),
+    (_wps({"q": [0.0] * (N - 1) + [float("nan")]}), None, {}, f"/waypoints/1/q/{N - 1}"),
+    (_wps({"q": [0.0] * (N - 1) + [True]}), None, {}, f"/waypoints/1/q/{N - 1}"),
+    (_wps({"q": [0.0] * N, "qd": [0.0, "x"] + [0.0] * (N - 2)}), None, {}, "/waypoints/1/qd/1"),
+    ([{"q": [None, *MID[1:].tolist()]}, {"q": MID.tolist()}], None, {}, "/waypoints/0/q/0"),
+    (_wps({"q": [0.0] * N, "extra": 1}), None, {}, "/waypoints/1/extra"),
+    (_wps(), {"max_speed": [1.0] * N}, {}, "/limits/max_speed"),
+    (_wps(), {"max_velocity": [1.0] * (N - 1)}, {}, "/limits/max_velocity"),
+    (_wps(), {"max_velocity": [1.0, -1.0] + [1.0] * (N - 2)}, {}, "/limits/max_velocity/1"),
+    (_wps(), {"min_acceleration": [1.0] * N}, {}, "/limits/min_acceleration/0"),
+    (_wps(), None, {"velocity_scaling": 0.0}, "/options/velocity_scaling"),
+    (_wps(), None, {"acceleration_scaling": 1.5}, "/options/acceleration_scaling"),
+])
+def test_invalid_requests_name_the_field(wps: list[dict[str, Any]], limits: Any,
+                                         kw: dict[str, float], pointer: str) -> None:
+    with pytest.raises(InvalidRequest) as exc:
+        pb.build(ARM, wps, limits, **kw)
+    assert exc.value.pointer == pointer, str(exc.value)
+
+
+def test_position_outside_limits() -> None:
+    q = MID.copy()
+    q[2] = ARM.max_position[2] + 0.01
+    with pytest.raises(InvalidRequest) as exc:
+        pb.build(ARM, _wps({"q": q.tolist()}))
+    e = exc.value
+    assert e.pointer == "/waypoints/1/q/2"
+    assert e.values["waypoint"] == 1 and e.values["joint"] == 2
+    assert e.values["value"] == pytest.approx(q[2])
+    assert e.values["limit"] == pytest.approx(ARM.max_position[2])
+
+
+def test_velocity_above_limit() -> None:
+    qd = [0.0] * N
+    qd[4] = -1.01 * ARM.max_velocity[4]
+    with pytest.raises(InvalidRequest) as exc:
+        pb.build(ARM, [{"q": MID.tolist(), "qd": qd}, {"q": MID.tolist()}])
+    assert exc.value.pointer == "/waypoints/0/qd/4"
+    assert exc.value.values["limit"] == pytest.approx(-ARM.max_velocity[4])
+
+
+def test_braking_impossible_is_infeasible() -> None:
+    q = MID.copy()
+    q[0] = ARM.max_position[0] - 0.01  # 1 cm from the stop, moving towards it
+    qd = [0.0] * N
+    qd[0] = 0.9 * ARM.max_velocity[0]  # needs v²/(2a) = 0.32 rad to stop
+    with pytest.raises(InfeasibleProblem) as exc:
+        pb.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
+    assert exc.value.pointer == "/waypoints/0/qd/0"
+    # the same velocity away from the stop is fine at the start...
+    qd[0] = -qd[0]
+    pb.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
+    # ...but not at a via: it could not have been reached from rest (backward braking)
+    with pytest.raises(InfeasibleProblem):
+        pb.build(ARM, _wps({"q": q.tolist(), "qd": qd}))
+
+
+def test_velocity_window_is_the_braking_bound() -> None:
+    lim = pb.Limits.from_arm(ARM)
+    x = ARM.max_position - 0.02
+    lo, hi = pb.velocity_window(x, lim, backward=False)
+    assert np.allclose(hi, np.minimum(ARM.max_velocity, np.sqrt(2 * ARM.max_acceleration * 0.02)))
+    assert np.allclose(lo, -ARM.max_velocity)
+
+
+def test_hand_waypoint_uses_ik_nearest_previous() -> None:
+    q_goal = MID + np.array([0.2, -0.1, 0.1, 0.3, 0.2, -0.2])
+    hand = kinematics.hand_state(ARM, q_goal)
+    wps = [{"q": MID.tolist()},
+           {"hand": {"position": hand.position.tolist(), "angles": hand.angles.tolist(),
+                     "velocity": [0.01, 0.0, 0.0]}},
+           {"q": MID.tolist()}]
+    prob = pb.build(ARM, wps)
+    q = prob.waypoints[1].q
+    back = kinematics.hand_state(ARM, q)
+    assert np.allclose(back.position, hand.position, atol=1e-9)
+    assert np.allclose(q, ik.solve(ARM, hand.position, hand.angles, near=MID)[0])
+    # the resolved-rate velocity reproduces the hand velocity
+    jac = kinematics.hand_coordinates_jacobian(ARM, q)
+    assert np.allclose(jac @ prob.waypoints[1].qd, [0.01, 0, 0, 0, 0, 0], atol=1e-9)
+
+
+def test_unreachable_hand_waypoint_has_a_pointer() -> None:
+    wps = [{"q": MID.tolist()}, {"hand": {"position": [9.0, 9.0, 9.0], "angles": [0, 0, 0]}}]
+    with pytest.raises(UnreachablePose) as exc:
+        pb.build(ARM, wps)
+    assert exc.value.pointer == "/waypoints/1/hand"
