@@ -99,7 +99,7 @@ def test_solutions_are_shifted_by_two_pi_into_the_limits() -> None:
 @pytest.mark.parametrize("name", ["ur5", "panda"])
 def test_numeric_ik_round_trip(name: str, rng: np.random.Generator) -> None:
     arm = robots.get(name)
-    qs = random_q(arm, rng, 60)
+    qs = random_q(arm, rng, 100)
     hs = K.hand_state(arm, qs)
     for k, q in enumerate(qs):
         near = None if k % 2 else np.clip(q + rng.normal(0, 0.05, arm.dof), arm.min_position,
