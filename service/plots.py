@@ -52,8 +52,12 @@ def _figure(rows: int, cols: int) -> Any:
     matplotlib.use("Agg", force=True)
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(2.7 * cols, 2.1 * rows + 0.4), layout="constrained")
+    height = 2.1 * rows + 0.6
+    fig = Figure(figsize=(2.7 * cols, height))
     axes = fig.subplots(rows, cols, squeeze=False)
+    # fixed margins: constrained layout costs more than the drawing itself
+    fig.subplots_adjust(left=0.35 / cols, right=0.99, bottom=0.45 / height,
+                        top=1 - 0.55 / height, wspace=0.4, hspace=0.4)
     return fig, axes
 
 
@@ -118,16 +122,20 @@ def phase_figure(stored: dict[str, Any]) -> Any:
             x0, x1 = lim["min_position"][j], lim["max_position"][j]
             vmax2, vmin2 = lim["max_velocity"][j] ** 2, -(lim["min_velocity"][j] ** 2)
             ax.plot([x0, x1, x1, x0, x0], [vmin2, vmin2, vmax2, vmax2, vmin2], "k--", lw=0.7)
+        xs, ys = [], []
         for m, p in plans.items():
             _, q, qd, _ = p.trajectory().sample(max(p.duration, 1e-9) / SAMPLES)
-            ax.plot(q[:, j], qd[:, j] * np.abs(qd[:, j]), color=COLORS.get(m), lw=1.2, label=m)
-            sq = np.array([s.q[j] for s in p.segments] + [p.trajectory().at_time(p.duration)[0][j]])
-            sv = np.array([s.qd[j] for s in p.segments] +
-                          [p.trajectory().at_time(p.duration)[1][j]])
-            ax.plot(sq, sv * np.abs(sv), "o", color=COLORS.get(m), ms=3)
-            if m == "switching" and "max_acceleration" in lim:
-                _accel_lines(ax, sq, sv * np.abs(sv), lim["max_acceleration"][j],
-                             lim.get("min_acceleration", -lim["max_acceleration"])[j])
+            y = qd[:, j] * np.abs(qd[:, j])
+            ax.plot(q[:, j], y, color=COLORS.get(m), lw=1.2, label=m)
+            xs.append(q[:, j])
+            ys.append(y)
+            if m == "switching":  # the switching points
+                sq = np.array([s.q[j] for s in p.segments])
+                sv = np.array([s.qd[j] for s in p.segments])
+                ax.plot(sq, sv * np.abs(sv), "o", color=COLORS[m], ms=3)
+        _zoom(ax, np.concatenate(xs), np.concatenate(ys))
+        if "switching" in plans:
+            _accel_lines(ax, plans["switching"], j)
         ax.set_title(names[j], fontsize=9)
         ax.set_xlabel("q", fontsize=8)
         ax.set_ylabel("v²·sign(v)", fontsize=8)
@@ -140,16 +148,34 @@ def phase_figure(stored: dict[str, Any]) -> Any:
     return fig
 
 
-def _accel_lines(ax: Any, x: np.ndarray, y: np.ndarray, amax: float, amin: float) -> None:
-    """Lines of constant acceleration (slope 2a on this plane) through each point."""
-    span = float(np.ptp(x)) or 0.1
-    for xi, yi in zip(x, y, strict=True):
-        for a in (amax, amin):
-            xs = np.array([xi - span, xi + span])
-            ax.plot(xs, yi + 2 * a * (xs - xi), color="0.75", lw=0.5, zorder=0)
+def _zoom(ax: Any, x: np.ndarray, y: np.ndarray) -> None:
+    """View the trajectory with a margin (the limit box shows where it is near)."""
+    xspan = float(np.ptp(x)) or 0.1
     yspan = float(np.ptp(y)) or 0.1
-    ax.set_xlim(float(np.min(x)) - 0.3 * span, float(np.max(x)) + 0.3 * span)
-    ax.set_ylim(float(np.min(y)) - 0.3 * yspan, float(np.max(y)) + 0.3 * yspan)
+    ax.set_xlim(float(x.min()) - 0.25 * xspan, float(x.max()) + 0.25 * xspan)
+    ax.set_ylim(float(y.min()) - 0.25 * yspan, float(y.max()) + 0.25 * yspan)
+
+
+def _accel_lines(ax: Any, plan: Plan, j: int) -> None:
+    """The constant-acceleration line each accelerating segment lies on (slope
+    2·q̈ on this plane: y = y0 + 2·q̈·(q - q0)), extended across the view; the
+    switching points are where consecutive lines meet."""
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    seen: set[tuple[float, float]] = set()
+    for s in plan.segments:
+        a = float(s.qdd[j])
+        if abs(a) < 1e-12:
+            continue
+        q, v = float(s.q[j]), float(s.qd[j])
+        key = (round(a, 9), round(v * abs(v) - 2 * a * q, 9))
+        if key in seen:
+            continue
+        seen.add(key)
+        xs = np.array([x0, x1])
+        ax.plot(xs, v * abs(v) + 2 * a * (xs - q), color="0.8", lw=0.6, zorder=0)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
 
 
 def render(stored: dict[str, Any], kind: str = "time", fmt: str = "png") -> bytes:

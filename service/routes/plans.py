@@ -10,6 +10,8 @@ bad request is a 4xx at once, never a failed job.
 
 from __future__ import annotations
 
+from collections import OrderedDict
+from collections.abc import Callable
 from typing import Any, Literal
 
 from fastapi import APIRouter, Query, Request, Response
@@ -131,12 +133,27 @@ def trajectory(plan_id: str, request: Request,
 PlotKind = Literal["time", "phase"]
 
 
+_RENDERED: OrderedDict[tuple[str, str, str], bytes] = OrderedDict()
+_RENDER_CACHE = 32  # stored plans never change, so a rendering can be reused
+
+
+def _cached(key: tuple[str, str, str], make: Callable[[], bytes]) -> bytes:
+    if key in _RENDERED:
+        _RENDERED.move_to_end(key)
+        return _RENDERED[key]
+    data = make()
+    _RENDERED[key] = data
+    while len(_RENDERED) > _RENDER_CACHE:
+        _RENDERED.popitem(last=False)
+    return data
+
+
 def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
     from service import plots
 
     stored = _stored(request, plan_id)
     _method(stored, None)
-    data = plots.render(stored, kind, fmt)
+    data = _cached((plan_id, kind, fmt), lambda: plots.render(stored, kind, fmt))
     return Response(data, media_type="image/png" if fmt == "png" else "image/svg+xml")
 
 
@@ -161,7 +178,9 @@ def view(plan_id: str, request: Request) -> HTMLResponse:
     """One self-contained HTML page: plots, comparison table, segments."""
     from service import view as view_mod
 
-    return HTMLResponse(view_mod.page(_stored(request, plan_id)))
+    stored = _stored(request, plan_id)
+    return HTMLResponse(_cached((plan_id, "view", "html"),
+                                lambda: view_mod.page(stored).encode()).decode())
 
 
 
