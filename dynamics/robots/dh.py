@@ -8,7 +8,7 @@ Prismatic: q = d (``d`` in the table is an offset added to q).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -44,7 +44,7 @@ class DHLink:
     com: tuple[float, float, float] = (0.0, 0.0, 0.0)
     inertia: tuple[float, ...] = (0.0, 0.0, 0.0)  # (Ixx, Iyy, Izz) or 9 values
     limits: JointLimits | None = None
-    drive: Drive = Drive()
+    drive: Drive = field(default_factory=Drive)
     name: str = ""
 
 
