@@ -69,15 +69,17 @@ def plot(logs: Sequence[Log], path: str) -> str:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for log in logs:
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    colors = plt.get_cmap("tab20").colors
+    for i, log in enumerate(logs):
         ax.semilogy(log.times, np.maximum(np.abs(log.error).max(axis=1), 1e-12),
-                    label=log.controller)
+                    label=log.controller, color=colors[(2 * i) % 20 + (2 * i) // 20],
+                    linestyle="-" if i < 10 else "--")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("max |q_plan − q| (rad or m)")
     ax.set_title("tracking error")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
