@@ -41,7 +41,9 @@ from planners.problem import Limits, Problem, velocity_window
 LEVELS = 3
 CANDIDATES = 9
 SHRINK = 0.25
-SWEEPS = 3
+SWEEPS = 1
+#: Trial factors for tau_k in the pair exchange.
+EXCHANGE = np.array([1.0, 1.02, 1.05, 1.1, 1.2, 1.4])
 
 
 def choose(problem: Problem, levels: int = LEVELS,
@@ -67,10 +69,10 @@ def choose(problem: Problem, levels: int = LEVELS,
                             np.broadcast_to(q[-1], X[:1].shape)))
         V = np.concatenate((np.broadcast_to(v[0], V[:1].shape), V,
                             np.broadcast_to(v[-1], V[:1].shape)))
-        p = phase.pieces(X[:-1, :, None], V[:-1, :, None], X[1:, None], V[1:, None],
-                         lim.min_velocity, lim.max_velocity, lim.min_acceleration,
-                         lim.max_acceleration)
-        M = np.stack(phase.feasible_durations(p))  # (3, K, m, m, n): t_min, gap_lo, gap_hi
+        args = (X[:-1, :, None], V[:-1, :, None], X[1:, None], V[1:, None], lim.min_velocity,
+                lim.max_velocity, lim.min_acceleration, lim.max_acceleration)
+        M = np.stack((phase.min_time(*args), *phase.infeasible_interval(*args)))
+        # (3, K, m, m, n): t_min, gap_lo, gap_hi
         tau, sweeps = _descend(M, seg.copy())
         info["sweeps"] += sweeps
         pick = _read_back(M, tau, q, v, V)
@@ -140,16 +142,16 @@ def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
         for k in range(K):  # forward sweep: exact least tau_k
             tau[k] = min(tau[k], float(_least(M[:, k], Rf, Rb[k + 1])))
             Rf = np.any(Rf[:, None, :] & _edge(M[:, k], tau[k]), axis=0)
-        Rf_all = _forward(M, tau)
+        Rf_all = _forward(M, tau)  # valid below k while k decreases
+        Rb = _backward(M, tau)  # kept valid above k incrementally
         for k in range(K - 2, -1, -1):  # pair exchange: raise tau_k, re-minimise tau_{k+1}
-            Rb = _backward(M, tau)
-            trial = tau[k] * np.array([1.0, 1.02, 1.05, 1.1, 1.2, 1.4])
+            trial = tau[k] * EXCHANGE
             Rk = np.any(Rf_all[k][None, :, None, :] & _edge(M[:, k], trial), axis=1)
             nxt = _least(M[:, k + 1], Rk, np.broadcast_to(Rb[k + 2], Rk.shape))
             best = int(np.argmin(trial + nxt))
             if trial[best] + nxt[best] < tau[k] + tau[k + 1]:
                 tau[k], tau[k + 1] = trial[best], nxt[best]
-            Rf_all = _forward(M, tau)
+            Rb[k + 1] = np.any(Rb[k + 2][None, :, :] & _edge(M[:, k + 1], tau[k + 1]), axis=1)
         sweeps += 1
         if before - float(tau.sum()) <= 1e-12 * before:
             break

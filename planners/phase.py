@@ -177,9 +177,36 @@ def infeasible_interval(x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLi
                         vmin: ArrayLike, vmax: ArrayLike, amin: ArrayLike,
                         amax: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """The open interval of durations above the minimum with no profile
-    (gap_lo, gap_hi); empty (gap_lo == gap_hi) when there is none."""
-    _, lo, hi = feasible_durations(pieces(x0, v0, x1, v1, vmin, vmax, amin, amax))
-    return lo, hi
+    (gap_lo, gap_hi); empty (gap_lo == gap_hi == 0) when there is none.
+
+    Closed form: a gap needs v0, v1 of one sign, say > 0, and a move too short
+    to stop and start again (c = D - v0²/(2|amin|) - v1²/(2 amax) < 0). Near
+    vc = 0 the distance left for a coast is c + k vc², k = 1/(2|amin|) +
+    1/(2 amax), so the bang-bang troughs are vc = ±u, u = sqrt(-c/k). If
+    u <= min(v0, v1) the forward profiles end at trough +u and the reversing
+    ones start at trough -u (or at a coast at vmin when u > |vmin|)."""
+    up = _gap_positive(*(np.asarray(a, dtype=float) for a in (x0, v0, x1, v1, vmin, amin, amax)))
+    down = _gap_positive(*(-np.asarray(a, dtype=float)
+                           for a in (x0, v0, x1, v1, vmax, amax, amin)))
+    return np.maximum(up[0], down[0]), np.maximum(up[1], down[1])
+
+
+def _gap_positive(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
+                  vmin: np.ndarray, amin: np.ndarray,
+                  amax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The gap for v0, v1 > 0 (zeros elsewhere)."""
+    b = -amin
+    k = 0.5 / b + 0.5 / amax
+    c = (x1 - x0) - 0.5 * v0 * v0 / b - 0.5 * v1 * v1 / amax
+    u = np.sqrt(np.maximum(-c / k, 0.0))
+    lo = (v0 - u) / b + (v1 - u) / amax
+    w = np.maximum(u, 0.0)
+    reverse = (v0 + w) / b + (v1 + w) / amax
+    with np.errstate(divide="ignore", invalid="ignore"):
+        coast = ((v0 - vmin) / b + (v1 - vmin) / amax + (c + k * vmin * vmin) / vmin)
+    hi = np.where(u <= -vmin, reverse, coast)
+    gap = (v0 > 0) & (v1 > 0) & (c < 0) & (u <= np.minimum(v0, v1)) & (hi > lo)
+    return np.where(gap, lo, 0.0), np.where(gap, hi, 0.0)
 
 
 def profile(T: ArrayLike, x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLike,

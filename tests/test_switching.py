@@ -1,0 +1,165 @@
+"""The switching planner: exact time optimality on 2-point problems (checked
+by an independent LP), lower bounds, free vias never worse than stopping and
+close to a local polish, random problems through the independent verifier."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+from benchmarks.soak import random_request, run_request
+from dynamics import kinematics, robots
+from planners import freevia, phase, switching
+from planners import problem as pb
+from planners.verify import verify
+from tests.test_phase import _lp_feasible
+
+PUMA = robots.get("puma560")
+
+
+def _two_point(rng: np.random.Generator) -> pb.Problem:
+    lim = pb.Limits.from_arm(PUMA)
+    wps = []
+    for i in range(2):
+        q = rng.uniform(lim.min_position, lim.max_position)
+        lo, hi = pb.velocity_window(q, lim, backward=i > 0)
+        wps.append({"q": q.tolist(), "qd": rng.uniform(lo, hi).tolist()})
+    return pb.build(PUMA, wps)
+
+
+def test_two_point_is_exactly_time_optimal_against_lp() -> None:
+    rng = np.random.default_rng(10)
+    for trial in range(6):
+        prob = _two_point(rng)
+        plan = switching.plan(prob)
+        assert verify(plan, prob).ok
+        T = plan.duration
+        a, b = prob.waypoints
+        lim = prob.limits
+        args = [(float(a.q[j]), float(a.qd[j]), float(b.q[j]), float(b.qd[j]),
+                 float(lim.min_velocity[j]), float(lim.max_velocity[j]),
+                 float(lim.min_acceleration[j]), float(lim.max_acceleration[j]))
+                for j in range(prob.dof)]
+        # slightly faster is impossible for at least one joint ...
+        assert not all(_lp_feasible(T * (1 - 3e-3), *x) for x in args), f"trial {trial}"
+        # ... and the plan's duration itself is possible for every joint (LP, a bit above)
+        assert all(_lp_feasible(T * (1 + 3e-3), *x) for x in args
+                   if not (phase.infeasible_interval(*x)[0] < T * (1 + 3e-3)
+                           < phase.infeasible_interval(*x)[1])), f"trial {trial}"
+
+
+def test_duration_never_below_per_joint_minimum() -> None:
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        prob = _two_point(rng)
+        plan = switching.plan(prob)
+        a, b = prob.waypoints
+        lim = prob.limits
+        t = phase.min_time(a.q, a.qd, b.q, b.qd, lim.min_velocity, lim.max_velocity,
+                           lim.min_acceleration, lim.max_acceleration)
+        assert plan.duration >= t.max() * (1 - 1e-12)
+        lo, hi = phase.infeasible_interval(a.q, a.qd, b.q, b.qd, lim.min_velocity,
+                                           lim.max_velocity, lim.min_acceleration,
+                                           lim.max_acceleration)
+        assert not np.any((lo < plan.duration) & (plan.duration < hi))
+
+
+def test_synchronized_segments_have_constant_acceleration() -> None:
+    prob = pb.build(PUMA, [{"q": [0, 0, 0, 0, 0, 0]}, {"q": [0.5, -0.3, 0.2, 1, -1, 0.1]}])
+    plan = switching.plan(prob)
+    assert plan.ok and verify(plan, prob).ok
+    # rest-to-rest: each joint switches at most twice -> at most 2n + 1 pieces
+    assert 3 <= len(plan.segments) <= 2 * prob.dof + 1
+    for s in plan.segments:
+        assert np.all(np.isin(s.qdd, np.concatenate([prob.limits.min_acceleration,
+                                                     prob.limits.max_acceleration, [0.0]])))
+
+
+def _free_problem(seed: int) -> pb.Problem:
+    rng = np.random.default_rng(seed)
+    lim = pb.Limits.from_arm(PUMA)
+    wps = [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()} for _ in range(4)]
+    return pb.build(PUMA, wps)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_free_vias_beat_stopping_and_a_local_polish(seed: int) -> None:
+    prob = _free_problem(seed)
+    plan = switching.plan(prob)
+    assert verify(plan, prob).ok
+    stop = plan.info["search"]["stop_duration"]
+    assert plan.duration < stop
+    # independent local polish: Nelder–Mead on the via velocities from our answer
+    q = np.stack([w.q for w in prob.waypoints])
+    v = np.array([plan.trajectory().at_time(t)[1] for t in plan.waypoint_times])
+    lim = prob.limits
+
+    def total(x: np.ndarray) -> float:
+        vv = v.copy()
+        vv[1:-1] = np.clip(x.reshape(-1, prob.dof), lim.min_velocity, lim.max_velocity)
+        lo, hi = pb.velocity_window(q[1:-1], lim)
+        if np.any(vv[1:-1] < lo) or np.any(vv[1:-1] > hi):
+            return 1e9
+        return float(freevia._segment_times(q, vv, lim).sum())
+
+    res = minimize(total, v[1:-1].ravel(), method="Nelder-Mead",
+                   options={"maxfev": 3000, "xatol": 1e-6, "fatol": 1e-9})
+    assert plan.duration <= res.fun * 1.01, (plan.duration, res.fun)
+
+
+def test_free_positions_stay_within_limits_and_help() -> None:
+    rng = np.random.default_rng(5)
+    lim = pb.Limits.from_arm(PUMA)
+    qs = [rng.uniform(lim.min_position, lim.max_position) for _ in range(3)]
+    fixed = pb.build(PUMA, [{"q": q.tolist()} for q in qs])
+    via = [None, *qs[1][1:].tolist()]
+    free = pb.build(PUMA, [{"q": qs[0].tolist()}, {"q": via}, {"q": qs[2].tolist()}])
+    p_fixed, p_free = switching.plan(fixed), switching.plan(free)
+    assert verify(p_free, free).ok
+    assert p_free.duration <= p_fixed.duration * (1 + 1e-12)
+
+
+def test_hand_waypoint_plan() -> None:
+    q_mid = np.array([0.3, 0.5, -0.8, 0.2, 0.6, -0.4])
+    hand = kinematics.hand_state(PUMA, q_mid)
+    prob = pb.build(PUMA, [{"q": [0.0] * 6},
+                           {"hand": {"position": hand.position.tolist(),
+                                     "angles": hand.angles.tolist()}},
+                           {"q": [0.1] * 6}])
+    plan = switching.plan(prob)
+    assert verify(plan, prob).ok
+    q_at = plan.trajectory().at_time(plan.waypoint_times[1])[0]
+    assert np.allclose(kinematics.hand_state(PUMA, q_at).position, hand.position, atol=1e-9)
+
+
+def test_path_deviation_is_reported_and_measured() -> None:
+    prob = _free_problem(3)
+    plan = switching.plan(prob)
+    dev = plan.info["path_deviation"]
+    # an independent fine sampling of the plan finds at least the reported deviation
+    q = np.stack([w.q for w in prob.waypoints])
+    times, pts, _, _ = plan.trajectory().sample(plan.duration / 4000)
+    worst = 0.0
+    for k in range(len(q) - 1):
+        sel = (times >= plan.waypoint_times[k]) & (times <= plan.waypoint_times[k + 1])
+        d = q[k + 1] - q[k]
+        s = np.clip((pts[sel] - q[k]) @ d / (d @ d), 0, 1)
+        worst = max(worst, float(np.max(np.linalg.norm(pts[sel] - q[k] - s[:, None] * d,
+                                                       axis=1))))
+    assert 0.0 < dev["max"] <= worst * (1 + 1e-9)
+    assert dev["max"] >= 0.8 * worst
+
+
+def test_random_problems_verify() -> None:
+    """Seeded random problems (mixed velocities, asymmetric limits, tiny moves,
+    near-duplicates, free joints, hand waypoints) all verify at 1e-9."""
+    failures = []
+    for k in range(1500):
+        req = random_request(np.random.default_rng([12345, k]))
+        ok, msg, _ = run_request(req)
+        if not ok:
+            failures.append(f"[12345, {k}]: {msg}\n{json.dumps(req)}")
+    assert not failures, "\n".join(failures[:3])
