@@ -70,7 +70,7 @@ def plot(logs: Sequence[Log], path: str) -> str:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(9, 4.5))
-    colors = plt.get_cmap("tab20").colors
+    colors = [plt.get_cmap("tab20")(i) for i in range(20)]
     for i, log in enumerate(logs):
         ax.semilogy(log.times, np.maximum(np.abs(log.error).max(axis=1), 1e-12),
                     label=log.controller, color=colors[(2 * i) % 20 + (2 * i) // 20],
