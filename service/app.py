@@ -17,12 +17,10 @@ from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI, Request
-from fastapi.openapi.docs import get_swagger_ui_html
-from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse
-from fastapi.staticfiles import StaticFiles
+from fastapi.responses import JSONResponse, PlainTextResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service import errors, userarms
+from service import docs, errors, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
 from service.routes import dynamics, jobs, kinematics, plans, robots
@@ -127,25 +125,6 @@ class MetricsMiddleware:
                                          time.perf_counter() - start)
 
 
-def _docs(app: FastAPI) -> None:
-    from swagger_ui_bundle import swagger_ui_path
-
-    app.mount("/static/swagger", StaticFiles(directory=str(swagger_ui_path)), name="swagger")
-
-    @app.get("/docs", include_in_schema=False)
-    def docs() -> HTMLResponse:
-        return get_swagger_ui_html(openapi_url="/openapi.json", title="phaseplan API",
-                                   swagger_js_url="/static/swagger/swagger-ui-bundle.js",
-                                   swagger_css_url="/static/swagger/swagger-ui.css",
-                                   swagger_favicon_url="/static/swagger/favicon-32x32.png")
-
-    @app.get("/redoc", include_in_schema=False)
-    def redoc() -> HTMLResponse:
-        from service import reference
-
-        return HTMLResponse(reference.page(app.openapi()))
-
-
 def _meta_routes(app: FastAPI) -> None:
     @app.get("/health", response_model=Health, tags=["service"])
     def health() -> Health:
@@ -246,7 +225,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     for r in (robots, kinematics, dynamics, plans, jobs):
         app.include_router(r.router)
     _meta_routes(app)
-    _docs(app)
+    docs.install(app)
     app.add_middleware(GuardMiddleware, settings=settings)
     app.add_middleware(MetricsMiddleware, metrics=metrics)
     return app

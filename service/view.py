@@ -51,6 +51,12 @@ def _comparison(comp: dict[str, Any]) -> str:
         return "<p>(no comparison)</p>"
     rows = []
     for key, val in comp.items():
+        if isinstance(val, list) and val and all(isinstance(v, dict) for v in val):
+            cols = list(dict.fromkeys(c for v in val for c in v))
+            rows.append("<tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cols) + "</tr>")
+            rows += ["<tr>" + "".join(f"<td>{_fmt(v.get(c, ''))}</td>" for c in cols) + "</tr>"
+                     for v in val]
+            continue
         if isinstance(val, dict) and all(isinstance(v, dict) for v in val.values()) and val:
             cols = sorted({c for v in val.values() for c in v})
             rows.append(f"<tr><th>{html.escape(key)}</th>" +
