@@ -75,7 +75,7 @@ def _measure(problems: list[pb.Problem], methods: dict[str, Callable[..., Plan]]
     for prob in problems:
         ref, _ = _timed(lambda prob=prob: switching.plan(prob), 1)
         for name, fn in methods.items():
-            plan, t = _timed(lambda fn=fn, prob=prob: fn(prob, ref), repeat)
+            plan, t = _timed(lambda fn=fn, prob=prob, ref=ref: fn(prob, ref), repeat)
             rep = verify(plan, prob)
             out[name].append({"time": t, "duration": plan.duration if plan.ok else np.nan,
                               "rel": plan.duration / ref.duration - 1 if plan.ok else np.nan,
