@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -73,9 +74,9 @@ def _measure(problems: list[pb.Problem], methods: dict[str, Callable[..., Plan]]
              repeat: int) -> dict[str, list[dict[str, Any]]]:
     out: dict[str, list[dict[str, Any]]] = {k: [] for k in methods}
     for prob in problems:
-        ref, _ = _timed(lambda prob=prob: switching.plan(prob), 1)
+        ref = switching.plan(prob)
         for name, fn in methods.items():
-            plan, t = _timed(lambda fn=fn, prob=prob, ref=ref: fn(prob, ref), repeat)
+            plan, t = _timed(partial(fn, prob, ref), repeat)
             rep = verify(plan, prob)
             out[name].append({"time": t, "duration": plan.duration if plan.ok else np.nan,
                               "rel": plan.duration / ref.duration - 1 if plan.ok else np.nan,
