@@ -17,9 +17,19 @@ import numpy as np
 
 from servo.simulate import Log
 
+SERIES_POINTS = 400
+
+
+def series(log: Log, points: int = SERIES_POINTS) -> dict[str, list[float]]:
+    """max-over-joints |error| against time, thinned to at most ``points``."""
+    step = max(1, -(-len(log.times) // points))
+    err = np.abs(log.error).max(axis=1)
+    return {"times": log.times[::step].tolist(), "max_error": err[::step].tolist()}
+
 
 def summarize(log: Log) -> dict[str, Any]:
-    """The statistics of one run as JSON-ready values."""
+    """The statistics of one run as JSON-ready values (``error_series``: the
+    thinned error against time that :func:`plot` draws)."""
     err = np.abs(log.error)
     ctl_total = float(np.sum(log.controller_seconds))
     dt = float(log.times[1] - log.times[0]) if log.times.size > 1 else 0.0
@@ -38,6 +48,7 @@ def summarize(log: Log) -> dict[str, Any]:
         "controller_real_time_factor": log.motion_seconds / max(ctl_total, 1e-12),
         "motion_seconds": log.motion_seconds,
         "wall_seconds": log.wall_seconds,
+        "error_series": series(log),
     }
     out.update(log.extra)
     return out
@@ -62,8 +73,17 @@ def table(rows: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def plot(logs: Sequence[Log], path: str) -> str:
-    """Draw max-over-joints |tracking error| against time for each run (PNG)."""
+def _curves(source: Sequence[Log] | dict[str, Any]) -> list[tuple[str, Any, Any]]:
+    if isinstance(source, dict):  # a client.run or client.compare report
+        rows = source.get("controllers") or [source["report"]]
+        return [(r["controller"], np.asarray(r["error_series"]["times"]),
+                 np.asarray(r["error_series"]["max_error"])) for r in rows]
+    return [(log.controller, log.times, np.abs(log.error).max(axis=1)) for log in source]
+
+
+def plot(source: Sequence[Log] | dict[str, Any], path: str) -> str:
+    """Draw max-over-joints |tracking error| against time (PNG at ``path``) for
+    each run: a list of logs, or a report from ``client.run``/``compare``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -71,9 +91,9 @@ def plot(logs: Sequence[Log], path: str) -> str:
 
     fig, ax = plt.subplots(figsize=(9, 4.5))
     colors = [plt.get_cmap("tab20")(i) for i in range(20)]
-    for i, log in enumerate(logs):
-        ax.semilogy(log.times, np.maximum(np.abs(log.error).max(axis=1), 1e-12),
-                    label=log.controller, color=colors[(2 * i) % 20 + (2 * i) // 20],
+    for i, (name, times, err) in enumerate(_curves(source)):
+        ax.semilogy(times, np.maximum(err, 1e-12), label=name,
+                    color=colors[(2 * i) % 20 + (2 * i) // 20],
                     linestyle="-" if i < 10 else "--")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("max |q_plan − q| (rad or m)")

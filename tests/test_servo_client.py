@@ -92,3 +92,20 @@ def test_bad_input_is_reported(server: str) -> None:
     with pytest.raises(PhaseplanError) as unreachable:
         client.run(f"http://127.0.0.1:{_free_port()}", "puma560", "exact")
     assert unreachable.value.pointer == "/url"
+
+
+def test_cli_servo_prints_a_json_report_and_plots(server: str, tmp_path: Path) -> None:
+    import json
+
+    req = tmp_path / "req.json"
+    req.write_text(json.dumps(client.default_request(robots.get("puma560"), seed=5)))
+    png = tmp_path / "cli.png"
+    done = subprocess.run([str(Path(sys.executable).parent / "phaseplan"), "servo", "--url",
+                           server, "--robot", "puma560", "--controller", "predictor-corrector",
+                           "--plot", str(png), str(req)], capture_output=True, text=True,
+                          timeout=120, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = json.loads(done.stdout)
+    assert out["report"]["controller"] == "predictor-corrector"
+    assert out["report"]["max_error_overall"] < 1e-2
+    assert png.read_bytes()[:4] == b"\x89PNG"
