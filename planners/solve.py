@@ -120,15 +120,17 @@ def build_problem(arm: Arm, request: dict[str, Any]) -> problem.Problem:
 
 
 def _run_method(method: str, prob: problem.Problem, warm: Plan | None,
-                time_limit: float) -> Plan:
+                opts: dict[str, Any]) -> Plan:
     """One planner; a failure becomes a non-ok Plan, never an exception."""
     start = time.perf_counter()
     try:
         if method == "switching":
             return switching.plan(prob)
         if method == "optimal":
-            return optimal.plan(prob, warm_start=warm, time_limit=time_limit)
-        return topp.plan(prob, reference=warm, path=None)
+            return optimal.plan(prob, warm_start=warm,
+                                time_limit=float(opts.get("allowed_planning_time", 10.0)))
+        return topp.plan(prob, reference=warm, path=str(opts.get("topp_path", "linear")),
+                         gridpoints=int(opts.get("topp_gridpoints", 100)))
     except PhaseplanError as exc:
         status = ("infeasible" if isinstance(exc, InfeasibleProblem)
                   else "timeout" if isinstance(exc, SolverTimeout) else "failed")
@@ -180,16 +182,15 @@ def solve(arm: Arm, request: dict[str, Any]) -> PlanResult:
             np.asarray(payload.get("inertia", [0, 0, 0]), dtype=float)))
     prob = build_problem(arm, request)
     methods = [m for m in METHODS if m in request.get("methods", ["switching"])]
-    time_limit = float(opts.get("allowed_planning_time", 10.0))
     plans: dict[str, Plan] = {}
     # switching always runs: it is cheap and warm-starts / guides the baselines.
-    first = _run_method("switching", prob, None, time_limit)
+    first = _run_method("switching", prob, None, opts)
     warm = first if first.ok else None
     if "switching" in methods:
         plans["switching"] = first
     for m in methods:
         if m != "switching":
-            plans[m] = _run_method(m, prob, warm, time_limit)
+            plans[m] = _run_method(m, prob, warm, opts)
     results: dict[str, MethodResult] = {}
     for m, p in plans.items():
         res = MethodResult(p)

@@ -192,6 +192,10 @@ class PlanOptions(Strict_):
     torque_limits: Bool = Field(False, description="keep |tau| <= max_effort where the "
                                                     "method can")
     payload: Payload | None = None
+    topp_path: Literal["linear", "spline"] = Field(
+        "linear", description="topp: the path through the waypoints")
+    topp_gridpoints: Annotated[int, Strict()] = Field(
+        100, ge=2, le=1000, description="topp: grid intervals per waypoint interval")
 
 
 class PlanRequest(Strict_):

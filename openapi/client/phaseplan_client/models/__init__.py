@@ -25,6 +25,7 @@ from .method_plan_verification_type_0 import MethodPlanVerificationType0
 from .opcount_route_response_opcount_route import OpcountRouteResponseOpcountRoute
 from .payload import Payload
 from .plan_options import PlanOptions
+from .plan_options_topp_path import PlanOptionsToppPath
 from .plan_request import PlanRequest
 from .plan_request_methods_item import PlanRequestMethodsItem
 from .plan_response import PlanResponse
@@ -72,6 +73,7 @@ __all__ = (
     "OpcountRouteResponseOpcountRoute",
     "Payload",
     "PlanOptions",
+    "PlanOptionsToppPath",
     "PlanRequest",
     "PlanRequestMethodsItem",
     "PlanResponse",

@@ -5,6 +5,7 @@ from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 
+from ..models.plan_options_topp_path import PlanOptionsToppPath
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -22,6 +23,9 @@ class PlanOptions:
         allowed_planning_time (float | Unset): s, per method Default: 10.0.
         dynamics (bool | Unset): attach D, E at every segment start and the peak torque per joint Default: False.
         payload (None | Payload | Unset):
+        topp_gridpoints (int | Unset): topp: grid intervals per waypoint interval Default: 100.
+        topp_path (PlanOptionsToppPath | Unset): topp: the path through the waypoints Default:
+            PlanOptionsToppPath.LINEAR.
         torque_limits (bool | Unset): keep |tau| <= max_effort where the method can Default: False.
         velocity_scaling (float | Unset):  Default: 1.0.
     """
@@ -30,6 +34,8 @@ class PlanOptions:
     allowed_planning_time: float | Unset = 10.0
     dynamics: bool | Unset = False
     payload: None | Payload | Unset = UNSET
+    topp_gridpoints: int | Unset = 100
+    topp_path: PlanOptionsToppPath | Unset = PlanOptionsToppPath.LINEAR
     torque_limits: bool | Unset = False
     velocity_scaling: float | Unset = 1.0
 
@@ -50,6 +56,12 @@ class PlanOptions:
         else:
             payload = self.payload
 
+        topp_gridpoints = self.topp_gridpoints
+
+        topp_path: str | Unset = UNSET
+        if not isinstance(self.topp_path, Unset):
+            topp_path = self.topp_path.value
+
         torque_limits = self.torque_limits
 
         velocity_scaling = self.velocity_scaling
@@ -65,6 +77,10 @@ class PlanOptions:
             field_dict["dynamics"] = dynamics
         if payload is not UNSET:
             field_dict["payload"] = payload
+        if topp_gridpoints is not UNSET:
+            field_dict["topp_gridpoints"] = topp_gridpoints
+        if topp_path is not UNSET:
+            field_dict["topp_path"] = topp_path
         if torque_limits is not UNSET:
             field_dict["torque_limits"] = torque_limits
         if velocity_scaling is not UNSET:
@@ -100,6 +116,15 @@ class PlanOptions:
 
         payload = _parse_payload(d.pop("payload", UNSET))
 
+        topp_gridpoints = d.pop("topp_gridpoints", UNSET)
+
+        _topp_path = d.pop("topp_path", UNSET)
+        topp_path: PlanOptionsToppPath | Unset
+        if isinstance(_topp_path, Unset):
+            topp_path = UNSET
+        else:
+            topp_path = PlanOptionsToppPath(_topp_path)
+
         torque_limits = d.pop("torque_limits", UNSET)
 
         velocity_scaling = d.pop("velocity_scaling", UNSET)
@@ -109,6 +134,8 @@ class PlanOptions:
             allowed_planning_time=allowed_planning_time,
             dynamics=dynamics,
             payload=payload,
+            topp_gridpoints=topp_gridpoints,
+            topp_path=topp_path,
             torque_limits=torque_limits,
             velocity_scaling=velocity_scaling,
         )
