@@ -64,6 +64,8 @@ class _Slot:
         self.ctx = ctx
         self.proc: Any = None
         self.conn: Connection | None = None
+        self._ready = False
+        self.stopping = False
 
     def start(self) -> None:
         if self.proc is not None and self.proc.is_alive():
@@ -88,31 +90,51 @@ class _Slot:
             self.conn.close()
         self.proc, self.conn = None, None
 
-    def run(self, payload: Payload, deadline: float,
+    def _wait_ready(self, cancelled: threading.Event, timeout: float = 300.0) -> bool:
+        """Wait for the worker's "ready" (imports done): start-up is not solve time."""
+        end = time.monotonic() + timeout
+        while not self._ready:
+            assert self.conn is not None
+            if self.conn.poll(0.02):
+                self._ready = self.conn.recv() == "ready"
+            elif cancelled.is_set() or time.monotonic() > end or not self.alive:
+                return False
+        return True
+
+    def run(self, payload: Payload, limit: float,
             cancelled: threading.Event) -> tuple[str, Any]:
-        """-> ("done", outcome) | ("timeout"|"cancelled"|"crashed", None)."""
+        """-> ("done", outcome) | ("timeout"|"cancelled"|"crashed", None).
+        ``limit`` s of wall time from when the worker receives the job."""
         self.start()
+        if not self._wait_ready(cancelled):
+            kind = "cancelled" if cancelled.is_set() else "crashed"
+            self.restart()
+            return kind, None
         assert self.conn is not None
         self.conn.send(payload)
+        deadline = time.monotonic() + limit
         while True:
             if self.conn.poll(0.02):
                 try:
-                    msg = self.conn.recv()
+                    return "done", self.conn.recv()
                 except EOFError:
-                    self.kill()
+                    self.restart()
                     return "crashed", None
-                if msg == "ready":
-                    continue
-                return "done", msg
             if cancelled.is_set():
-                self.kill()
+                self.restart()
                 return "cancelled", None
             if time.monotonic() > deadline:
-                self.kill()
+                self.restart()
                 return "timeout", None
             if not self.alive:
-                self.kill()
+                self.restart()
                 return "crashed", None
+
+    def restart(self) -> None:
+        """Kill the worker and start a fresh one at once (it imports while idle)."""
+        self.kill()
+        if not self.stopping:
+            self.start()
 
 
 class JobRunner:
@@ -160,6 +182,7 @@ class JobRunner:
             except queue.Full:
                 break
         for slot in self.slots:
+            slot.stopping = True
             slot.kill()
         for t in self.threads:
             t.join(2)
@@ -234,8 +257,8 @@ class JobRunner:
         request = self.store.job_request(job_id)
         robot_def = self.robot_defs(str(request.get("robot")))
         cancelled = self.cancel_events.setdefault(job_id, threading.Event())
-        deadline = time.monotonic() + self.settings.solve_time_limit
-        kind, outcome = slot.run((request, robot_def, job_id), deadline, cancelled)
+        kind, outcome = slot.run((request, robot_def, job_id), self.settings.solve_time_limit,
+                                 cancelled)
         if self.stopping:
             return
         if kind == "done" and outcome["status"] == "ok":

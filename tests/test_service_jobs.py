@@ -1,0 +1,63 @@
+"""The job runner: hard time limit (the worker process is killed), 503 +
+Retry-After when the queue is full, cancel of a queued job."""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    from fastapi.testclient import TestClient
+
+from service.app import create_app
+from service.settings import Settings
+from tests import service_cases as cases
+
+
+@pytest.fixture(scope="module")
+def api(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    db = Path(tmp_path_factory.mktemp("jobs")) / "db.sqlite3"
+    settings = Settings(db_path=db, job_workers=1, job_queue_size=1, solve_time_limit=1.0)
+    with TestClient(create_app(settings)) as c:
+        yield c
+
+
+def _wait(api: TestClient, job_id: str, states: tuple[str, ...], timeout: float = 30) -> dict:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        job = api.get(f"/jobs/{job_id}").json()
+        if job["status"] in states:
+            return job
+        time.sleep(0.02)
+    raise AssertionError(f"{job_id}: {job}")
+
+
+def test_hard_limit_queue_full_and_cancel(api: TestClient) -> None:
+    slow = cases.slow_optimal()
+    first = api.post("/plans", json=slow)
+    assert first.status_code == 202, first.text
+    _wait(api, first.json()["id"], ("running",))
+    second = api.post("/plans", json=slow)
+    assert second.status_code == 202
+    assert api.get(f"/jobs/{second.json()['id']}").json()["status"] == "queued"
+    third = api.post("/plans", json=slow)
+    assert third.status_code == 503, third.text
+    assert third.json()["code"] == "busy" and third.headers["retry-after"] == "1"
+    cancelled = api.delete(f"/jobs/{second.json()['id']}")
+    assert cancelled.status_code == 200 and cancelled.json()["status"] == "cancelled"
+    failed = _wait(api, first.json()["id"], ("failed", "succeeded"))
+    # an IPOPT build with torque limits takes seconds; the 1 s hard limit kills it
+    assert failed["status"] == "failed", failed
+    assert failed["error"]["code"] == "solver_timeout"
+    assert api.get("/health").json() == {"status": "ok"}
+    # the slot gets a fresh worker process: a quick job still runs afterwards
+    ok = api.post("/plans", params={"wait": 20}, json=cases.optimal())
+    assert ok.status_code == 201, ok.text
+    assert ok.json()["plans"]["optimal"]["status"] == "ok"
+    ready = api.get("/ready").json()
+    assert ready["database"] and ready["workers"] == 1
