@@ -22,7 +22,7 @@ from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from dynamics.model import Arm
 from planners import compare, optimal, problem, switching, topp, verify
-from planners.plan import Plan, Segment, SegmentDynamics
+from planners.plan import Plan, Segment, SegmentDynamics, Status
 
 log = logging.getLogger("phaseplan.solve")
 
@@ -132,8 +132,8 @@ def _run_method(method: str, prob: problem.Problem, warm: Plan | None,
         return topp.plan(prob, reference=warm, path=str(opts.get("topp_path", "linear")),
                          gridpoints=int(opts.get("topp_gridpoints", 100)))
     except PhaseplanError as exc:
-        status = ("infeasible" if isinstance(exc, InfeasibleProblem)
-                  else "timeout" if isinstance(exc, SolverTimeout) else "failed")
+        status: Status = ("infeasible" if isinstance(exc, InfeasibleProblem)
+                          else "timeout" if isinstance(exc, SolverTimeout) else "failed")
         return Plan.failed(method, status, f"{exc.code}: {exc}",
                            time.perf_counter() - start)
     except Exception as exc:  # a planner bug must not take the others down

@@ -79,7 +79,7 @@ class DHTable(Strict_):
     rows: Annotated[list[DHRow], Field(min_length=1, max_length=MAX_DH_ROWS)]
     gravity: Vec3 = Field(default_factory=lambda: [0.0, 0.0, -9.81])
     tool: Vec3 | Annotated[list[Row4], Field(min_length=4, max_length=4)] | None = Field(
-        None, description="hand point offset (3,) m or 4x4 hand frame in the last link frame")
+        default=None, description="hand point offset (3,) m or 4x4 hand frame in the last link")
 
 
 class RobotCreate(Strict_):
@@ -184,18 +184,18 @@ class LimitsIn(Strict_):
 
 
 class PlanOptions(Strict_):
-    dynamics: Bool = Field(False, description="attach D, E at every segment start and "
+    dynamics: Bool = Field(default=False, description="attach D, E at every segment start and "
                                                "the peak torque per joint")
-    allowed_planning_time: Finite = Field(10.0, gt=0, le=600, description="s, per method")
-    velocity_scaling: Finite = Field(1.0, gt=0, le=1)
-    acceleration_scaling: Finite = Field(1.0, gt=0, le=1)
-    torque_limits: Bool = Field(False, description="keep |tau| <= max_effort where the "
-                                                    "method can")
+    allowed_planning_time: Finite = Field(default=10.0, gt=0, le=600, description="s, per method")
+    velocity_scaling: Finite = Field(default=1.0, gt=0, le=1)
+    acceleration_scaling: Finite = Field(default=1.0, gt=0, le=1)
+    torque_limits: Bool = Field(default=False,
+                                description="keep |tau| <= max_effort where the method can")
     payload: Payload | None = None
     topp_path: Literal["linear", "spline"] = Field(
-        "linear", description="topp: the path through the waypoints")
+        default="linear", description="topp: the path through the waypoints")
     topp_gridpoints: Annotated[int, Strict()] = Field(
-        100, ge=2, le=1000, description="topp: grid intervals per waypoint interval")
+        default=100, ge=2, le=1000, description="topp: grid intervals per waypoint interval")
 
 
 class PlanRequest(Strict_):
@@ -203,7 +203,7 @@ class PlanRequest(Strict_):
     waypoints: Annotated[list[WaypointIn], Field(min_length=2, max_length=MAX_WAYPOINTS)]
     limits: LimitsIn | None = None
     methods: Annotated[list[Method], Field(min_length=1, max_length=3)] = Field(
-        default_factory=lambda: ["switching"])
+        default_factory=lambda: list[Method](["switching"]))
     options: PlanOptions = Field(default_factory=PlanOptions)
 
     @model_validator(mode="after")

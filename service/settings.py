@@ -18,26 +18,28 @@ class Settings(BaseSettings):
 
     model_config = SettingsConfigDict(env_prefix="PHASEPLAN_", extra="ignore")
 
-    host: str = Field("127.0.0.1", description="Bind address (loopback by default).")
-    port: int = Field(8000, ge=0, le=65535, description="TCP port.")
-    db_path: Path = Field(Path("phaseplan.sqlite3"),
+    host: str = Field(default="127.0.0.1", description="Bind address (loopback by default).")
+    port: int = Field(default=8000, ge=0, le=65535, description="TCP port.")
+    db_path: Path = Field(default=Path("phaseplan.sqlite3"),
                           description="SQLite file holding plans, jobs and user robots.")
     api_key: SecretStr | None = Field(
-        None, description="If set, every route but /health needs 'Authorization: Bearer KEY'.")
-    job_workers: int = Field(1, ge=1, le=32,
+        default=None,
+        description="If set, every route but /health needs 'Authorization: Bearer KEY'.")
+    job_workers: int = Field(default=1, ge=1, le=32,
                              description="Worker processes solving optimal/topp jobs.")
-    job_queue_size: int = Field(16, ge=1, le=10_000,
+    job_queue_size: int = Field(default=16, ge=1, le=10_000,
                                 description="Jobs waiting beyond this answer 503 + Retry-After.")
     solve_time_limit: float = Field(
-        120.0, gt=0, le=3600,
-        description="Hard wall-clock limit of one job; its worker process is killed past it.")
-    sync_solves: int = Field(4, ge=1, le=64,
+        default=120.0, gt=0, le=3600,
+        description="Hard wall-clock limit (s) of one job; its worker process is killed past it.")
+    sync_solves: int = Field(default=4, ge=1, le=64,
                              description="Switching-only plans solved at once in the request; "
                                          "more answer 503.")
-    max_wait: float = Field(30.0, ge=0, le=600,
+    max_wait: float = Field(default=30.0, ge=0, le=600,
                             description="Largest ?wait= a POST /plans may ask for.")
-    max_body_bytes: int = Field(1_048_576, ge=1024,
+    max_body_bytes: int = Field(default=1_048_576, ge=1024,
                                 description="Largest request body; larger answers 413.")
-    retry_after: int = Field(1, ge=1, description="Retry-After (s) on 202 and 503 answers.")
-    start_workers: bool = Field(True, description="Start the job worker processes at startup "
-                                                  "(otherwise on the first job).")
+    retry_after: int = Field(default=1, ge=1, description="Retry-After (s) on 202 and 503 answers.")
+    start_workers: bool = Field(
+        default=True,
+        description="Start the job worker processes at startup (otherwise on the first job).")

@@ -79,4 +79,5 @@ def test_fuzzing_reached_the_server(server: Server) -> None:
                 if line.startswith("phaseplan_http_requests_total{"))
     assert total >= len(OPERATIONS) * 2, text[:2000]
     print(f"{total:.0f} requests answered")
-    print("\n".join(l for l in text.splitlines() if l.startswith("phaseplan_http_requests_total{")))
+    print("\n".join(x for x in text.splitlines()
+                    if x.startswith("phaseplan_http_requests_total{")))

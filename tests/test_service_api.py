@@ -4,6 +4,7 @@ constant-acceleration integration written here)."""
 
 from __future__ import annotations
 
+import itertools
 import re
 import warnings
 from collections.abc import Iterator
@@ -83,7 +84,7 @@ def test_inverse_dynamics_matches_pinocchio(api: TestClient, method: str) -> Non
 
 
 def _integrate_check(segments: list[dict]) -> None:
-    for a, b in zip(segments, segments[1:], strict=False):
+    for a, b in itertools.pairwise(segments):
         tau = a["duration"]
         q = np.array(a["q"]) + np.array(a["qd"]) * tau + 0.5 * np.array(a["qdd"]) * tau**2
         qd = np.array(a["qd"]) + np.array(a["qdd"]) * tau
@@ -172,7 +173,8 @@ def test_metrics_and_opcount(api: TestClient) -> None:
     api.post("/plans", json=cases.switching())
     text = api.get("/metrics").text
     assert 'phaseplan_solves_total{method="switching",status="ok"}' in text
-    assert 'phaseplan_http_request_duration_seconds_bucket{method="POST",route="/plans",le="600.0"}' in text
+    bucket = 'phaseplan_http_request_duration_seconds_bucket{method="POST",route="/plans"'
+    assert bucket + ',le="600.0"}' in text
     oc = api.get("/dynamics/opcount", params={"robot": "puma560"})
     assert oc.status_code == 200 and {"recurrence", "lagrange"} <= set(oc.json())
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Query
@@ -38,7 +38,7 @@ def inverse_dynamics(body: InverseDynamicsRequest) -> InverseDynamicsResponse:
 
 
 @router.get("/dynamics/opcount", responses=problems("validation_error", "unknown_robot"))
-def opcount_route(robot: RobotName = Query("puma560")) -> dict[str, Any]:
+def opcount_route(robot: Annotated[RobotName, Query()] = "puma560") -> dict[str, Any]:
     """Operation counts of the recurrence and the Lagrange form, counted by running
     them on the counting backend."""
     return _jsonable(opcount.counts(robots.get(robot)))

@@ -131,6 +131,7 @@ def trajectory(plan_id: str, request: Request,
 
 
 PlotKind = Literal["time", "phase"]
+PLOT_ERRORS = problems("not_found", "validation_error", "invalid_request")
 
 
 _RENDERED: OrderedDict[tuple[str, str, str], bytes] = OrderedDict()
@@ -158,7 +159,7 @@ def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
 
 
 @router.get("/plans/{plan_id}/plot.png", response_class=Response,
-            responses={200: {"content": {"image/png": {"schema": BINARY}}}, **problems("not_found")})
+            responses={200: {"content": {"image/png": {"schema": BINARY}}}, **PLOT_ERRORS})
 def plot_png(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
     """q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
     Fig. III.1 phase planes (``kind=phase``), every method overlaid."""
@@ -166,7 +167,7 @@ def plot_png(plan_id: str, request: Request, kind: PlotKind = "time") -> Respons
 
 
 @router.get("/plans/{plan_id}/plot.svg", response_class=Response,
-            responses={200: {"content": {"image/svg+xml": {"schema": BINARY}}}, **problems("not_found")})
+            responses={200: {"content": {"image/svg+xml": {"schema": BINARY}}}, **PLOT_ERRORS})
 def plot_svg(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
     """The same plots as SVG."""
     return _plot(request, plan_id, "svg", kind)

@@ -21,7 +21,7 @@ class DHTable:
         rows (list[DHRow]):
         gravity (list[float] | Unset):
         tool (list[float] | list[list[float]] | None | Unset): hand point offset (3,) m or 4x4 hand frame in the last
-            link frame
+            link
     """
 
     rows: list[DHRow]
