@@ -6,8 +6,8 @@ independent verifier (``make soak`` runs ``python -m benchmarks.soak``).
 Each problem mixes: puma560 / stanford (a prismatic joint) arms, random
 asymmetric limits and scalings, 2 to 7 waypoints, nonzero start/goal/via
 velocities, free via velocities and free via positions, tiny moves,
-near-duplicate waypoints, and hand-coordinate waypoints (when dynamics.ik
-exists). A failure prints its seed and the full input as JSON; the exit
+near-duplicate waypoints, and hand-coordinate waypoints (dynamics.ik). A
+failure prints its seed and the full input as JSON; the exit
 status is 1 if any problem failed. ``random_request(rng)`` is shared with
 the unit tests.
 """
@@ -15,7 +15,6 @@ the unit tests.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import sys
 import time
@@ -32,7 +31,6 @@ from planners import switching, verify
 ARMS = ("puma560", "stanford")
 
 
-HAVE_IK = importlib.util.find_spec("dynamics.ik") is not None
 
 
 def random_limits(arm: Arm, rng: np.random.Generator) -> dict[str, list[float]]:
@@ -91,7 +89,7 @@ def random_request(rng: np.random.Generator) -> dict[str, Any]:
                 keep = (rng.random(n) < 0.5) & ~free_q
                 wp["qd"] = [float(x) if k else None for k, x in zip(keep, v, strict=True)]
         wps.append(wp)
-    if HAVE_IK and rng.random() < 0.1:  # a hand-coordinate waypoint (arm's position limits)
+    if rng.random() < 0.1:  # a hand-coordinate waypoint (arm's position limits)
         limits.pop("min_position")
         limits.pop("max_position")
         i = int(rng.integers(1, count))

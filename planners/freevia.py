@@ -195,17 +195,10 @@ def _initial_positions(q: np.ndarray, v: np.ndarray, free_q: np.ndarray,
 
 
 def _segment_times(q: np.ndarray, v: np.ndarray, lim: Limits) -> np.ndarray:
-    """Exact synchronized duration of every segment (K,)."""
-    p = phase.pieces(q[:-1], v[:-1], q[1:], v[1:], lim.min_velocity, lim.max_velocity,
-                     lim.min_acceleration, lim.max_acceleration)
-    t_min, lo, hi = phase.feasible_durations(p)
-    T = np.max(t_min, axis=-1)
-    for _ in range(q.shape[1] + 1):
-        blocked = (lo < T[:, None]) & (T[:, None] < hi)
-        if not blocked.any():
-            break
-        T = np.maximum(T, np.max(np.where(blocked, hi, -np.inf), axis=-1))
-    return T
+    """Exact synchronized duration of every segment (K,) (closed forms)."""
+    args = (q[:-1], v[:-1], q[1:], v[1:], lim.min_velocity, lim.max_velocity,
+            lim.min_acceleration, lim.max_acceleration)
+    return phase.common_duration(phase.min_time(*args), *phase.infeasible_interval(*args))
 
 
 def _grid(center: np.ndarray, lo: np.ndarray, hi: np.ndarray, width: float,

@@ -39,6 +39,8 @@ import numpy as np
 ArrayLike = float | np.ndarray
 #: Relative tolerance used to accept a duration at an interval end.
 DURATION_TOL = 1e-9
+#: Relative slack on distances when deciding whether a piece is feasible.
+ROUND_TOL = 1e-13
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,9 +116,14 @@ def pieces(x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLike, vmin: Arr
     root = np.sqrt(np.maximum(w, 0.0))
     sa = sigma * alpha
     # sigma*alpha > 0: feasible for u <= sqrt(w); < 0: for u >= sqrt(w); 0: all or none.
-    u_a = np.where(sa < 0.0, np.maximum(ulo, root), ulo)
-    u_b = np.where(sa > 0.0, np.minimum(uhi, root), uhi)
-    ok = np.where(sa > 0.0, w >= ulo * ulo, np.where(sa < 0.0, u_a <= uhi, sigma * c >= 0.0))
+    # rounding slack: a distance of 1e-13 of the move's scale counts as zero
+    tol_d = ROUND_TOL * (np.abs(D) + np.abs(v0 * v0 / a1) + np.abs(v1 * v1 / a3))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tol_w = np.where(alpha != 0.0, tol_d / np.abs(alpha), 0.0)
+    u_a = np.where(sa < 0.0, np.minimum(np.maximum(ulo, root), uhi), ulo)
+    u_b = np.where(sa > 0.0, np.maximum(np.minimum(uhi, root), ulo), uhi)
+    ok = np.where(sa > 0.0, w >= ulo * ulo - tol_w,
+                  np.where(sa < 0.0, w <= uhi * uhi + tol_w, sigma * c >= -tol_d))
     ok &= (hi > lo) & (u_a <= u_b)
     t_lo = _duration_at(sigma * u_b, v0, v1, a1, a3, alpha, c)
     t_hi = np.where(u_a == 0.0, np.inf, _duration_at(sigma * u_a, v0, v1, a1, a3, alpha, c))
@@ -198,15 +205,31 @@ def _gap_positive(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray
     b = -amin
     k = 0.5 / b + 0.5 / amax
     c = (x1 - x0) - 0.5 * v0 * v0 / b - 0.5 * v1 * v1 / amax
+    top = np.minimum(v0, v1)
     u = np.sqrt(np.maximum(-c / k, 0.0))
+    # u <= top up to rounding: min_time may then still use the forward branch
+    near = u <= top * (1.0 + 1e-9) + 1e-12
+    u = np.minimum(u, top)
     lo = (v0 - u) / b + (v1 - u) / amax
     w = np.maximum(u, 0.0)
     reverse = (v0 + w) / b + (v1 + w) / amax
     with np.errstate(divide="ignore", invalid="ignore"):
         coast = ((v0 - vmin) / b + (v1 - vmin) / amax + (c + k * vmin * vmin) / vmin)
     hi = np.where(u <= -vmin, reverse, coast)
-    gap = (v0 > 0) & (v1 > 0) & (c < 0) & (u <= np.minimum(v0, v1)) & (hi > lo)
+    gap = (v0 > 0) & (v1 > 0) & (c < 0) & near & (hi > lo)
     return np.where(gap, lo, 0.0), np.where(gap, hi, 0.0)
+
+
+def common_duration(t_min: np.ndarray, gap_lo: np.ndarray, gap_hi: np.ndarray) -> np.ndarray:
+    """Smallest T >= max_j t_min that lies in no joint's open gap; arrays
+    (..., n) -> (...)."""
+    T = np.max(t_min, axis=-1)
+    for _ in range(t_min.shape[-1] + 1):
+        blocked = (gap_lo < T[..., None]) & (T[..., None] < gap_hi)
+        if not np.any(blocked):
+            break
+        T = np.maximum(T, np.max(np.where(blocked, gap_hi, -np.inf), axis=-1))
+    return T
 
 
 def profile(T: ArrayLike, x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLike,

@@ -43,32 +43,15 @@ def plan(problem: Problem) -> Plan:
     return Plan("switching", "ok", segments, times, time.perf_counter() - start, "", info)
 
 
-def segment_pieces(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
-                   lim: Limits) -> phase.Pieces:
-    """Profile families for segments (..., n)."""
-    return phase.pieces(q0, v0, q1, v1, lim.min_velocity, lim.max_velocity,
-                        lim.min_acceleration, lim.max_acceleration)
-
-
-def common_duration(t_min: np.ndarray, gap_lo: np.ndarray, gap_hi: np.ndarray) -> np.ndarray:
-    """Smallest T >= max_j t_min that lies in no joint's open gap; arrays
-    (..., n) -> (...)."""
-    T = np.max(t_min, axis=-1)
-    for _ in range(t_min.shape[-1] + 1):
-        blocked = (gap_lo < T[..., None]) & (T[..., None] < gap_hi)
-        if not np.any(blocked):
-            break
-        T = np.maximum(T, np.max(np.where(blocked, gap_hi, -np.inf), axis=-1))
-    return T
-
-
 def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
                 lim: Limits) -> tuple[np.ndarray, phase.Profile]:
     """Common durations (K,) and every joint's profile (K, n) for K segments
     between states (K, n)."""
-    p = segment_pieces(q0, v0, q1, v1, lim)
-    t_min, lo, hi = phase.feasible_durations(p)
-    T = common_duration(t_min, lo, hi)
+    args = (q0, v0, q1, v1, lim.min_velocity, lim.max_velocity, lim.min_acceleration,
+            lim.max_acceleration)
+    t_min = phase.min_time(*args)
+    T = phase.common_duration(t_min, *phase.infeasible_interval(*args))
+    p = phase.pieces(*args)
     return T, phase.profile_from(p, np.broadcast_to(T[..., None], t_min.shape))
 
 

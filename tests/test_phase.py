@@ -171,3 +171,36 @@ def test_profile_prefers_the_straight_line_velocity() -> None:
     prof = phase.profile(10.0, 0.0, 0.0, 1.0, 0.0, -1, 1, -5, 5)
     assert float(prof.vc) == pytest.approx(0.1, rel=0.01)
     assert float(prof.t2) > 9.9
+
+
+def test_closed_form_gap_matches_the_family() -> None:
+    rng = np.random.default_rng(6)
+    case = _random_cases(rng, 300_000)
+    lo, hi = phase.infeasible_interval(*case)
+    _, glo, ghi = phase.feasible_durations(phase.pieces(*case))
+    g1, g2 = hi > lo, ghi > glo
+    assert np.array_equal(g1, g2)
+    assert np.allclose(lo[g1], glo[g1], rtol=1e-12) and np.allclose(hi[g1], ghi[g1], rtol=1e-12)
+
+
+@pytest.mark.parametrize("eps", [0.0, 1e-12, 1e-10, 1e-8])
+def test_near_duplicate_states_are_consistent(eps: float) -> None:
+    """Tiny moves at almost equal velocities (the forward branch shrinks to a
+    point): every duration the closed forms call feasible has an exact profile."""
+    rng = np.random.default_rng(7)
+    n = 50_000
+    x0, v0, _, _, vmin, vmax, amin, amax = _random_cases(rng, n)
+    v1 = np.clip(v0 * (1 + rng.normal(0, 1, n) * eps), vmin, vmax)
+    x1 = v0 * rng.normal(0, 1, n) * eps
+    case = (x0, v0, x1, v1, vmin, vmax, amin, amax)
+    t_min = phase.min_time(*case)
+    lo, hi = phase.infeasible_interval(*case)
+    p = phase.pieces(*case)
+    for factor in (0.0, 1e-6, 0.5, 3.0):
+        T = phase.common_duration((t_min * (1 + factor) + factor)[:, None], lo[:, None],
+                                  hi[:, None])
+        prof = phase.profile_from(p, T)
+        x, v = phase.end_state(x0, v0, prof)
+        err = np.maximum(np.abs(x - x1) / (1 + np.abs(v0) * T), np.abs(v - v1) / vmax)
+        i = int(np.argmax(err))
+        assert err[i] < 1e-12, _fmt(case, i) + f", T={T[i]!r}"
