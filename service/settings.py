@@ -35,6 +35,9 @@ class Settings(BaseSettings):
     sync_solves: int = Field(default=4, ge=1, le=64,
                              description="Switching-only plans solved at once in the request; "
                                          "more answer 503.")
+    sync_wait: float = Field(default=5.0, ge=0, le=60,
+                             description="How long a switching plan waits for one of the "
+                                         "sync_solves slots before 503.")
     max_wait: float = Field(default=30.0, ge=0, le=600,
                             description="Largest ?wait= a POST /plans may ask for.")
     max_body_bytes: int = Field(default=1_048_576, ge=1024,

@@ -47,7 +47,7 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
     arm = userarms.resolve(body.robot, st.robot_defs(body.robot))
     build_problem(arm, req)  # validates (IK included) before anything is queued
     if set(body.methods) == {"switching"}:
-        if not st.sync_slots.acquire(blocking=False):
+        if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
             raise ServiceError("busy", "too many plans are being solved",
                                headers={"Retry-After": str(st.settings.retry_after)})
         try:
