@@ -57,6 +57,16 @@ def _worker_main(conn: Connection, parent: int) -> None:
         conn.send(run_request(*msg))
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 class _Slot:
     """One worker process and the pipe to it."""
 
@@ -157,7 +167,9 @@ class JobRunner:
 
     # lifecycle -----------------------------------------------------------------------------
     def start(self) -> None:
-        for job_id in self.store.jobs_in(("running",)):
+        for job_id, owner in self.store.running_owners().items():
+            if owner is not None and owner != os.getpid() and _alive(owner):
+                continue  # another service process (uvicorn --workers N) is running it
             self.store.update_job(job_id, "failed", error=problem_body(
                 "internal_error", INTERRUPTED, reason="interrupted"), only_if=("running",))
         for slot in self.slots:
@@ -231,6 +243,15 @@ class JobRunner:
             ev.wait(timeout)
         return self.store.get_job(job_id)
 
+    def _watch_cancel(self, job_id: str, cancelled: threading.Event) -> None:
+        """A DELETE answered by another service process only changes the database."""
+        while not cancelled.wait(0.25):
+            with self._lock:
+                if job_id not in self.running:
+                    return
+            if self.store.job_status(job_id) == "cancelled":
+                cancelled.set()
+
     # worker threads ------------------------------------------------------------------------
     def _loop(self, slot: _Slot) -> None:
         while True:
@@ -250,13 +271,16 @@ class JobRunner:
                     self.done_events.setdefault(job_id, threading.Event()).set()
 
     def _run(self, slot: _Slot, job_id: str) -> None:
-        if not self.store.update_job(job_id, "running", only_if=("queued",)):
-            return  # cancelled while waiting
+        if not self.store.claim_job(job_id, os.getpid()):
+            return  # cancelled while waiting, or taken by another service process
         with self._lock:
             self.running[job_id] = True
         request = self.store.job_request(job_id)
         robot_def = self.robot_defs(str(request.get("robot")))
         cancelled = self.cancel_events.setdefault(job_id, threading.Event())
+        watch = threading.Thread(target=self._watch_cancel, args=(job_id, cancelled),
+                                 daemon=True)
+        watch.start()
         kind, outcome = slot.run((request, robot_def, job_id), self.settings.solve_time_limit,
                                  cancelled)
         if self.stopping:

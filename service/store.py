@@ -21,7 +21,7 @@ CREATE TABLE IF NOT EXISTS plans (
     request TEXT NOT NULL, response TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS jobs (
     id TEXT PRIMARY KEY, status TEXT NOT NULL, created REAL NOT NULL, updated REAL NOT NULL,
-    request TEXT NOT NULL, plan_id TEXT, error TEXT);
+    request TEXT NOT NULL, plan_id TEXT, error TEXT, owner INTEGER);
 CREATE TABLE IF NOT EXISTS robots (
     name TEXT PRIMARY KEY, created REAL NOT NULL, definition TEXT NOT NULL);
 """
@@ -78,7 +78,7 @@ class Store:
     def create_job(self, request: dict[str, Any]) -> dict[str, Any]:
         now, job_id = time.time(), new_id()
         with self._db() as db:
-            db.execute("INSERT INTO jobs VALUES (?, 'queued', ?, ?, ?, NULL, NULL)",
+            db.execute("INSERT INTO jobs VALUES (?, 'queued', ?, ?, ?, NULL, NULL, NULL)",
                        (job_id, now, now, json.dumps(request)))
         return {"id": job_id, "status": "queued", "created": now, "updated": now,
                 "plan_id": None, "error": None}
@@ -94,6 +94,23 @@ class Store:
             args += list(only_if)
         with self._db() as db:
             return db.execute(sql, args).rowcount > 0
+
+    def claim_job(self, job_id: str, owner: int) -> bool:
+        """queued -> running, owned by process ``owner`` (pid). False if not queued."""
+        with self._db() as db:
+            return db.execute("UPDATE jobs SET status = 'running', updated = ?, owner = ? "
+                              "WHERE id = ? AND status = 'queued'",
+                              (time.time(), owner, job_id)).rowcount > 0
+
+    def running_owners(self) -> dict[str, int | None]:
+        with self._db() as db:
+            rows = db.execute("SELECT id, owner FROM jobs WHERE status = 'running'").fetchall()
+        return {r[0]: r[1] for r in rows}
+
+    def job_status(self, job_id: str) -> str | None:
+        with self._db() as db:
+            row = db.execute("SELECT status FROM jobs WHERE id = ?", (job_id,)).fetchone()
+        return None if row is None else str(row[0])
 
     def get_job(self, job_id: str) -> dict[str, Any] | None:
         with self._db() as db:
