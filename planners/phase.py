@@ -100,8 +100,11 @@ def pieces(x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLike, vmin: Arr
         np.asarray(a, dtype=float)[..., None] for a in (x0, v0, x1, v1, vmin, vmax, amin, amax))
     D = x1 - x0
     shape = np.broadcast_shapes(D.shape, v0.shape, v1.shape, vmin.shape, vmax.shape)
-    pts = np.sort(np.concatenate(np.broadcast_arrays(vmin, v0, v1, np.zeros(shape), vmax),
-                                 axis=-1), axis=-1)
+    low, high = np.minimum(v0, v1), np.maximum(v0, v1)
+    pts = np.empty((*shape[:-1], 5))  # vmin <= sorted(v0, v1, 0) <= vmax
+    pts[..., 0:1], pts[..., 4:5] = vmin, vmax
+    pts[..., 1:2], pts[..., 3:4] = np.minimum(low, 0.0), np.maximum(high, 0.0)
+    pts[..., 2:3] = np.clip(0.0, low, high)
     lo, hi = pts[..., :-1], pts[..., 1:]
     mid = 0.5 * (lo + hi)
     a1 = np.where(mid >= v0, amax, amin)
@@ -267,12 +270,10 @@ def profile_from(p: Pieces, T: ArrayLike) -> Profile:
     vc = np.clip(np.where(np.isfinite(root), root, 0.0), lo_v, hi_v)
     target = np.where(T > 0, p.D / np.where(T > 0, T, 1.0), 0.0)
     score = np.where(inside, np.abs(vc - target), np.inf)
-    k = np.argmin(score, axis=-1)[..., None]
-
-    def pick(a: np.ndarray) -> np.ndarray:
-        return np.take_along_axis(np.broadcast_to(a, score.shape), k, axis=-1)[..., 0]
-
-    vc_k, a1, a3 = pick(vc), pick(p.a1), pick(p.a3)
+    hot = np.arange(score.shape[-1]) == np.argmin(score, axis=-1)[..., None]  # one-hot
+    vc_k = np.sum(np.where(hot, vc, 0.0), axis=-1)
+    a1 = np.sum(np.where(hot, p.a1, 0.0), axis=-1)
+    a3 = np.sum(np.where(hot, p.a3, 0.0), axis=-1)
     v0, v1, Tk = p.v0[..., 0], p.v1[..., 0], T[..., 0]
     t1 = np.maximum((vc_k - v0) / a1, 0.0)
     t3 = np.maximum((v1 - vc_k) / a3, 0.0)

@@ -27,17 +27,26 @@ MERGE_TOL = 1e-12
 
 def plan(problem: Problem) -> Plan:
     """Minimum-time plan through the waypoints (method "switching").
-    ``info``: ``search`` (free-via search facts), ``stop_duration`` (the
-    stop-at-every-via duration), ``path_deviation`` (max joint-space distance
-    from the polyline, rad or m, and relative to the segment length), and a
-    note when torque limits were requested (this method ignores them)."""
+
+    ``info``: ``search`` (free-via search facts: levels, sweeps, the
+    stop-at-every-via duration ``stop_duration`` when there are free vias),
+    ``path_deviation`` (largest joint-space distance from the polyline through
+    the waypoint positions, rad or m, and relative to that segment's length),
+    and a note when torque limits were requested (this method ignores them).
+    A validated problem always has a plan; anything else is reported as
+    status "failed" with the reason, never raised."""
     start = time.perf_counter()
-    q, v, search = freevia.choose(problem)
-    lim = problem.limits
-    durations, profiles = synchronize(q[:-1], v[:-1], q[1:], v[1:], lim)
-    segments, times = _segments(q, v, durations, profiles)
-    info: dict[str, object] = {"search": search}
-    info["path_deviation"] = path_deviation(profiles, q, v, durations)
+    try:
+        q, v, search = freevia.choose(problem)
+        durations, profiles = synchronize(q[:-1], v[:-1], q[1:], v[1:], problem.limits)
+        if not np.all(np.isfinite(durations)):
+            raise FloatingPointError(f"non-finite segment durations {durations.tolist()}")
+        segments, times = _segments(q, v, durations, profiles)
+        deviation = path_deviation(profiles, q, v, durations)
+    except (ArithmeticError, ValueError) as exc:
+        return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
+                           time.perf_counter() - start)
+    info: dict[str, object] = {"search": search, "path_deviation": deviation}
     if problem.torque_limits:
         info["note"] = "torque limits are not enforced by the switching planner"
     return Plan("switching", "ok", segments, times, time.perf_counter() - start, "", info)
