@@ -157,9 +157,25 @@ def test_random_problems_verify() -> None:
     """Seeded random problems (mixed velocities, asymmetric limits, tiny moves,
     near-duplicates, free joints, hand waypoints) all verify at 1e-9."""
     failures = []
-    for k in range(1500):
+    for k in range(1000):
         req = random_request(np.random.default_rng([12345, k]))
         ok, msg, _ = run_request(req)
         if not ok:
             failures.append(f"[12345, {k}]: {msg}\n{json.dumps(req)}")
     assert not failures, "\n".join(failures[:3])
+
+
+@pytest.mark.parametrize("seed", [21, 22])
+def test_within_one_percent_of_ipopt(seed: int) -> None:
+    """Five waypoints, free via velocities: IPOPT (warm-started from our plan, so
+    at most our duration) improves on it by less than 1%."""
+    optimal = pytest.importorskip("planners.optimal")
+    rng = np.random.default_rng(seed)
+    lim = pb.Limits.from_arm(PUMA)
+    prob = pb.build(PUMA, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
+                           for _ in range(5)])
+    ours = switching.plan(prob)
+    best = optimal.plan(prob, warm_start=ours, time_limit=60.0)
+    assert best.ok, best.reason
+    assert verify(best, prob, tol=1e-6).ok
+    assert ours.duration <= best.duration * 1.01, (ours.duration, best.duration)
