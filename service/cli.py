@@ -88,8 +88,6 @@ def cmd_batch(args: argparse.Namespace) -> int:
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    import os
-
     import uvicorn
 
     from service.settings import Settings
@@ -97,7 +95,6 @@ def cmd_serve(args: argparse.Namespace) -> int:
     settings = Settings()
     host = args.host or settings.host
     port = settings.port if args.port is None else args.port
-    os.environ.setdefault("PHASEPLAN_HOST", host)
     uvicorn.run("service.app:app", host=host, port=port, workers=args.workers,
                 log_level="info")
     return 0
