@@ -198,3 +198,17 @@ def test_docs_offline(api: TestClient) -> None:
     assert "/static/swagger/swagger-ui-bundle.js" in page and "cdn" not in page
     assert api.get("/static/swagger/swagger-ui-bundle.js").status_code == 200
     assert "/plans" in api.get("/redoc").text
+
+
+def test_user_robot_from_urdf_matches_pinocchio(api: TestClient) -> None:
+    from dynamics.robots import urdf
+
+    text = (urdf.robots_dir() / urdf.UR5_URDF).read_text()
+    r = api.post("/robots", json={"name": "my_ur5", "urdf": text})
+    assert r.status_code == 201, r.text[:500]
+    assert r.json()["dof"] == 6 and r.json()["source"] == "urdf"
+    q = [0.1, -0.5, 0.4, 0.2, -0.3, 0.6]
+    fk = api.post("/kinematics/forward", json={"robot": "my_ur5", "q": q}).json()
+    mine = robots.get("my_ur5")
+    np.testing.assert_allclose(fk["transform"], oracle.for_arm(mine).hand_transform(np.array(q)),
+                               atol=1e-9)
