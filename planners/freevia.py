@@ -72,6 +72,8 @@ def choose(problem: Problem, levels: int = LEVELS,
         args = (X[:-1, :, None], V[:-1, :, None], X[1:, None], V[1:, None], lim.min_velocity,
                 lim.max_velocity, lim.min_acceleration, lim.max_acceleration)
         M = np.stack((phase.min_time(*args), *phase.infeasible_interval(*args)))
+        if not np.any(M[2] > M[1]):
+            M = M[:1]  # no candidate pair has a gap: t_min alone decides
         # (3, K, m, m, n): t_min, gap_lo, gap_hi
         tau, sweeps = _descend(M, seg.copy())
         info["sweeps"] += sweeps
@@ -89,8 +91,11 @@ def choose(problem: Problem, levels: int = LEVELS,
 
 def _edge(M: np.ndarray, tau: np.ndarray | float) -> np.ndarray:
     """Whether duration tau is feasible from candidate a to b for joint j:
-    M (3, ..., m, m, n) = (t_min, gap_lo, gap_hi); tau broadcast on the left."""
+    M (3, ..., m, m, n) = (t_min, gap_lo, gap_hi), or (1, ...) when no pair has
+    a gap; tau broadcast on the left."""
     tau = np.asarray(tau)[..., None, None, None]
+    if M.shape[0] == 1:
+        return M[0] <= tau
     return (M[0] <= tau) & ~((M[1] < tau) & (tau < M[2]))
 
 
@@ -119,8 +124,10 @@ def _least(Mk: np.ndarray, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
     ra (..., m, n) before and rb (..., m, n) after it: the smallest tau with,
     for every joint, a pair (a, b) for which tau is feasible. Mk (3, m, m, n)."""
     ok = ra[..., :, None, :] & rb[..., None, :, :]
+    tau = np.max(np.min(np.where(ok, Mk[0], np.inf), axis=(-3, -2)), axis=-1)
+    if Mk.shape[0] == 1:
+        return tau
     t_min, lo, hi = Mk[0], Mk[1], Mk[2]
-    tau = np.max(np.min(np.where(ok, t_min, np.inf), axis=(-3, -2)), axis=-1)
     for _ in range(2 * Mk.shape[-1] + 2):
         t = tau[..., None, None, None]
         nxt = np.where(t_min > t, t_min, np.where((lo < t) & (t < hi), hi, t))

@@ -12,7 +12,7 @@ from scipy.optimize import minimize
 
 from benchmarks.soak import random_request, run_request
 from dynamics import kinematics, robots
-from planners import freevia, phase, switching
+from planners import freevia, optimal, phase, switching
 from planners import problem as pb
 from planners.verify import verify
 from tests.test_phase import _lp_feasible
@@ -169,7 +169,6 @@ def test_random_problems_verify() -> None:
 def test_within_one_percent_of_ipopt(seed: int) -> None:
     """Five waypoints, free via velocities: IPOPT (warm-started from our plan, so
     at most our duration) improves on it by less than 1%."""
-    optimal = pytest.importorskip("planners.optimal")
     rng = np.random.default_rng(seed)
     lim = pb.Limits.from_arm(PUMA)
     prob = pb.build(PUMA, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
