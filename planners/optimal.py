@@ -42,7 +42,7 @@ METHOD = "optimal"
 _BUCKETS = (2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
 #: Segments per interval with torque limits (the optimum is no longer bang-bang
 #: in a few pieces; more pieces approximate it better and cost more).
-TORQUE_SEGMENTS = 12
+TORQUE_SEGMENTS = 8
 #: Warm-start pieces shorter than this (s) are ignored (IPOPT leaves unused pieces at ~0).
 MIN_PIECE = 1e-7
 IPOPT_OPTIONS: dict[str, Any] = {
@@ -151,9 +151,11 @@ def _torque_function(problem: Problem) -> ca.Function:
 
 def _build(problem: Problem, layout: Layout, wall: float, graph: str) -> _Built:
     """Build the NLP and the IPOPT solver for this shape (no JIT). Kinematic NLPs are
-    SX; with torque limits ``graph="mx"`` wraps the mapped recurrence function in MX
-    (build 0.1 s, each IPOPT iteration slower) and ``graph="sx"`` inlines it (build
-    ~50 ms per torque evaluation, faster iterations: worth it when the solver is reused)."""
+    SX. With torque limits, ``graph="sx"`` (default) inlines the recurrence: build
+    ~50 ms per torque evaluation (2 per segment), IPOPT iterations ~4x cheaper than
+    ``graph="mx"``, which wraps the mapped recurrence function in MX (build ~0.1 s).
+    Measured on PUMA 560, 2 waypoints, K = 12: sx 1.1 s build + 1.4 s solve, mx 0.1 s
+    + 4.8 s (115 iterations)."""
     t0 = time.perf_counter()
     torque = problem.torque_limits
     sym = ca.MX if torque and graph == "mx" else ca.SX
@@ -177,7 +179,7 @@ def _build(problem: Problem, layout: Layout, wall: float, graph: str) -> _Built:
 
 
 def _solver(problem: Problem, per_interval: int, wall: float,
-            graph: str = "mx") -> tuple[_Built, bool]:
+            graph: str = "sx") -> tuple[_Built, bool]:
     """A cached solver for (robot, M, K, torque limits, wall-time limit); (built, fresh)."""
     layout = Layout(problem.dof, len(problem.waypoints) - 1, per_interval)
     key = (problem.arm, layout, problem.torque_limits, round(wall, 3),
@@ -451,12 +453,20 @@ def _torque_ratio(problem: Problem, x: np.ndarray, layout: Layout) -> float:
 
 
 def _slow_enough(problem: Problem, x: np.ndarray, layout: Layout) -> tuple[np.ndarray, float]:
-    """Time-scale x until its node torques are within the limits (if any scale does)."""
-    for s in (1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0):
-        xs = _scaled(x, layout, s)
-        if _torque_ratio(problem, xs, layout) <= 1.0:
-            return xs, s
-    return xs, s
+    """The least uniform time scale s in [1, 8] (bisection to 1%) at which x's node
+    torques are within the limits; s = 8 if none is."""
+    if _torque_ratio(problem, x, layout) <= 1.0:
+        return x, 1.0
+    lo, hi = 1.0, 8.0
+    if _torque_ratio(problem, _scaled(x, layout, hi), layout) > 1.0:
+        return _scaled(x, layout, hi), hi
+    while hi / lo > 1.01:
+        mid = float(np.sqrt(lo * hi))
+        if _torque_ratio(problem, _scaled(x, layout, mid), layout) <= 1.0:
+            hi = mid
+        else:
+            lo = mid
+    return _scaled(x, layout, hi), hi
 
 
 def _per_interval(problem: Problem, warm: Plan | None, segments: int | None) -> int:
@@ -519,7 +529,7 @@ def _kinematic_first(problem: Problem, time_limit: float) -> Plan | None:
 
 
 def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float = 10.0,
-         extra_starts: int = 0, segments: int | None = None, graph: str = "mx") -> Plan:
+         extra_starts: int = 0, segments: int | None = None, graph: str = "sx") -> Plan:
     """Minimum-time plan by IPOPT, in this process (not thread-safe: use processes).
 
     ``warm_start``: a plan of the same problem (normally the switching plan) used as
@@ -534,6 +544,11 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     """
     t_start = time.perf_counter()
     time_limit = _check_time_limit(time_limit)
+    if graph not in ("sx", "mx"):
+        from dynamics.errors import InvalidRequest
+
+        raise InvalidRequest(f"graph must be 'sx' or 'mx', got {graph!r}",
+                             pointer="/options/optimal_graph", value=str(graph))
     deadline = t_start + time_limit
     warm = warm_start if warm_start is not None and warm_start.ok else None
     info: dict[str, Any] = {"warm_start": warm.method if warm is not None else None}
@@ -545,8 +560,8 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     per_interval = _per_interval(problem, warm, segments)
     built, fresh = _solver(problem, per_interval, time_limit, graph)
     info.update(build_time=built.build_time if fresh else 0.0, solver_reused=not fresh,
-                segments_per_interval=per_interval, ipopt_options=dict(IPOPT_OPTIONS,
-                                                                        max_wall_time=time_limit))
+                segments_per_interval=per_interval, graph=graph if built.torque else "sx",
+                ipopt_options=dict(IPOPT_OPTIONS, max_wall_time=time_limit))
     starts, notes = _starts(problem, built.layout, warm, extra_starts)
     info.update(notes)
     runs: list[dict[str, Any]] = []
@@ -594,7 +609,7 @@ def _child(conn: Any, problem: Problem, kwargs: dict[str, Any]) -> None:
 
 def plan_in_subprocess(problem: Problem, *, warm_start: Plan | None = None,
                        time_limit: float = 10.0, extra_starts: int = 0,
-                       segments: int | None = None, graph: str = "mx",
+                       segments: int | None = None, graph: str = "sx",
                        grace: float = 1.0) -> Plan:
     """``plan`` in a fresh 'forkserver' process, killed ``grace`` s after
     ``time_limit`` if it has not answered (status "timeout"). The child's own

@@ -1,0 +1,169 @@
+"""Baselines on the same requests: switching (the anchor) vs exact time-optimal
+(IPOPT, warm-started from the switching plan) vs TOPP (toppra, linear and
+spline paths), PUMA 560, a fixed seeded set of 2-point and 5-waypoint problems,
+with and without torque limits.
+
+Torque limits at the arm's nominal effort never bind with the nominal
+acceleration limits, so the torque-limited set uses effort limits at half the
+switching plan's peak node torques (at least 1.3x the gravity torque along it and
+5% of the nominal effort):
+then the switching plan is a kinematic lower bound, and the IPOPT and TOPP
+plans are dynamically feasible (at nodes / gridpoints).
+
+Run: ``python -m benchmarks.run baselines`` (or ``make bench``).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from dynamics import oracle, robots
+from planners import optimal, switching, topp
+from planners.plan import Plan
+from planners.problem import Limits, Problem, Waypoint
+from planners.verify import verify
+
+SEEDS = range(6)
+SHAPES = (2, 5)
+METHODS = ("optimal", "topp_linear", "topp_spline")
+
+
+def _problem(arm: Any, lim: Limits, seed: int, points: int) -> Problem:
+    rng = np.random.default_rng(1000 + seed)
+    lo, hi = lim.min_position, lim.max_position
+    qs = [lo + (hi - lo) * (0.15 + 0.7 * rng.random(arm.dof)) for _ in range(points)]
+    free = np.full(arm.dof, np.nan)
+    vias = tuple(Waypoint(q, free.copy()) for q in qs[1:-1])
+    zero = np.zeros(arm.dof)
+    return Problem(arm, (Waypoint(qs[0], zero), *vias, Waypoint(qs[-1], zero)), lim)
+
+
+def _node_torque_ratio(plan: Plan, prob: Problem) -> float:
+    """max |τ| / effort over both ends of every segment (Pinocchio)."""
+    orc, effort = oracle.for_arm(prob.arm), prob.limits.max_effort
+    worst = 0.0
+    for s in plan.segments:
+        for tau in (0.0, s.duration):
+            q, qd = s.state_at(tau)
+            worst = max(worst, float(np.max(np.abs(orc.rnea(q, qd, s.qdd)) / effort)))
+    return worst
+
+
+def _tight(prob: Problem, sw: Plan) -> Problem:
+    orc = oracle.for_arm(prob.arm)
+    peak, grav = np.zeros(prob.dof), np.zeros(prob.dof)
+    for s in sw.segments:
+        for tau in (0.0, s.duration):
+            q, qd = s.state_at(tau)
+            peak = np.maximum(peak, np.abs(orc.rnea(q, qd, s.qdd)))
+            grav = np.maximum(grav, np.abs(orc.gravity(q)))
+    floor = 0.05 * prob.arm.max_effort
+    lim = replace(prob.limits, max_effort=np.maximum(np.maximum(0.5 * peak, 1.3 * grav), floor))
+    return replace(prob, limits=lim, torque_limits=True)
+
+
+def _run(prob: Problem, sw: Plan) -> dict[str, Plan]:
+    return {"switching": sw,
+            "optimal": optimal.plan(prob, warm_start=sw, time_limit=60.0,
+                                    extra_starts=0 if prob.torque_limits else 1),
+            "topp_linear": topp.plan(prob, reference=sw, path="linear"),
+            "topp_spline": topp.plan(prob, reference=sw, path="spline")}
+
+
+def _category(arm: Any, lim: Limits, points: int, torque: bool) -> dict[str, Any]:
+    rows = []
+    for seed in SEEDS:
+        prob = _problem(arm, lim, seed, points)
+        sw = switching.plan(prob)
+        if torque:
+            prob = _tight(prob, sw)
+        plans = _run(prob, sw)
+        row: dict[str, Any] = {"plans": plans,
+                               "verified": {k: verify(p, prob).ok for k, p in plans.items()},
+                               "violation": {k: verify(p, prob).max_violation
+                                             for k, p in plans.items()}}
+        if torque:
+            row["sw_torque"] = _node_torque_ratio(sw, prob)
+            row["op_torque"] = _node_torque_ratio(plans["optimal"], prob)
+        rows.append(row)
+    return {"points": points, "torque": torque, "rows": rows}
+
+
+def _med(values: list[float]) -> float:
+    return statistics.median(values) if values else float("nan")
+
+
+def _summary(cat: dict[str, Any]) -> list[str]:
+    rows = cat["rows"]
+    sw_d = [r["plans"]["switching"].duration for r in rows]
+    sw_t = [r["plans"]["switching"].compute_time for r in rows]
+    cells = [f"{cat['points']}-point" + (", torque" if cat["torque"] else ""), str(len(rows))]
+    for m in METHODS:
+        ok = [i for i, r in enumerate(rows) if r["plans"][m].ok]
+        dr = [rows[i]["plans"][m].duration / sw_d[i] for i in ok]
+        tr = [rows[i]["plans"][m].compute_time / sw_t[i] for i in ok]
+        cells.append(f"{_med(dr):.4f} ({len(ok)} ok)")
+        cells.append(f"{_med(tr):.0f}x")
+    cells.append(f"{_med(sw_t) * 1e3:.2f}")
+    op = [r["plans"]["optimal"] for r in rows]
+    better = [sw_d[i] / p.duration - 1 for i, p in enumerate(op) if p.ok]
+    n_better = sum(b > 1e-6 for b in better)
+    cells.append(f"{n_better}/{len(rows)} (max {100 * max(better, default=0):.2f}%)")
+    return cells
+
+
+def _details(cats: list[dict[str, Any]]) -> list[str]:
+    out = []
+    for cat in cats:
+        rows = cat["rows"]
+        op = [r["plans"]["optimal"] for r in rows]
+        builds = [p.info.get("build_time", 0.0) for p in op if p.info.get("build_time")]
+        solves = [p.info.get("solve_time", 0.0) for p in op]
+        iters = [p.info.get("iterations", 0) for p in op]
+        viol = {m: max(r["violation"][m] for r in rows) for m in ("switching", *METHODS)}
+        ver = {m: sum(r["verified"][m] for r in rows) for m in ("switching", *METHODS)}
+        line = (f"- {cat['points']}-point{', torque' if cat['torque'] else ''}: IPOPT build "
+                f"{_med(builds) * 1e3:.0f} ms (fresh shapes), solve {_med(solves) * 1e3:.0f} ms "
+                f"median (all starts), {_med(iters):.0f} iterations; verifier ok "
+                + ", ".join(f"{m} {ver[m]}/{len(rows)}" for m in ver)
+                + "; worst violation " + ", ".join(f"{m} {viol[m]:.1e}" for m in viol))
+        if cat["torque"]:
+            sw_tq = _med([r["sw_torque"] for r in rows])
+            line += (f"; switching node torque/limit median {sw_tq:.2f}, IPOPT worst "
+                     f"{max(r['op_torque'] for r in rows):.6f}")
+        out.append(line)
+    return out
+
+
+def main() -> str:
+    arm = robots.get("puma560")
+    lim = Limits.from_arm(arm)
+    t0 = time.perf_counter()
+    cats = [_category(arm, lim, points, torque) for torque in (False, True) for points in SHAPES]
+    head = ["problems", "n"]
+    for m in METHODS:
+        head += [f"{m} duration / switching", f"{m} compute / switching"]
+    head += ["switching compute ms", "IPOPT better than switching"]
+    lines = ["## Baselines: switching vs exact time-optimal (IPOPT) vs TOPP (toppra)", "",
+             "PUMA 560, seeded random waypoints (15-85% of each joint range), rest at start "
+             "and goal, free via velocities. Medians over the set; ratios against the "
+             "switching plan measured in the same run. IPOPT is warm-started from the "
+             "switching plan plus one extra start (three-phase profile; torque-limited: the "
+             "switching plan slowed until its node torques fit, no extra start); TOPP uses 100 "
+             "gridpoints per waypoint interval with free vias fixed to the switching plan's "
+             "values. With torque limits the switching duration is the kinematic lower "
+             "bound (the switching planner ignores torques).", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(_summary(c)) + " |" for c in cats]
+    lines += ["", *_details(cats), "",
+              f"_Total {time.perf_counter() - t0:.1f} s; `python -m benchmarks.run baselines`._"]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(main())
