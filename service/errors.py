@@ -103,19 +103,19 @@ def library_problem(exc: PhaseplanError) -> dict[str, Any]:
 
 
 def _pointer(loc: Iterable[Any]) -> tuple[str, str]:
+    """(where, JSON pointer) from a pydantic location. Pydantic puts union
+    members into the location ("list[float]", "function-after[...]"); no field
+    of ours has brackets in its name, so those parts are dropped."""
     parts = list(loc)
     where = str(parts[0]) if parts else "body"
-    rest = [str(p) for p in parts[1:]]
-    return where, "/" + "/".join(p.replace("~", "~0").replace("/", "~1") for p in rest)
+    rest = [str(p) for p in parts[1:] if not (isinstance(p, str) and ("[" in p or "(" in p))]
+    return where, "".join("/" + p.replace("~", "~0").replace("/", "~1") for p in rest)
 
 
 def validation_errors(errors: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
     out = []
     for err in errors:
         where, pointer = _pointer(err.get("loc", ()))
-        if where == "body" and pointer.count("/") >= 1:
-            # pydantic puts the union member/tag into loc; keep field names only.
-            pass
         item = {"pointer": pointer if where == "body" else "", "detail": str(err.get("msg"))}
         if where != "body":
             item["parameter"] = pointer.lstrip("/")
