@@ -106,7 +106,10 @@ class _Slot:
         while not self._ready:
             assert self.conn is not None
             if self.conn.poll(0.02):
-                self._ready = self.conn.recv() == "ready"
+                try:
+                    self._ready = self.conn.recv() == "ready"
+                except EOFError:  # the worker died while importing
+                    return False
             elif cancelled.is_set() or time.monotonic() > end or not self.alive:
                 return False
         return True

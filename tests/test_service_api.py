@@ -212,3 +212,21 @@ def test_user_robot_from_urdf_matches_pinocchio(api: TestClient) -> None:
     mine = robots.get("my_ur5")
     np.testing.assert_allclose(fk["transform"], oracle.for_arm(mine).hand_transform(np.array(q)),
                                atol=1e-9)
+
+
+def test_hand_waypoint_is_reached(api: TestClient) -> None:
+    arm = robots.get("puma560")
+    orc = oracle.for_arm(arm)
+    qh = np.array([0.4, 0.3, -0.5, 0.2, 0.4, 0.1])
+    t = orc.hand_transform(qh)
+    from dynamics.kinematics import rpy_from_rotation
+
+    hand = {"position": t[:3, 3].tolist(), "angles": rpy_from_rotation(t[:3, :3]).tolist()}
+    req = {"robot": "puma560", "waypoints": [{"q": cases.Q0}, {"hand": hand}, {"q": cases.Q2}]}
+    body = api.post("/plans", json=req)
+    assert body.status_code == 201, body.text
+    plan = body.json()["plans"]["switching"]
+    tw = plan["waypoint_times"][1]
+    seg = next(s for s in plan["segments"] if abs(s["t"] - tw) < 1e-12)
+    np.testing.assert_allclose(orc.hand_transform(np.array(seg["q"])), t, atol=1e-6,
+                               err_msg=f"hand waypoint {hand}")
