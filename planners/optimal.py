@@ -15,7 +15,13 @@ Bézier control point ``q_k + q̇_k h_k / 2`` is also bounded (convex hull: the
 whole segment stays inside, slightly conservative). With torque limits,
 |F(q, q̇, a_k)| <= max_effort at both ends of every segment, F from
 ``dynamics.recurrence.casadi_function`` (the paper's recurrence in casadi
-symbols); between nodes the verifier may find small excesses.
+symbols); between nodes the verifier may find small excesses. The switching
+plan's duration is then reported as the kinematic lower bound (a true bound
+only where the switching plan is the kinematic optimum).
+
+The answer is re-integrated exactly from the start state after a minimum-norm
+correction of the accelerations (``polish``) that removes IPOPT's accumulated
+integration defects (~1e-9), so waypoints are met to rounding error.
 
 The solve is warm-started from a plan (normally the switching plan); without
 one, from a synchronised three-phase profile that stops at every via.
@@ -45,6 +51,7 @@ _BUCKETS = (2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
 TORQUE_SEGMENTS = 8
 #: Warm-start pieces shorter than this (s) are ignored (IPOPT leaves unused pieces at ~0).
 MIN_PIECE = 1e-7
+WALL_BUCKETS = (0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0)
 IPOPT_OPTIONS: dict[str, Any] = {
     "tol": 1e-9,
     "acceptable_tol": 1e-6,
@@ -178,18 +185,27 @@ def _build(problem: Problem, layout: Layout, wall: float, graph: str) -> _Built:
     return _Built(solver, layout, torque, int(gg.shape[0]), deadline, time.perf_counter() - t0)
 
 
+def wall_bucket(time_limit: float) -> float:
+    """IPOPT's ``max_wall_time`` for a time limit (s): the limit rounded up to one of
+    ``WALL_BUCKETS`` so that solvers are shared across nearby limits; the exact limit
+    is enforced between iterations by the deadline callback."""
+    return next((b for b in WALL_BUCKETS if b >= time_limit), float(time_limit))
+
+
 def _solver(problem: Problem, per_interval: int, wall: float,
             graph: str = "sx") -> tuple[_Built, bool]:
-    """A cached solver for (robot, M, K, torque limits, wall-time limit); (built, fresh)."""
+    """A cached solver for (robot, M, K, torque limits, graph, wall-time bucket);
+    returns (built, fresh)."""
     layout = Layout(problem.dof, len(problem.waypoints) - 1, per_interval)
-    key = (problem.arm, layout, problem.torque_limits, round(wall, 3),
+    bucket = wall_bucket(wall)
+    key = (problem.arm, layout, problem.torque_limits, bucket,
            graph if problem.torque_limits else "sx")
     built = _CACHE.get(key)
     if built is not None:
         return built, False
     if len(_CACHE) >= _CACHE_SIZE:
         _CACHE.pop(next(iter(_CACHE)))
-    built = _build(problem, layout, wall, graph)
+    built = _build(problem, layout, bucket, graph)
     _CACHE[key] = built
     return built, True
 
@@ -561,7 +577,7 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     built, fresh = _solver(problem, per_interval, time_limit, graph)
     info.update(build_time=built.build_time if fresh else 0.0, solver_reused=not fresh,
                 segments_per_interval=per_interval, graph=graph if built.torque else "sx",
-                ipopt_options=dict(IPOPT_OPTIONS, max_wall_time=time_limit))
+                ipopt_options=dict(IPOPT_OPTIONS, max_wall_time=wall_bucket(time_limit)))
     starts, notes = _starts(problem, built.layout, warm, extra_starts)
     info.update(notes)
     runs: list[dict[str, Any]] = []

@@ -128,13 +128,13 @@ def test_second_request_reuses_the_solver() -> None:
 
 def test_tiny_time_limit_times_out() -> None:
     prob = _problem(5, 5)
-    p = optimal.plan(prob, time_limit=1e-4, segments=7)
+    p = optimal.plan(prob, time_limit=1e-4, segments=24)
     assert p.status == "timeout" and not p.segments
     assert "time limit" in p.reason
-    # Once the solver for this limit is built, IPOPT itself is stopped at the deadline
-    # (~100 iterations are needed from the three-phase start).
-    optimal.plan(prob, time_limit=0.03, segments=7)
-    p = optimal.plan(prob, time_limit=0.03, segments=7)
+    # Once the solver for this limit's bucket is built, IPOPT itself is stopped at the
+    # deadline: this shape needs ~100 iterations of ~1 ms from the three-phase start.
+    optimal.plan(prob, time_limit=0.01, segments=24)
+    p = optimal.plan(prob, time_limit=0.01, segments=24)
     assert p.status == "timeout", p.info
     assert p.info["solver_reused"]
     assert p.info["solver_status"] in ("User_Requested_Stop", "Maximum_WallTime_Exceeded")
