@@ -31,7 +31,7 @@ def test_committed_spec_is_current() -> None:
 def test_contract_paths_and_problem_errors() -> None:
     spec = json.loads(SPEC.read_text())
     ops = {(m, p) for p, item in spec["paths"].items() for m in item}
-    assert CONTRACT <= ops, CONTRACT - ops
+    assert ops >= CONTRACT, CONTRACT - ops
     for p, item in spec["paths"].items():
         for m, op in item.items():
             for status, resp in op["responses"].items():
