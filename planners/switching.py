@@ -3,8 +3,18 @@
 Per waypoint segment every joint runs one accelerate–coast–accelerate
 profile (``phase.py``) and all joints take the same duration: the smallest
 T that every joint can meet *exactly* (T >= each joint's minimum and outside
-each joint's infeasible gap). Each joint then runs the profile of duration
-T whose coast velocity is nearest its straight-line velocity D/T.
+each joint's infeasible gap). The choice among a joint's profiles of
+duration T, aiming at the straight joint-space line between the waypoints:
+
+- if its boundary velocities are proportional to its displacement with the
+  ratio of the critical (slowest) joint — rest-to-rest, say — it runs the
+  critical joint's profile scaled by D_j / D_lead (reduced accelerations,
+  the same switching times: exactly on the line) when that respects its
+  limits (``follow_lead``);
+- otherwise the profile with full-acceleration ramps whose coast velocity is
+  nearest D/T (``phase.profile_from``).
+
+``info["path_deviation"]`` measures the distance from the polyline.
 
 Free via velocities (and free via positions) are chosen by ``freevia.py``
 to minimise the total time; the plan is the union of all joints' switching
@@ -61,7 +71,45 @@ def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
     t_min = phase.min_time(*args)
     T = phase.common_duration(t_min, *phase.infeasible_interval(*args))
     p = phase.pieces(*args)
-    return T, phase.profile_from(p, np.broadcast_to(T[..., None], t_min.shape))
+    prof = phase.profile_from(p, np.broadcast_to(T[..., None], t_min.shape))
+    return T, follow_lead(prof, q0, v0, q1, v1, t_min, lim)
+
+
+def follow_lead(prof: phase.Profile, q0: np.ndarray, v0: np.ndarray, q1: np.ndarray,
+                v1: np.ndarray, t_min: np.ndarray, lim: Limits) -> phase.Profile:
+    """Where a joint's boundary velocities are proportional to its displacement
+    with the same ratio as the segment's critical joint (rest-to-rest, for
+    instance), give it the critical joint's profile scaled by D_j / D_lead:
+    same switching times, exactly on the straight joint-space line. Only when
+    the lead moves monotonically and the scaled velocity and accelerations
+    respect the joint's own limits; (K, n) arrays in and out."""
+    K = t_min.shape[0]
+    rows = np.arange(K)
+    lead = np.argmax(t_min, axis=1)
+    D = q1 - q0
+    d_lead = D[rows, lead]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(d_lead[:, None] != 0.0, D / d_lead[:, None], np.nan)
+
+    def of_lead(a: np.ndarray) -> np.ndarray:
+        return a[rows, lead][:, None]
+
+    a1, a3, vc = of_lead(prof.a1), of_lead(prof.a3), of_lead(prof.vc)
+    sign = np.sign(of_lead(D))
+    tol = 1e-12 * np.maximum(lim.max_velocity, -lim.min_velocity)
+    ok = ((np.abs(v0 - r * of_lead(v0)) <= tol) & (np.abs(v1 - r * of_lead(v1)) <= tol)
+          & (sign * of_lead(v0) >= 0) & (sign * vc >= 0) & (sign * of_lead(v1) >= 0)
+          & (r * vc <= lim.max_velocity) & (r * vc >= lim.min_velocity))
+    for a, t in ((a1, of_lead(prof.t1)), (a3, of_lead(prof.t3))):
+        ok &= (t == 0) | ((r * a <= lim.max_acceleration) & (r * a >= lim.min_acceleration))
+    ok &= np.isfinite(r)
+
+    def scaled(mine: np.ndarray, theirs: np.ndarray) -> np.ndarray:
+        return np.where(ok, theirs, mine)
+
+    return phase.Profile(scaled(prof.a1, r * a1), scaled(prof.a3, r * a3),
+                         scaled(prof.vc, r * vc), scaled(prof.t1, of_lead(prof.t1)),
+                         scaled(prof.t2, of_lead(prof.t2)), scaled(prof.t3, of_lead(prof.t3)))
 
 
 def _states(prof: phase.Profile, k: int, x0: np.ndarray, v0: np.ndarray,

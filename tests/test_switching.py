@@ -67,15 +67,31 @@ def test_duration_never_below_per_joint_minimum() -> None:
         assert not np.any((lo < plan.duration) & (plan.duration < hi))
 
 
-def test_synchronized_segments_have_constant_acceleration() -> None:
+def test_rest_to_rest_follows_the_straight_line() -> None:
     prob = pb.build(PUMA, [{"q": [0, 0, 0, 0, 0, 0]}, {"q": [0.5, -0.3, 0.2, 1, -1, 0.1]}])
     plan = switching.plan(prob)
     assert plan.ok and verify(plan, prob).ok
-    # rest-to-rest: each joint switches at most twice -> at most 2n + 1 pieces
-    assert 3 <= len(plan.segments) <= 2 * prob.dof + 1
-    for s in plan.segments:
-        assert np.all(np.isin(s.qdd, np.concatenate([prob.limits.min_acceleration,
-                                                     prob.limits.max_acceleration, [0.0]])))
+    # every joint runs the critical joint's profile scaled: it switches with it
+    assert len(plan.segments) in (2, 3)
+    assert plan.info["path_deviation"]["max"] < 1e-12
+    d = np.array([0.5, -0.3, 0.2, 1, -1, 0.1])
+    for s in plan.segments:  # accelerations proportional to the displacement
+        assert np.allclose(s.qdd / d, s.qdd[0] / d[0], rtol=1e-12)
+    lim = prob.limits
+    t_lead = phase.min_time(0.0, 0.0, d, 0.0, lim.min_velocity, lim.max_velocity,
+                            lim.min_acceleration, lim.max_acceleration).max()
+    assert plan.duration == pytest.approx(t_lead, rel=1e-14)
+
+
+def test_nonproportional_velocities_use_full_ramps() -> None:
+    prob = pb.build(PUMA, [{"q": [0.0] * 6, "qd": [0.5, 0, 0, 0, 0, 0]},
+                           {"q": [0.5, -0.3, 0.2, 1, -1, 0.1]}])
+    plan = switching.plan(prob)
+    assert verify(plan, prob).ok
+    lim = prob.limits
+    bounds = np.concatenate([lim.min_acceleration, lim.max_acceleration, [0.0]])
+    assert all(np.all(np.isin(s.qdd[:1], bounds)) for s in plan.segments)
+    assert plan.info["path_deviation"]["max"] > 1e-6
 
 
 def _free_problem(seed: int) -> pb.Problem:
