@@ -63,6 +63,11 @@ IPOPT_OPTIONS: dict[str, Any] = {
     "sb": "yes",
     "linear_solver": "mumps",
 }
+#: Kinematic NLPs: warm starts sit on bounds (bang-bang); pushing them only 1e-6
+#: inside and starting at a small barrier parameter cut IPOPT's iterations from a
+#: switching-plan warm start (PUMA, 5 waypoints: 152 -> 18, 38 -> 30) and left cold
+#: starts unchanged. With torque limits it did not help, so it is not used there.
+KINEMATIC_OPTIONS: dict[str, Any] = {"bound_push": 1e-6, "bound_frac": 1e-6, "mu_init": 1e-4}
 _OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 _TIMEOUT = ("Maximum_WallTime_Exceeded", "Maximum_CpuTime_Exceeded", "User_Requested_Stop")
 _INFEASIBLE = ("Infeasible_Problem_Detected",)
@@ -178,7 +183,8 @@ def _build(problem: Problem, layout: Layout, wall: float, graph: str) -> _Built:
                              ca.vertcat(qd[:-1, :], qd[1:, :]).T, ca.vertcat(a, a).T)))
     gg = ca.vertcat(*g)
     deadline = _Deadline(layout.size, gg.shape[0])
-    opts: Any = {"ipopt": dict(IPOPT_OPTIONS, max_wall_time=float(wall)), "print_time": False,
+    ipopt = dict(IPOPT_OPTIONS, **({} if torque else KINEMATIC_OPTIONS))
+    opts: Any = {"ipopt": dict(ipopt, max_wall_time=float(wall)), "print_time": False,
             "iteration_callback": deadline, "error_on_fail": False}
     nlp: dict[str, Any] = {"x": x, "f": ca.sum1(h), "g": gg}
     solver = ca.nlpsol("optimal", "ipopt", nlp, opts)
@@ -577,7 +583,8 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     built, fresh = _solver(problem, per_interval, time_limit, graph)
     info.update(build_time=built.build_time if fresh else 0.0, solver_reused=not fresh,
                 segments_per_interval=per_interval, graph=graph if built.torque else "sx",
-                ipopt_options=dict(IPOPT_OPTIONS, max_wall_time=wall_bucket(time_limit)))
+                ipopt_options=dict(IPOPT_OPTIONS, **({} if built.torque else KINEMATIC_OPTIONS),
+                                   max_wall_time=wall_bucket(time_limit)))
     starts, notes = _starts(problem, built.layout, warm, extra_starts)
     info.update(notes)
     runs: list[dict[str, Any]] = []
