@@ -68,7 +68,9 @@ def random_request(rng: np.random.Generator) -> dict[str, Any]:
     qs = [rng.uniform(lo, hi)]
     for _ in range(count - 1):
         kind = rng.random()
-        if kind < 0.1:  # near-duplicate
+        if kind < 0.04:  # exact duplicate
+            q = qs[-1].copy()
+        elif kind < 0.1:  # near-duplicate
             q = qs[-1] + rng.normal(0.0, 1e-9, n)
         elif kind < 0.25:  # tiny move
             q = qs[-1] + rng.normal(0.0, 1e-3, n)

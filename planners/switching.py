@@ -137,7 +137,7 @@ def _segments(q: np.ndarray, v: np.ndarray, durations: np.ndarray,
         switches = np.unique(np.clip(switches, 0.0, T))
         keep = np.diff(switches) > MERGE_TOL * max(T, 1e-300)
         starts = switches[:-1][keep]
-        ends = np.append(starts[1:], T)
+        ends = np.append(starts[1:], T) if starts.size else starts
         x, xd, _ = _states(prof, k, q[k], v[k], starts)
         _, _, acc = _states(prof, k, q[k], v[k], 0.5 * (starts + ends))
         if starts.size:

@@ -194,3 +194,18 @@ def test_within_one_percent_of_ipopt(seed: int) -> None:
     assert best.ok, best.reason
     assert verify(best, prob, tol=1e-6).ok
     assert ours.duration <= best.duration * 1.01, (ours.duration, best.duration)
+
+
+@pytest.mark.parametrize("wps", [
+    [{"q": [0.1] * 6}, {"q": [0.1] * 6}],
+    [{"q": [0.1] * 6}, {"q": [None] * 6}, {"q": [0.1] * 6}],
+    [{"q": [0.1] * 6, "qd": [0.5] * 6}, {"q": [0.1] * 6, "qd": [0.5] * 6}],
+    [{"q": [0.1] * 6}, {"q": [0.1] * 6, "qd": [1, 0, 0, 0, 0, 0]}, {"q": [0.1] * 6}],
+    [{"q": [0.1] * 6}, {"q": [None] * 6, "qd": [1.5] * 6}, {"q": [0.1] * 6}],
+])
+def test_zero_length_and_duplicate_waypoints(wps: list[dict[str, object]]) -> None:
+    prob = pb.build(PUMA, wps)
+    plan = switching.plan(prob)
+    rep = verify(plan, prob)
+    assert plan.ok and rep.ok, (plan.reason, rep.violations)
+    assert len(plan.waypoint_times) == len(wps)
