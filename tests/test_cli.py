@@ -116,3 +116,61 @@ def test_servo_against_server(server: Server, tmp_path: Path) -> None:
     assert report["robot"] == "puma560" and report["plan"]["segments"] > 0
     bad = _cli("servo", "--url", server.url, "--robot", "puma560", "--controller", "nope")
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_batch_bar_on_a_terminal(tmp_path: Path) -> None:
+    import os
+    import pty
+
+    inp = tmp_path / "in.jsonl"
+    inp.write_text(json.dumps(cases.switching()) + "\n")
+    import fcntl
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    proc = subprocess.run([sys.executable, "-m", "service.cli", "batch", str(inp), "-o",
+                           str(tmp_path / "out.jsonl"), "--workers", "1"], cwd=ROOT,
+                          stdout=subprocess.PIPE, stderr=slave, timeout=120)
+    os.close(slave)
+    seen = b""
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:
+            break
+        if not chunk:
+            break
+        seen += chunk
+    os.close(master)
+    assert proc.returncode == 0
+    assert b"100%" in seen and b"1/1" in seen, seen[-500:]
+
+
+def test_serve_binds_loopback() -> None:
+    import time
+
+    import httpx
+
+    from tests.service_fixtures import free_port
+
+    port = free_port()
+    env = {**__import__("os").environ, "PHASEPLAN_DB_PATH": str(ROOT / ".pytest_serve.sqlite3")}
+    proc = subprocess.Popen([sys.executable, "-m", "service.cli", "serve", "--port", str(port)],
+                            cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                r = httpx.get(f"http://127.0.0.1:{port}/health", timeout=1)
+                break
+            except httpx.HTTPError:
+                time.sleep(0.1)
+        assert r.json() == {"status": "ok"}
+    finally:
+        proc.terminate()
+        proc.wait(20)
+        for suffix in ("", "-wal", "-shm"):
+            (ROOT / f".pytest_serve.sqlite3{suffix}").unlink(missing_ok=True)
