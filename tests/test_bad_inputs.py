@@ -147,3 +147,17 @@ def test_bad_input(api: TestClient, name: str) -> None:
     assert api.get("/health").json() == {"status": "ok"}
     ok = api.post("/plans", json=GOOD)
     assert ok.status_code == 201, f"unhealthy after {name}: {ok.text[:300]}"
+
+
+@pytest.mark.parametrize(("query", "code"), [
+    ({"dt": 1e-7}, "invalid_request"),          # more than 100 000 points
+    ({"method": "topp"}, "invalid_request"),    # the plan has no topp result
+    ({"dt": "NaN"}, "validation_error"),
+    ({"dt": -0.1}, "validation_error"),
+    ({"method": "teleport"}, "validation_error"),
+])
+def test_bad_trajectory_queries(api: TestClient, query: dict[str, Any], code: str) -> None:
+    pid = api.post("/plans", json=GOOD).json()["id"]
+    r = api.get(f"/plans/{pid}/trajectory", params=query)
+    assert r.status_code == 422 and r.json()["code"] == code, r.text
+    assert api.get("/health").status_code == 200

@@ -88,15 +88,15 @@ def _stored(request: Request, plan_id: str) -> dict[str, Any]:
 def _method(stored: dict[str, Any], method: str | None) -> str:
     if method is not None:
         if stored["plans"].get(method, {}).get("status") != "ok":
-            raise InvalidRequest(f"the plan has no usable {method!r} result",
-                                 pointer="method", method=method,
+            raise InvalidRequest(f"the plan has no usable {method!r} result (query 'method')",
+                                 method=method,
                                  available=[m for m, p in stored["plans"].items()
                                             if p["status"] == "ok"])
         return method
     for m, p in stored["plans"].items():
         if p["status"] == "ok":
             return m
-    raise InvalidRequest("no method produced a plan", pointer="method",
+    raise InvalidRequest("no method produced a plan",
                          statuses={m: p["status"] for m, p in stored["plans"].items()})
 
 
@@ -120,7 +120,7 @@ def trajectory(plan_id: str, request: Request,
     m = _method(stored, method)
     plan = plan_from_dict(m, stored["plans"][m])
     if plan.duration / dt > MAX_POINTS:
-        raise InvalidRequest(f"dt={dt} gives more than {MAX_POINTS} points", pointer="dt",
+        raise InvalidRequest(f"dt={dt} gives more than {MAX_POINTS} points (query 'dt')",
                              dt=dt, duration=plan.duration, max_points=MAX_POINTS)
     t, q, qd, qdd = plan.trajectory().sample(dt)
     pts = [{"positions": q[k].tolist(), "velocities": qd[k].tolist(),
