@@ -574,6 +574,11 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     deadline = t_start + time_limit
     warm = warm_start if warm_start is not None and warm_start.ok else None
     info: dict[str, Any] = {"warm_start": warm.method if warm is not None else None}
+    if warm is not None and (len(warm.waypoint_times) != len(problem.waypoints)
+                             or warm.trajectory().dof != problem.dof):
+        info.update(warm_start=None, warm_start_ignored="it does not match the problem's "
+                    "waypoints or joints")
+        warm = None
     if problem.torque_limits:
         if warm is None:
             warm = _kinematic_first(problem, deadline - time.perf_counter())

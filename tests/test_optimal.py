@@ -176,3 +176,12 @@ def test_polish_removes_waypoint_miss() -> None:
     q_end, qd_end = segs[-1].end_state()
     assert np.max(np.abs(q_end - prob.waypoints[-1].q)) < 1e-12
     assert np.max(np.abs(qd_end)) < 1e-12
+
+
+def test_a_mismatched_warm_start_is_ignored_not_fatal() -> None:
+    prob = _problem(9, 3)
+    other = switching.plan(_problem(9, 2))
+    op = optimal.plan(prob, warm_start=other, segments=5)
+    assert op.ok, op.reason
+    assert op.info["warm_start"] is None and "warm_start_ignored" in op.info
+    assert verify(op, prob).ok
