@@ -19,135 +19,17 @@ import multiprocessing as mp
 import os
 import queue
 import threading
-import time
 from collections.abc import Callable
-from multiprocessing.connection import Connection
 from typing import Any
 
 from service.errors import ServiceError, problem_body
 from service.settings import Settings
+from service.slots import Slot, alive
 from service.store import Store
 
 log = logging.getLogger("phaseplan.jobs")
 INTERRUPTED = "the service stopped while this job was running"
-Payload = tuple[dict[str, Any], dict[str, Any] | None, str]
 OnSolves = Callable[[list[tuple[str, str, float]]], None]
-
-
-def _orphan_watch(parent: int) -> None:
-    """Exit when the service process dies (e.g. SIGKILL), not after the solve."""
-    while os.getppid() == parent:
-        time.sleep(0.5)
-    os._exit(0)
-
-
-def _worker_main(conn: Connection, parent: int) -> None:
-    """Worker process: receive (request, robot_def, plan_id), send the outcome."""
-    from service.worker import run_request
-
-    threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
-    conn.send("ready")
-    while True:
-        try:
-            msg = conn.recv()
-        except EOFError:
-            return
-        if msg is None:
-            return
-        conn.send(run_request(*msg))
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-class _Slot:
-    """One worker process and the pipe to it."""
-
-    def __init__(self, ctx: Any) -> None:
-        self.ctx = ctx
-        self.proc: Any = None
-        self.conn: Connection | None = None
-        self._ready = False
-        self.stopping = False
-
-    def start(self) -> None:
-        if self.proc is not None and self.proc.is_alive():
-            return
-        parent, child = self.ctx.Pipe()
-        self.proc = self.ctx.Process(target=_worker_main, args=(child, os.getpid()),
-                                     daemon=True)
-        self.proc.start()
-        child.close()
-        self.conn = parent
-        self._ready = False
-
-    @property
-    def alive(self) -> bool:
-        return self.proc is not None and self.proc.is_alive()
-
-    def kill(self) -> None:
-        if self.proc is not None:
-            self.proc.kill()
-            self.proc.join(5)
-        if self.conn is not None:
-            self.conn.close()
-        self.proc, self.conn = None, None
-
-    def _wait_ready(self, cancelled: threading.Event, timeout: float = 300.0) -> bool:
-        """Wait for the worker's "ready" (imports done): start-up is not solve time."""
-        end = time.monotonic() + timeout
-        while not self._ready:
-            assert self.conn is not None
-            if self.conn.poll(0.02):
-                try:
-                    self._ready = self.conn.recv() == "ready"
-                except EOFError:  # the worker died while importing
-                    return False
-            elif cancelled.is_set() or time.monotonic() > end or not self.alive:
-                return False
-        return True
-
-    def run(self, payload: Payload, limit: float,
-            cancelled: threading.Event) -> tuple[str, Any]:
-        """-> ("done", outcome) | ("timeout"|"cancelled"|"crashed", None).
-        ``limit`` s of wall time from when the worker receives the job."""
-        self.start()
-        if not self._wait_ready(cancelled):
-            kind = "cancelled" if cancelled.is_set() else "crashed"
-            self.restart()
-            return kind, None
-        assert self.conn is not None
-        self.conn.send(payload)
-        deadline = time.monotonic() + limit
-        while True:
-            if self.conn.poll(0.02):
-                try:
-                    return "done", self.conn.recv()
-                except EOFError:
-                    self.restart()
-                    return "crashed", None
-            if cancelled.is_set():
-                self.restart()
-                return "cancelled", None
-            if time.monotonic() > deadline:
-                self.restart()
-                return "timeout", None
-            if not self.alive:
-                self.restart()
-                return "crashed", None
-
-    def restart(self) -> None:
-        """Kill the worker and start a fresh one at once (it imports while idle)."""
-        self.kill()
-        if not self.stopping:
-            self.start()
 
 
 class JobRunner:
@@ -160,7 +42,7 @@ class JobRunner:
         self.robot_defs = robot_defs or (lambda _: None)
         self.queue: queue.Queue[str | None] = queue.Queue(maxsize=settings.job_queue_size)
         ctx = mp.get_context("spawn")
-        self.slots = [_Slot(ctx) for _ in range(settings.job_workers)]
+        self.slots = [Slot(ctx) for _ in range(settings.job_workers)]
         self.threads: list[threading.Thread] = []
         self.cancel_events: dict[str, threading.Event] = {}
         self.done_events: dict[str, threading.Event] = {}
@@ -171,7 +53,7 @@ class JobRunner:
     # lifecycle -----------------------------------------------------------------------------
     def start(self) -> None:
         for job_id, owner in self.store.running_owners().items():
-            if owner is not None and owner != os.getpid() and _alive(owner):
+            if owner is not None and owner != os.getpid() and alive(owner):
                 continue  # another service process (uvicorn --workers N) is running it
             self.store.update_job(job_id, "failed", error=problem_body(
                 "internal_error", INTERRUPTED, reason="interrupted"), only_if=("running",))
@@ -256,7 +138,7 @@ class JobRunner:
                 cancelled.set()
 
     # worker threads ------------------------------------------------------------------------
-    def _loop(self, slot: _Slot) -> None:
+    def _loop(self, slot: Slot) -> None:
         while True:
             job_id = self.queue.get()
             if job_id is None or self.stopping:
@@ -273,7 +155,7 @@ class JobRunner:
                 if not self.stopping:
                     self.done_events.setdefault(job_id, threading.Event()).set()
 
-    def _run(self, slot: _Slot, job_id: str) -> None:
+    def _run(self, slot: Slot, job_id: str) -> None:
         if not self.store.claim_job(job_id, os.getpid()):
             return  # cancelled while waiting, or taken by another service process
         with self._lock:
