@@ -14,6 +14,10 @@ uniformly spaced times plus every segment start:
 - ``hand_deviation``: largest distance (m) of the hand point
   (``dynamics.kinematics.hand_state`` positions) from the hand's path along
   that joint polyline, sampled at ``HAND_PATH_SAMPLES`` points per piece.
+
+The verifier does not check torques; with ``problem.torque_limits`` each row
+also has ``torque_violation`` (``torque_violation``: relative excess at the
+start, middle and end of every segment, 0 within the limits).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from dynamics import recurrence
 from dynamics.kinematics import hand_state
 from planners.plan import Plan
 from planners.problem import Problem
@@ -68,6 +73,22 @@ def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
             "hand_deviation": float(np.max(polyline_distance(hand, hand_path)))}
 
 
+def torque_violation(plan: Plan, problem: Problem) -> float:
+    """Largest relative excess max(0, |τ|/max_effort - 1) at the start, middle and end
+    of every segment (τ from the paper's recurrence, batched); 0 within the limits."""
+    segs = plan.segments
+    qs, qds, qdds = [], [], []
+    for frac in (0.0, 0.5, 1.0):
+        for s in segs:
+            q, qd = s.state_at(frac * s.duration)
+            qs.append(q)
+            qds.append(qd)
+            qdds.append(s.qdd)
+    tau = np.asarray(recurrence.torques(problem.arm, np.array(qs), np.array(qds),
+                                        np.array(qdds)))
+    return float(max(0.0, np.max(np.abs(tau) / problem.limits.max_effort) - 1.0))
+
+
 def _row(name: str, plan: Plan, problem: Problem) -> dict[str, Any]:
     row: dict[str, Any] = {"method": name, "status": plan.status, "reason": plan.reason,
                            "duration": None, "compute_time": float(plan.compute_time),
@@ -80,6 +101,8 @@ def _row(name: str, plan: Plan, problem: Problem) -> dict[str, Any]:
                verified=bool(rep.ok), continuity_error=float(rep.continuity_error),
                waypoint_error=float(rep.waypoint_error), violations=list(rep.violations))
     row.update(deviations(plan, problem))
+    if problem.torque_limits:
+        row["torque_violation"] = torque_violation(plan, problem)
     return row
 
 
@@ -102,16 +125,18 @@ def _fmt(value: Any, spec: str) -> str:
 
 def format_table(comparison: dict[str, Any]) -> str:
     """The comparison as a fixed-width text table (what the CLI prints)."""
+    torque = any("torque_violation" in r for r in comparison["rows"])
     head = ("method", "status", "duration s", "ratio", "compute ms", "max violation",
-            "joint dev rad", "hand dev mm")
+            "joint dev rad", "hand dev mm") + (("torque viol",) if torque else ())
     lines = [head]
     for r in comparison["rows"]:
         ms = r["compute_time"] * 1e3
         hand = None if r["hand_deviation"] is None else r["hand_deviation"] * 1e3
-        lines.append((r["method"], r["status"], _fmt(r["duration"], ".4f"),
-                      _fmt(r["duration_ratio"], ".4f"), _fmt(ms, ".1f"),
-                      _fmt(r["max_violation"], ".2e"), _fmt(r["joint_deviation"], ".4f"),
-                      _fmt(hand, ".1f")))
+        cells = (r["method"], r["status"], _fmt(r["duration"], ".4f"),
+                 _fmt(r["duration_ratio"], ".4f"), _fmt(ms, ".1f"),
+                 _fmt(r["max_violation"], ".2e"), _fmt(r["joint_deviation"], ".4f"),
+                 _fmt(hand, ".1f"))
+        lines.append(cells + ((_fmt(r.get("torque_violation"), ".2e"),) if torque else ()))
     widths = [max(len(line[i]) for line in lines) for i in range(len(head))]
     out = ["  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip()
            for line in lines]

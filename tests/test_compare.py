@@ -89,3 +89,27 @@ def test_hand_deviation_of_a_known_detour() -> None:
     fine = float(np.max(compare.polyline_distance(hand, hand_line)))
     assert fine > 1e-2
     assert dev["hand_deviation"] == pytest.approx(fine, abs=1e-5)
+
+
+def test_torque_violation_against_pinocchio() -> None:
+    from dataclasses import replace
+
+    from dynamics import oracle
+
+    prob = _problem()
+    sw = switching.plan(prob)
+    orc = oracle.for_arm(ARM)
+    taus = []
+    for s in sw.segments:
+        for frac in (0.0, 0.5, 1.0):
+            q, qd = s.state_at(frac * s.duration)
+            taus.append(np.abs(orc.rnea(q, qd, s.qdd)))
+    peak = np.max(taus, axis=0)
+    limits = replace(LIM, max_effort=peak / 1.25)  # the switching plan exceeds by 25%
+    tight = replace(prob, limits=limits, torque_limits=True)
+    assert compare.torque_violation(sw, tight) == pytest.approx(0.25, rel=1e-9)
+    row = compare.compare({"switching": sw}, tight)["rows"][0]
+    assert row["torque_violation"] == pytest.approx(0.25, rel=1e-9)
+    loose = replace(tight, limits=replace(LIM, max_effort=2 * peak))
+    assert compare.torque_violation(sw, loose) == 0
+    assert "torque viol" in compare.format_table(compare.compare({"switching": sw}, tight))
