@@ -3,7 +3,9 @@
 # a free loopback port through a pytest fixture, so nothing else is needed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-.venv/bin/python -m pytest -q -n 2 --timeout 600 tests "$@"
+bash tests/ensure_chromium.sh
+# loadfile: each module (and the server its fixture starts) stays on one worker.
+.venv/bin/python -m pytest -q -n 2 --dist loadfile --timeout 600 tests "$@"
 rc=$?
 # pytest exits 5 when it collected no test: that is a failure for us too.
 exit $rc
