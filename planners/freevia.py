@@ -39,7 +39,9 @@ from planners import phase
 from planners.problem import Limits, Problem, velocity_window
 
 LEVELS = 3
-CANDIDATES = 9
+CANDIDATES = 11
+#: Stretch factors of the 'ignore the via' candidates (free position and velocity).
+PASSING = (1.0, 1.15, 1.3, 0.9, 1.5, 2.0, 0.8)
 SHRINK = 0.25
 SWEEPS = 1
 #: Trial factors for tau_k in the pair exchange.
@@ -64,7 +66,8 @@ def choose(problem: Problem, levels: int = LEVELS,
     info["stop_duration"] = float(seg.sum())
     width = 1.0
     for _ in range(levels):
-        X, V = _candidates(q, v, np.arange(1, q.shape[0] - 1), free_q, free_v, lim, width, m)
+        X, V = _candidates(q, v, seg, np.arange(1, q.shape[0] - 1), free_q, free_v, lim,
+                           width, m)
         X = np.concatenate((np.broadcast_to(q[0], X[:1].shape), X,
                             np.broadcast_to(q[-1], X[:1].shape)))
         V = np.concatenate((np.broadcast_to(v[0], V[:1].shape), V,
@@ -208,37 +211,69 @@ def _segment_times(q: np.ndarray, v: np.ndarray, lim: Limits) -> np.ndarray:
     return phase.common_duration(phase.min_time(*args), *phase.infeasible_interval(*args))
 
 
-def _grid(center: np.ndarray, lo: np.ndarray, hi: np.ndarray, width: float,
-          count: int) -> np.ndarray:
-    """count values (..., count): center first, then a grid over the window
-    [lo, hi] narrowed to +-width*(hi - lo) around center."""
+def _grid(center: np.ndarray, extra: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+          width: float, count: int) -> np.ndarray:
+    """count values (..., count): center, the extra values (..., e) clipped
+    into [lo, hi], then a grid over [lo, hi] narrowed to +-width*(hi - lo)
+    around center."""
     half = width * (hi - lo)
     a = np.maximum(lo, center - half)
     b = np.minimum(hi, center + half)
-    t = np.linspace(0.0, 1.0, count - 1)
-    return np.concatenate((center[..., None], a[..., None] + (b - a)[..., None] * t), axis=-1)
+    e = min(extra.shape[-1], count - 1)
+    t = np.linspace(0.0, 1.0, count - 1 - e)
+    return np.concatenate((center[..., None], np.clip(extra[..., :e], lo[..., None],
+                                                      hi[..., None]),
+                           a[..., None] + (b - a)[..., None] * t), axis=-1)
 
 
-def _candidates(q: np.ndarray, v: np.ndarray, vias: np.ndarray, free_q: np.ndarray,
-                free_v: np.ndarray, lim: Limits, width: float,
+def _passing(q: np.ndarray, v: np.ndarray, seg: np.ndarray, vias: np.ndarray, lim: Limits,
+             stretch: float) -> tuple[np.ndarray, np.ndarray]:
+    """The state (P, n) each joint would pass at the via's time if it ignored
+    the via: its profile from the previous to the next waypoint over the two
+    segments' time (times ``stretch``, at least its own minimum)."""
+    args = (q[vias - 1], v[vias - 1], q[vias + 1], v[vias + 1], lim.min_velocity,
+            lim.max_velocity, lim.min_acceleration, lim.max_acceleration)
+    span = (seg[vias - 1] + seg[vias])[:, None] * stretch
+    t_min = phase.min_time(*args)
+    T = phase.common_duration(np.maximum(t_min, span)[..., None],
+                              *(g[..., None] for g in phase.infeasible_interval(*args)))
+    frac = np.where(span > 0, seg[vias - 1][:, None] * stretch / np.where(span > 0, span, 1), 0)
+    return phase.state_at(q[vias - 1], v[vias - 1], phase.profile(T, *args), frac * T)
+
+
+def _candidates(q: np.ndarray, v: np.ndarray, seg: np.ndarray, vias: np.ndarray,
+                free_q: np.ndarray, free_v: np.ndarray, lim: Limits, width: float,
                 m: int) -> tuple[np.ndarray, np.ndarray]:
-    """Candidate positions and velocities (P, m, n) for the vias."""
+    """Candidate positions and velocities (P, m, n) for the vias: the current
+    state, rest (v = 0), the neighbours' positions (a free position), the
+    states the joint passes when it ignores the via (free position and
+    velocity), then grids."""
     qk, vk, fq, fv = q[vias], v[vias], free_q[vias], free_v[vias]
-    side = max(1, int(np.sqrt(m)))
+    side = max(1, int(np.sqrt(m - 2)))
     pad = m - side * side  # pad the 2-D grid with copies of the current state
+    lo_x = np.broadcast_to(lim.min_position, qk.shape)
+    hi_x = np.broadcast_to(lim.max_position, qk.shape)
+    lo_v = np.broadcast_to(lim.min_velocity, qk.shape)
+    hi_v = np.broadcast_to(lim.max_velocity, qk.shape)
+    x_extra = np.stack((q[vias - 1], q[vias + 1]), axis=-1)
+    v_extra = np.zeros((*vk.shape, 1))
 
-    def square(grid_x: np.ndarray) -> np.ndarray:
-        return np.concatenate((np.repeat(grid_x[..., :1], pad, -1), grid_x), axis=-1)
+    passing = [_passing(q, v, seg, vias, lim, s) for s in PASSING[:pad]] if fq.any() else []
+    pad_x = np.stack([qk] + [x for x, _ in passing] + [qk] * (pad - len(passing)), axis=-1)
+    pad_v = np.stack([vk] + [w for _, w in passing] + [vk] * (pad - len(passing)), axis=-1)
 
-    xg = _grid(qk, lim.min_position, lim.max_position, width, m)
-    x_both = square(np.repeat(_grid(qk, lim.min_position, lim.max_position, width, side),
-                              side, -1))
+    def square(grid: np.ndarray, extra: np.ndarray) -> np.ndarray:
+        return np.concatenate((extra[..., 1:], grid), axis=-1)
+
+    xg = _grid(qk, x_extra, lo_x, hi_x, width, m)
+    x_both = square(np.repeat(_grid(qk, x_extra, lo_x, hi_x, width, side), side, -1),
+                    pad_x)
     both = fq & fv
     X = np.where(both[..., None], x_both, np.where(fq[..., None], xg, qk[..., None]))
     X = np.moveaxis(X, -1, -2)  # (P, m, n)
     vlo, vhi = velocity_window(X, lim)
-    vg = _grid(vk, lim.min_velocity, lim.max_velocity, width, m)
-    v_both = square(np.tile(_grid(vk, lim.min_velocity, lim.max_velocity, width, side), side))
+    vg = _grid(vk, v_extra, lo_v, hi_v, width, m)
+    v_both = square(np.tile(_grid(vk, v_extra, lo_v, hi_v, width, side), side), pad_v)
     V = np.where(both[..., None], v_both, np.where(fv[..., None], vg, vk[..., None]))
     V = np.moveaxis(V, -1, -2)
     V = np.where(fv[:, None, :], np.clip(V, vlo, np.maximum(vlo, vhi)), V)

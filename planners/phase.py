@@ -39,6 +39,7 @@ import numpy as np
 ArrayLike = float | np.ndarray
 #: Relative tolerance used to accept a duration at an interval end.
 DURATION_TOL = 1e-9
+EPS = float(np.finfo(float).eps)
 #: Relative slack on distances when deciding whether a piece is feasible.
 ROUND_TOL = 1e-13
 
@@ -152,10 +153,12 @@ def _min_time_up(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
     b = -amin
     s = (2.0 * amax * b * D + b * v0 * v0 + amax * v1 * v1) / (amax + b)  # vp²
     top = np.maximum(v0, v1)
+    # rounding slack on vp² (a peak equal to v0 or v1 is a one-phase profile)
+    tol = 64 * EPS * (top * top + np.abs(s) + (b * v0 * v0 + amax * v1 * v1) / (amax + b))
     root = np.sqrt(np.maximum(s, 0.0))
     # the smallest valid peak: -sqrt(s) when it is still >= top (top < 0), else +sqrt(s)
-    vp = np.where((top < 0.0) & (s <= top * top), -root, root)
-    valid = (s >= 0.0) & ((top < 0.0) | (s >= top * top))
+    vp = np.where((top < 0.0) & (s <= top * top), -root, np.maximum(root, top))
+    valid = (s >= -tol) & ((top < 0.0) | (s >= top * top - tol))
     bang = (vp - v0) / amax + (vp - v1) / b
     coast = ((vmax - v0) / amax + (vmax - v1) / b
              + (D - (vmax * vmax - v0 * v0) / (2.0 * amax)
@@ -279,6 +282,19 @@ def profile_from(p: Pieces, T: ArrayLike) -> Profile:
     t3 = np.maximum((v1 - vc_k) / a3, 0.0)
     t2 = np.maximum(Tk - t1 - t3, 0.0)
     return Profile(a1, a3, vc_k, t1, t2, t3)
+
+
+def state_at(x0: ArrayLike, v0: ArrayLike, prof: Profile,
+             tau: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Integrate a profile exactly up to local time tau (clipped to it): (x, v)."""
+    x0, v0, tau = (np.asarray(a, dtype=float) for a in (x0, v0, tau))
+    s1 = np.minimum(tau, prof.t1)
+    s2 = np.clip(tau - prof.t1, 0.0, prof.t2)
+    s3 = np.clip(tau - prof.t1 - prof.t2, 0.0, prof.t3)
+    x = (x0 + v0 * s1 + 0.5 * prof.a1 * s1 * s1 + prof.vc * (s2 + s3)
+         + 0.5 * prof.a3 * s3 * s3)
+    v = np.where(tau <= prof.t1, v0 + prof.a1 * s1, prof.vc + prof.a3 * s3)
+    return x, v
 
 
 def end_state(x0: ArrayLike, v0: ArrayLike, prof: Profile) -> tuple[np.ndarray, np.ndarray]:

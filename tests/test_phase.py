@@ -204,3 +204,27 @@ def test_near_duplicate_states_are_consistent(eps: float) -> None:
         err = np.maximum(np.abs(x - x1) / (1 + np.abs(v0) * T), np.abs(v - v1) / vmax)
         i = int(np.argmax(err))
         assert err[i] < 1e-12, _fmt(case, i) + f", T={T[i]!r}"
+
+
+def test_one_phase_profiles_are_found_despite_rounding() -> None:
+    """D is exactly what one full-acceleration phase covers from v0 to v1 (up to
+    rounding): the peak equals v0 or v1; the minimum time must stay finite."""
+    rng = np.random.default_rng(8)
+    n = 200_000
+    vmax = rng.uniform(0.5, 5, n)
+    vmin = -vmax * rng.uniform(0.3, 1.5, n)
+    amax = rng.uniform(0.5, 10, n)
+    amin = -amax * rng.uniform(0.3, 1.5, n)
+    v0, v1 = rng.uniform(vmin, vmax), rng.uniform(vmin, vmax)
+    a = np.where(v1 >= v0, amax, amin)
+    x1 = (v1 * v1 - v0 * v0) / (2 * a)
+    case = (np.zeros(n), v0, x1, v1, vmin, vmax, amin, amax)
+    t = phase.min_time(*case)
+    i = int(np.argmax(np.abs(t - (v1 - v0) / a)))
+    assert np.isfinite(t).all(), _fmt(case, i)
+    assert abs(t[i] - (v1[i] - v0[i]) / a[i]) < 1e-6 * (1 + t[i]), _fmt(case, i)
+    # the regression case from the soak
+    assert np.isfinite(phase.min_time(-0.8230412757190705, 3.4314750613758536,
+                                      1.2209550165692802, -1.3118042997671393,
+                                      -4.779898145609557, 4.314093108279671,
+                                      -2.4594444260710278, 2.7420397154134997))
