@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import oracle, robots
-from planners import optimal, switching, topp
+from planners import compare, optimal, switching, topp
 from planners.plan import Plan
 from planners.problem import Limits, Problem, Waypoint
 from planners.verify import verify
@@ -90,6 +90,8 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool) -> dict[str, Any
         if torque:
             row["sw_torque"] = _node_torque_ratio(sw, prob)
             row["op_torque"] = _node_torque_ratio(plans["optimal"], prob)
+            row["mid_torque"] = {k: compare.torque_violation(p, prob)
+                                 for k, p in plans.items() if p.ok}
         rows.append(row)
     return {"points": points, "torque": torque, "rows": rows}
 
@@ -135,7 +137,11 @@ def _details(cats: list[dict[str, Any]]) -> list[str]:
         if cat["torque"]:
             sw_tq = _med([r["sw_torque"] for r in rows])
             line += (f"; switching node torque/limit median {sw_tq:.2f}, IPOPT worst "
-                     f"{max(r['op_torque'] for r in rows):.6f}")
+                     f"{max(r['op_torque'] for r in rows):.6f} (Pinocchio, at nodes)")
+            worst = {m: max((r["mid_torque"].get(m, 0.0) for r in rows), default=0.0)
+                     for m in METHODS}
+            line += ("; worst torque excess at segment quarter points (recurrence) " +
+                     ", ".join(f"{m} {100 * v:.2f}%" for m, v in worst.items()))
         out.append(line)
     return out
 

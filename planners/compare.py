@@ -16,8 +16,8 @@ uniformly spaced times plus every segment start:
   that joint polyline, sampled at ``HAND_PATH_SAMPLES`` points per piece.
 
 The verifier does not check torques; with ``problem.torque_limits`` each row
-also has ``torque_violation`` (``torque_violation``: relative excess at the
-start, middle and end of every segment, 0 within the limits).
+also has ``torque_violation`` (relative excess at the quarter points of every
+segment, 0 within the limits).
 """
 
 from __future__ import annotations
@@ -35,6 +35,9 @@ from planners.verify import verify
 
 TIME_SAMPLES = 1000
 HAND_PATH_SAMPLES = 100
+#: Where torques are checked on each segment (fractions of its duration): quarter
+#: points, so that a method constraining only ends and middles is still tested between.
+TORQUE_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 _CHUNK = 512
 
 
@@ -74,11 +77,11 @@ def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
 
 
 def torque_violation(plan: Plan, problem: Problem) -> float:
-    """Largest relative excess max(0, |τ|/max_effort - 1) at the start, middle and end
-    of every segment (τ from the paper's recurrence, batched); 0 within the limits."""
+    """Largest relative excess max(0, |τ|/max_effort - 1) at ``TORQUE_FRACTIONS`` of
+    every segment (τ from the paper's recurrence, batched); 0 within the limits."""
     segs = plan.segments
     qs, qds, qdds = [], [], []
-    for frac in (0.0, 0.5, 1.0):
+    for frac in TORQUE_FRACTIONS:
         for s in segs:
             q, qd = s.state_at(frac * s.duration)
             qs.append(q)

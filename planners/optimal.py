@@ -13,7 +13,7 @@ variable bounds, so one built solver serves every request of the same shape
 linear on a segment, so node bounds are exact; position is quadratic, and its
 Bézier control point ``q_k + q̇_k h_k / 2`` is also bounded (convex hull: the
 whole segment stays inside, slightly conservative). With torque limits,
-|F(q, q̇, a_k)| <= max_effort at both ends of every segment, F from
+|F(q, q̇, a_k)| <= max_effort at the start, middle and end of every segment, F from
 ``dynamics.recurrence.casadi_function`` (the paper's recurrence in casadi
 symbols); between nodes the verifier may find small excesses. The switching
 plan's duration is then reported as the kinematic lower bound (a true bound
@@ -48,7 +48,10 @@ METHOD = "optimal"
 _BUCKETS = (2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
 #: Segments per interval with torque limits (the optimum is no longer bang-bang
 #: in a few pieces; more pieces approximate it better and cost more).
-TORQUE_SEGMENTS = 8
+TORQUE_SEGMENTS = 6
+#: Where on each segment (fraction of its duration) |F| <= max_effort is imposed. The
+#: ends alone let IPOPT exceed the limit by up to 80% mid-segment (PUMA, 5 waypoints).
+TORQUE_FRACTIONS = (0.0, 0.5, 1.0)
 #: Warm-start pieces shorter than this (s) are ignored (IPOPT leaves unused pieces at ~0).
 MIN_PIECE = 1e-7
 WALL_BUCKETS = (0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0)
@@ -178,9 +181,8 @@ def _build(problem: Problem, layout: Layout, wall: float, graph: str) -> _Built:
          ca.vec((qd[1:, :] - qd[:-1, :] - a * hh).T),
          ca.vec((q[:-1, :] + 0.5 * qd[:-1, :] * hh).T)]
     if torque:
-        fmap = _torque_function(problem).map(2 * layout.segments)
-        g.append(ca.vec(fmap(ca.vertcat(q[:-1, :], q[1:, :]).T,
-                             ca.vertcat(qd[:-1, :], qd[1:, :]).T, ca.vertcat(a, a).T)))
+        fmap = _torque_function(problem).map(len(TORQUE_FRACTIONS) * layout.segments)
+        g.append(ca.vec(fmap(*_torque_states(hh, a, q, qd, lambda m: ca.vertcat(*m)))))
     gg = ca.vertcat(*g)
     deadline = _Deadline(layout.size, gg.shape[0])
     ipopt = dict(IPOPT_OPTIONS, **({} if torque else KINEMATIC_OPTIONS))
@@ -196,6 +198,17 @@ def wall_bucket(time_limit: float) -> float:
     ``WALL_BUCKETS`` so that solvers are shared across nearby limits; the exact limit
     is enforced between iterations by the deadline callback."""
     return next((b for b in WALL_BUCKETS if b >= time_limit), float(time_limit))
+
+
+def _torque_states(h: Any, a: Any, q: Any, qd: Any, stack: Any) -> tuple[Any, Any, Any]:
+    """(q, q̇, q̈) at the TORQUE_FRACTIONS of every segment, each (n, F*S): columns are
+    states. ``h`` (S, 1) or (S, n); numpy or casadi (``stack`` joins row blocks)."""
+    qs, vs = [], []
+    for frac in TORQUE_FRACTIONS:
+        tau = frac * h
+        qs.append(q[:-1, :] + qd[:-1, :] * tau + 0.5 * a * tau * tau)
+        vs.append(qd[:-1, :] + a * tau)
+    return stack(qs).T, stack(vs).T, stack([a] * len(TORQUE_FRACTIONS)).T
 
 
 def _solver(problem: Problem, per_interval: int, wall: float,
@@ -232,7 +245,7 @@ def _bounds(problem: Problem, built: _Built) -> tuple[np.ndarray, ...]:
     lbg = np.concatenate([np.zeros(2 * s * n), np.tile(lim.min_position, s)])
     ubg = np.concatenate([np.zeros(2 * s * n), np.tile(lim.max_position, s)])
     if built.torque:
-        eff = np.tile(lim.max_effort, 2 * s)
+        eff = np.tile(lim.max_effort, len(TORQUE_FRACTIONS) * s)
         lbg, ubg = np.concatenate([lbg, -eff]), np.concatenate([ubg, eff])
     return lbx, ubx, lbg, ubg
 
@@ -466,11 +479,10 @@ def _scaled(x: np.ndarray, layout: Layout, s: float) -> np.ndarray:
 
 
 def _torque_ratio(problem: Problem, x: np.ndarray, layout: Layout) -> float:
-    """max |F| / max_effort over both ends of every segment of x."""
-    _h, a, q, qd = layout.split(x)
-    f = _torque_function(problem).map(2 * layout.segments)
-    tau = np.asarray(f(np.vstack([q[:-1], q[1:]]).T, np.vstack([qd[:-1], qd[1:]]).T,
-                       np.vstack([a, a]).T))
+    """max |F| / max_effort at the TORQUE_FRACTIONS of every segment of x."""
+    h, a, q, qd = layout.split(x)
+    f = _torque_function(problem).map(len(TORQUE_FRACTIONS) * layout.segments)
+    tau = np.asarray(f(*_torque_states(h[:, None], a, q, qd, np.vstack)))
     return float(np.max(np.abs(tau).T / problem.limits.max_effort))
 
 

@@ -101,7 +101,7 @@ def test_torque_violation_against_pinocchio() -> None:
     orc = oracle.for_arm(ARM)
     taus = []
     for s in sw.segments:
-        for frac in (0.0, 0.5, 1.0):
+        for frac in compare.TORQUE_FRACTIONS:
             q, qd = s.state_at(frac * s.duration)
             taus.append(np.abs(orc.rnea(q, qd, s.qdd)))
     peak = np.max(taus, axis=0)

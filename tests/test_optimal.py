@@ -113,10 +113,11 @@ def test_torque_limited_node_torques_within_limits_by_pinocchio() -> None:
     orc = oracle.for_arm(ARM)
     worst = 0.0
     for s in op.segments:
-        for tau in (0.0, s.duration):
-            q, qd = s.state_at(tau)
+        for frac in optimal.TORQUE_FRACTIONS:  # segment start, middle, end
+            q, qd = s.state_at(frac * s.duration)
             worst = max(worst, float(np.max(np.abs(orc.rnea(q, qd, s.qdd)) / limits.max_effort)))
     assert worst <= 1 + 1e-6, worst
+    assert worst > 1 - 1e-3  # and it is active somewhere
 
 
 def test_second_request_reuses_the_solver() -> None:
