@@ -1,32 +1,36 @@
 """Choosing free via velocities and free via positions to minimise the total
 time of the switching planner.
 
-Every via gets, per joint, m candidate states (a grid over the allowed
-velocity window, a 2-D grid when the position is free too, the current
-state first) and every segment a table M_k[a, b, j] = joint j's minimum time
-(closed form, ``phase.min_time``) from candidate a to candidate b. In the
-epigraph form
+Every via gets, per joint, m candidate states: the current one, rest (v = 0),
+the neighbours' positions (free position), the states the joint passes when
+it ignores the via (free position and velocity: its own profile from the
+previous to the next waypoint over the two segments' time), then a grid
+over the allowed velocity window (2-D when the position is free too). Every
+segment gets tables M_k[a, b, j] of joint j's minimum time and infeasible
+gap from candidate a to candidate b (closed forms, ``phase.min_time`` and
+``phase.infeasible_interval``). In the epigraph form
 
-    min sum_k tau_k   s.t. for every joint a chain of candidates with
-                           M_k[a_{k-1}, a_k, j] <= tau_k for all k
+    min sum_k tau_k   s.t. for every joint a chain of candidates such that
+                           tau_k is feasible from a_{k-1} to a_k for all k
 
 the joints decouple for fixed tau: reachability is a boolean forward /
 backward pass over the chain, and the least tau_k with the others fixed is
-exactly  max_j min { M_k[a, b, j] : a reachable from the start, b reaching
-the goal }.  The search:
+exact: max_j min { M_k[a, b, j] : a reachable from the start, b reaching the
+goal } (then pushed past the gaps). The search:
 
 1. start from the stop-at-every-via solution (free velocities 0, free
    positions interpolated between given ones), so the result is never worse
    than stopping;
-2. Gauss–Seidel sweeps over the tau_k (forward, then backward), each exact
-   over all velocity combinations on the grid, plus pair exchanges (raise
-   tau_k over a few values, re-minimise tau_{k+1});
+2. a Gauss–Seidel sweep over the tau_k, each exact over all candidate
+   combinations, then pair exchanges (raise tau_k by a few factors,
+   re-minimise tau_{k+1});
 3. read one chain per joint back (nearest the straight-line velocity), take
-   the exact synchronized durations (these respect the joints' gaps), keep
-   the result only if it is better, re-centre a finer grid, repeat.
+   the exact synchronized durations, keep the result only if it is better,
+   re-centre a finer grid (width x 0.25), repeat (``LEVELS`` times).
 
-Cost per level: one min_time call on (K, m, m, n) and O(K) boolean array
-operations per sweep.
+Cost per level: closed forms on (K, m, m, n) arrays (K segments, m = 11
+candidates, n joints) and O(K) boolean array passes; about 5 ms for 6
+joints and 5 waypoints (numpy call overhead dominates).
 """
 
 from __future__ import annotations
