@@ -139,7 +139,9 @@ def _segments(q: np.ndarray, v: np.ndarray, durations: np.ndarray,
         starts = switches[:-1][keep]
         ends = np.append(starts[1:], T) if starts.size else starts
         x, xd, _ = _states(prof, k, q[k], v[k], starts)
-        _, _, acc = _states(prof, k, q[k], v[k], 0.5 * (starts + ends))
+        mid = (0.5 * (starts + ends))[:, None]
+        acc = np.where(mid < prof.t1[k], prof.a1[k],
+                       np.where(mid < prof.t1[k] + prof.t2[k], 0.0, prof.a3[k]))
         if starts.size:
             x[0], xd[0] = q[k], v[k]
         for i, (a, b) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
