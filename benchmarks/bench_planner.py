@@ -117,8 +117,12 @@ def main() -> str:
             res.update(_measure(problems, slow, 1))
         anchor = float(np.median([r["time"] for r in res["switching"]]))
         rows = [_row(k, v, anchor if k != "switching" else None) for k, v in res.items()]
+        dev = [switching.plan(p).info["path_deviation"] for p in problems]
+        note = (f"switching path deviation from the polyline: median "
+                f"{np.median([d['max'] for d in dev]):.3f} rad (relative "
+                f"{np.median([d['relative'] for d in dev]):.1%} of the segment length)")
         tables.append(f"**{title}** ({CASES} seeded problems, puma560 limits)\n\n"
-                      + "\n".join(lines + rows))
+                      + "\n".join(lines + rows) + f"\n\n{note}")
     return "\n\n".join(tables) + "\n"
 
 
