@@ -134,8 +134,8 @@ def _parametrize(problem: Problem, path: Any, grid: np.ndarray, sd_start: float,
     except Exception as exc:  # toppra raises assorted errors on bad instances
         raise ToppFailure("failed", f"toppra raised {type(exc).__name__}: {exc}") from exc
     if sd is None or not np.all(np.isfinite(sd)):
-        code = algo.problem_data.return_code
-        status: Status = "infeasible" if "controllable" in str(code) else "failed"
+        code = str(getattr(algo.problem_data.return_code, "value", "no parametrization"))
+        status: Status = "infeasible" if "controllable" in code else "failed"
         raise ToppFailure(status, f"toppra: {code}")
     return np.clip(np.asarray(sd, float), 0.0, None)
 

@@ -157,3 +157,11 @@ def test_importing_the_module_does_not_import_toppra() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
     assert out == ["False", "False"]
+
+
+def test_effort_below_gravity_is_infeasible_not_a_crash() -> None:
+    prob = _problem(8, 2)
+    weak = replace(prob, limits=replace(LIM, max_effort=LIM.max_effort * 0.01),
+                   torque_limits=True)
+    p = topp.plan(weak)
+    assert p.status == "infeasible" and "not controllable" in p.reason
