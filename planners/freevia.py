@@ -76,9 +76,7 @@ def choose(problem: Problem, levels: int = LEVELS,
                             np.broadcast_to(q[-1], X[:1].shape)))
         V = np.concatenate((np.broadcast_to(v[0], V[:1].shape), V,
                             np.broadcast_to(v[-1], V[:1].shape)))
-        args = (X[:-1, :, None], V[:-1, :, None], X[1:, None], V[1:, None], lim.min_velocity,
-                lim.max_velocity, lim.min_acceleration, lim.max_acceleration)
-        M = np.stack((phase.min_time(*args), *phase.infeasible_interval(*args)))
+        M = _tables(X, V, lim)
         if not np.any(M[2] > M[1]):
             M = M[:1]  # no candidate pair has a gap: t_min alone decides
         # (3, K, m, m, n): t_min, gap_lo, gap_hi
@@ -94,6 +92,26 @@ def choose(problem: Problem, levels: int = LEVELS,
         width *= SHRINK
     info["duration"] = float(seg.sum())
     return q, v, info
+
+
+def _tables(X: np.ndarray, V: np.ndarray, lim: Limits) -> np.ndarray:
+    """(3, K, m, m, n): t_min, gap_lo, gap_hi from candidate a to b of every
+    segment; the start's and the goal's m copies are evaluated once."""
+    lims = (lim.min_velocity, lim.max_velocity, lim.min_acceleration, lim.max_acceleration)
+
+    def table(xa: np.ndarray, va: np.ndarray, xb: np.ndarray, vb: np.ndarray) -> np.ndarray:
+        args = (xa[:, :, None], va[:, :, None], xb[:, None], vb[:, None], *lims)
+        return np.stack((phase.min_time(*args), *phase.infeasible_interval(*args)))
+
+    K, m, n = X.shape[0] - 1, X.shape[1], X.shape[2]
+    first = table(X[:1, :1], V[:1, :1], X[1:2], V[1:2])
+    last = table(X[-2:-1], V[-2:-1], X[-1:, :1], V[-1:, :1])
+    parts = [np.broadcast_to(first, (3, 1, m, m, n))]
+    if K > 2:
+        parts.append(table(X[1:-2], V[1:-2], X[2:-1], V[2:-1]))
+    if K > 1:
+        parts.append(np.broadcast_to(last, (3, 1, m, m, n)))
+    return np.concatenate(parts, axis=1)
 
 
 def _edge(M: np.ndarray, tau: np.ndarray | float) -> np.ndarray:
