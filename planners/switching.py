@@ -32,7 +32,7 @@ from planners.plan import Plan, Segment
 from planners.problem import Limits, Problem
 
 #: Switching times closer than this (relative to the segment duration) merge.
-MERGE_TOL = 1e-12
+MERGE_TOL = 1e-15
 
 
 def plan(problem: Problem) -> Plan:
@@ -135,7 +135,7 @@ def _segments(q: np.ndarray, v: np.ndarray, durations: np.ndarray,
     for k, T in enumerate(durations.tolist()):
         switches = np.concatenate(([0.0], prof.t1[k], prof.t1[k] + prof.t2[k], [T]))
         switches = np.unique(np.clip(switches, 0.0, T))
-        keep = np.diff(switches) > MERGE_TOL * max(T, 1e-300)
+        keep = np.diff(switches) > MERGE_TOL * max(T, 1e-300)  # drops rounding-level slivers
         starts = switches[:-1][keep]
         ends = np.append(starts[1:], T) if starts.size else starts
         x, xd, _ = _states(prof, k, q[k], v[k], starts)

@@ -209,3 +209,12 @@ def test_zero_length_and_duplicate_waypoints(wps: list[dict[str, object]]) -> No
     rep = verify(plan, prob)
     assert plan.ok and rep.ok, (plan.reason, rep.violations)
     assert len(plan.waypoint_times) == len(wps)
+
+
+@pytest.mark.parametrize("seed", [[3, 4905], [777, 9], [0, 7]])
+def test_soak_regressions(seed: list[int]) -> None:
+    """Requests that once failed the soak (a dropped sliver segment broke
+    continuity at 1e-9; a one-phase profile lost to rounding)."""
+    req = random_request(np.random.default_rng(seed))
+    ok, msg, _ = run_request(req)
+    assert ok, msg
