@@ -22,8 +22,8 @@ goal } (then pushed past the gaps). The search:
    positions interpolated between given ones), so the result is never worse
    than stopping;
 2. a Gauss–Seidel sweep over the tau_k, each exact over all candidate
-   combinations, then pair exchanges (raise tau_k by a few factors,
-   re-minimise tau_{k+1});
+   combinations, then pair exchanges both ways (raise tau_k by a few
+   factors and re-minimise tau_{k+1}, and the reverse);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations, keep the result only if it is better,
    re-centre a finer grid (width x 0.25), repeat (``LEVELS`` times).
@@ -184,6 +184,15 @@ def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
             if trial[best] + nxt[best] < tau[k] + tau[k + 1]:
                 tau[k], tau[k + 1] = trial[best], nxt[best]
             Rb[k + 1] = np.any(Rb[k + 2][None, :, :] & _edge(M[:, k + 1], tau[k + 1]), axis=1)
+        Rf = np.ones((M.shape[2], M.shape[4]), dtype=bool)  # kept valid below k + 1
+        for k in range(K - 1):  # the other way: raise tau_{k+1}, re-minimise tau_k
+            trial = tau[k + 1] * EXCHANGE
+            Rk = np.any(Rb[k + 2][None, None, :, :] & _edge(M[:, k + 1], trial), axis=2)
+            prev = _least(M[:, k], np.broadcast_to(Rf, Rk.shape), Rk)
+            best = int(np.argmin(trial + prev))
+            if trial[best] + prev[best] < tau[k] + tau[k + 1]:
+                tau[k], tau[k + 1] = prev[best], trial[best]
+            Rf = np.any(Rf[:, None, :] & _edge(M[:, k], tau[k]), axis=0)
         sweeps += 1
         if before - float(tau.sum()) <= 1e-12 * before:
             break
