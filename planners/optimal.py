@@ -41,8 +41,9 @@ import casadi as ca
 import numpy as np
 
 from dynamics import recurrence
+from dynamics.model import Arm
 from planners.plan import Plan, Segment, Status
-from planners.problem import Problem
+from planners.problem import Limits, Problem, Waypoint
 
 METHOD = "optimal"
 _BUCKETS = (2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
@@ -227,6 +228,19 @@ def _solver(problem: Problem, per_interval: int, wall: float,
     built = _build(problem, layout, bucket, graph)
     _CACHE[key] = built
     return built, True
+
+
+def prebuild(arm: Arm, n_waypoints: int, *, time_limit: float = 10.0,
+             graph: str = "sx") -> float:
+    """Build (and cache) the torque-limited solver for ``arm`` with ``n_waypoints``
+    waypoints ahead of the first request, e.g. in a worker's initializer: its build
+    (~1.3 s for 2 waypoints, ~6 s for 5 on PUMA 560) is then not charged to a
+    request's time limit. Only the shape matters (bounds come with each request).
+    Returns the build time (s; 0 if already cached)."""
+    dummy = Waypoint(np.zeros(arm.dof), np.zeros(arm.dof))
+    prob = Problem(arm, (dummy,) * n_waypoints, Limits.from_arm(arm), torque_limits=True)
+    built, fresh = _solver(prob, TORQUE_SEGMENTS, time_limit, graph)
+    return built.build_time if fresh else 0.0
 
 
 def _bounds(problem: Problem, built: _Built) -> tuple[np.ndarray, ...]:

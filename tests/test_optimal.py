@@ -186,3 +186,12 @@ def test_a_mismatched_warm_start_is_ignored_not_fatal() -> None:
     assert op.ok, op.reason
     assert op.info["warm_start"] is None and "warm_start_ignored" in op.info
     assert verify(op, prob).ok
+
+
+def test_prebuild_makes_the_first_torque_request_reuse_the_solver() -> None:
+    assert optimal.prebuild(ARM, 2, time_limit=25.0) > 0
+    assert optimal.prebuild(ARM, 2, time_limit=25.0) == 0.0
+    kin = _problem(13, 2)
+    sw = switching.plan(kin)
+    p = optimal.plan(replace(kin, torque_limits=True), warm_start=sw, time_limit=25.0)
+    assert p.ok and p.info["solver_reused"], p.info
