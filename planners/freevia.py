@@ -26,7 +26,8 @@ goal } (then pushed past the gaps). The search:
    factors and re-minimise tau_{k+1}, and the reverse);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations, keep the result only if it is better,
-   re-centre a finer grid (width x 0.25), repeat (``LEVELS`` times).
+   re-centre a finer grid (half-widths ``WIDTHS``: 1, 1/4, 1/16 of the
+   window; more levels cycle back to a wide grid), repeat.
 
 Cost per level: closed forms on (K, m, m, n) arrays (K segments, m = 11
 candidates, n joints) and O(K) boolean array passes; about 5 ms for 6
@@ -46,7 +47,8 @@ LEVELS = 3
 CANDIDATES = 11
 #: Stretch factors of the 'ignore the via' candidates (free position and velocity).
 PASSING = (1.0, 1.15, 1.3, 0.9, 1.5, 2.0, 0.8)
-SHRINK = 0.25
+#: Grid half-widths per level, as fractions of the allowed window.
+WIDTHS = (1.0, 0.25, 0.0625)
 SWEEPS = 1
 #: Trial factors for tau_k in the pair exchange.
 EXCHANGE = np.array([1.0, 1.02, 1.05, 1.1, 1.2, 1.4])
@@ -68,8 +70,8 @@ def choose(problem: Problem, levels: int = LEVELS,
         return q, v, info
     seg = _segment_times(q, v, lim)
     info["stop_duration"] = float(seg.sum())
-    width = 1.0
-    for _ in range(levels):
+    for level in range(levels):
+        width = WIDTHS[level % len(WIDTHS)]
         X, V = _candidates(q, v, seg, np.arange(1, q.shape[0] - 1), free_q, free_v, lim,
                            width, m)
         X = np.concatenate((np.broadcast_to(q[0], X[:1].shape), X,
@@ -89,7 +91,6 @@ def choose(problem: Problem, levels: int = LEVELS,
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new
         info["levels"] += 1
-        width *= SHRINK
     info["duration"] = float(seg.sum())
     return q, v, info
 

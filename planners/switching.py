@@ -35,7 +35,7 @@ from planners.problem import Limits, Problem
 MERGE_TOL = 1e-15
 
 
-def plan(problem: Problem) -> Plan:
+def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     """Minimum-time plan through the waypoints (method "switching").
 
     ``info``: ``search`` (free-via search facts: levels, sweeps, the
@@ -43,11 +43,14 @@ def plan(problem: Problem) -> Plan:
     ``path_deviation`` (largest joint-space distance from the polyline through
     the waypoint positions, rad or m, and relative to that segment's length),
     and a note when torque limits were requested (this method ignores them).
+    ``levels``: refinement levels of the free-via search (each about a third
+    of the cost; beyond 3 the grid restarts wide, which finds better vias on
+    hard problems with free positions).
     A validated problem always has a plan; anything else is reported as
     status "failed" with the reason, never raised."""
     start = time.perf_counter()
     try:
-        q, v, search = freevia.choose(problem)
+        q, v, search = freevia.choose(problem, levels=levels)
         durations, profiles = synchronize(q[:-1], v[:-1], q[1:], v[1:], problem.limits)
         if not np.all(np.isfinite(durations)):
             raise FloatingPointError(f"non-finite segment durations {durations.tolist()}")
