@@ -12,7 +12,8 @@ uniformly spaced times plus every segment start:
 - ``joint_deviation``: largest Euclidean joint-space distance (rad; m mixed in
   for prismatic joints) from the polyline;
 - ``hand_deviation``: largest distance (m) of the hand point
-  (``dynamics.kinematics.hand_state`` positions) from the hand's path along
+  (``dynamics.kinematics.hand_frame`` translation, as
+  ``hand_state(...).position``) from the hand's path along
   that joint polyline, sampled at ``HAND_PATH_SAMPLES`` points per piece.
 
 The verifier does not check torques; with ``problem.torque_limits`` each row
@@ -26,12 +27,13 @@ import itertools
 from typing import Any
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from dynamics import recurrence
-from dynamics.kinematics import hand_state
+from dynamics.kinematics import hand_frame
 from planners.plan import Plan
 from planners.problem import Problem
-from planners.verify import verify
+from planners.verify import VerifyReport, verify
 
 TIME_SAMPLES = 1000
 HAND_PATH_SAMPLES = 100
@@ -39,13 +41,19 @@ HAND_PATH_SAMPLES = 100
 #: points, so that a method constraining only ends and middles is still tested between.
 TORQUE_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 _CHUNK = 512
+_BRUTE_PAIRS = 20_000  # points x segments below which every pair is evaluated
+_NEIGHBOURS = 16  # candidate segments per point in the pruned search
 
 
-def polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
-    """Distance (P,) from each point (P, d) to the polyline through vertices (V, d)."""
-    a, b = vertices[:-1], vertices[1:]
-    d = b - a
-    dd = np.maximum(np.einsum("md,md->m", d, d), 1e-300)
+def _segments(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    a = vertices[:-1]
+    d = vertices[1:] - a
+    return a, d, np.maximum(np.einsum("md,md->m", d, d), 1e-300)
+
+
+def _brute_distance(points: np.ndarray, a: np.ndarray, d: np.ndarray,
+                    dd: np.ndarray) -> np.ndarray:
+    """Distance (P,) to the nearest of all segments a + s d, s in [0, 1]: (P, M, d) work."""
     out = np.empty(len(points))
     for i in range(0, len(points), _CHUNK):
         x = points[i:i + _CHUNK, None, :] - a[None]
@@ -53,6 +61,58 @@ def polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
         r = x - s[..., None] * d
         out[i:i + _CHUNK] = np.sqrt(np.min(np.einsum("pmd,pmd->pm", r, r), axis=1))
     return out
+
+
+def _pruned_distance(points: np.ndarray, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
+                     tree: cKDTree | None = None) -> np.ndarray:
+    """The same distances as :func:`_brute_distance`, evaluating only the segments
+    that can be nearest: with r = distance to the nearest segment midpoint (an upper
+    bound, the midpoint lies on its segment) and H the largest half-length, a
+    segment nearer than r has its midpoint within r + H. The ``_NEIGHBOURS``
+    nearest midpoints (k-d tree ``tree`` over them) are evaluated; points with more
+    midpoints inside that radius fall back to every segment, so the result is exact."""
+    k = min(_NEIGHBOURS, len(a))
+    tree = cKDTree(a + 0.5 * d) if tree is None else tree
+    near, idx = tree.query(points, k=k)
+    near, idx = near.reshape(len(points), k), idx.reshape(len(points), k)
+    radius = (near[:, 0] + 0.5 * np.sqrt(np.max(dd))) * (1.0 + 1e-9) + 1e-15
+    x = points[:, None, :] - a[idx]
+    s = np.clip(np.einsum("pkd,pkd->pk", x, d[idx]) / dd[idx], 0.0, 1.0)
+    r = x - s[..., None] * d[idx]
+    out = np.sqrt(np.min(np.einsum("pkd,pkd->pk", r, r), axis=1))
+    if k < len(a):
+        crowded = near[:, -1] <= radius
+        if np.any(crowded):
+            out[crowded] = _brute_distance(points[crowded], a, d, dd)
+    return out
+
+
+def polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Distance (P,) from each point (P, d) to the polyline through vertices (V, d).
+
+    Exact (the nearest segment is found, not approximated): small cases compare
+    every segment; large ones only the candidates a k-d tree cannot exclude."""
+    a, d, dd = _segments(np.asarray(vertices, dtype=float))
+    points = np.asarray(points, dtype=float)
+    if len(points) * len(a) <= _BRUTE_PAIRS:
+        return _brute_distance(points, a, d, dd)
+    return _pruned_distance(points, a, d, dd)
+
+
+def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
+    """``max(polyline_distance(points, vertices))`` without the exact distance of
+    points that cannot be the farthest: each point's distance lies in
+    [r - H, r] (r: nearest segment midpoint, H: largest half-length), so only
+    points with r >= max(r) - H are measured exactly."""
+    a, d, dd = _segments(np.asarray(vertices, dtype=float))
+    points = np.asarray(points, dtype=float)
+    if len(points) * len(a) <= _BRUTE_PAIRS:
+        return float(np.max(_brute_distance(points, a, d, dd)))
+    tree = cKDTree(a + 0.5 * d)
+    r = tree.query(points)[0]
+    top = float(np.max(r))
+    keep = r >= top - 0.5 * np.sqrt(np.max(dd)) - (1e-9 * top + 1e-15)
+    return float(np.max(_pruned_distance(points[keep], a, d, dd, tree)))
 
 
 def _sample_times(plan: Plan) -> np.ndarray:
@@ -70,10 +130,10 @@ def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
     s = np.linspace(0.0, 1.0, HAND_PATH_SAMPLES + 1)[:-1]
     dense = np.concatenate([a + s[:, None] * (b - a) for a, b in itertools.pairwise(vertices)]
                            + [vertices[-1:]])
-    hand_path = hand_state(problem.arm, dense).position
-    hand = hand_state(problem.arm, q).position
-    return {"joint_deviation": float(np.max(polyline_distance(q, vertices))),
-            "hand_deviation": float(np.max(polyline_distance(hand, hand_path)))}
+    hand_path = hand_frame(problem.arm, dense)[..., :3, 3]  # hand_state(...).position
+    hand = hand_frame(problem.arm, q)[..., :3, 3]
+    return {"joint_deviation": max_polyline_distance(q, vertices),
+            "hand_deviation": max_polyline_distance(hand, hand_path)}
 
 
 def torque_violation(plan: Plan, problem: Problem) -> float:
@@ -92,14 +152,15 @@ def torque_violation(plan: Plan, problem: Problem) -> float:
     return float(max(0.0, np.max(np.abs(tau) / problem.limits.max_effort) - 1.0))
 
 
-def _row(name: str, plan: Plan, problem: Problem) -> dict[str, Any]:
+def _row(name: str, plan: Plan, problem: Problem,
+         report: VerifyReport | None = None) -> dict[str, Any]:
     row: dict[str, Any] = {"method": name, "status": plan.status, "reason": plan.reason,
                            "duration": None, "compute_time": float(plan.compute_time),
                            "max_violation": None, "verified": False, "joint_deviation": None,
                            "hand_deviation": None, "duration_ratio": None}
     if not plan.ok or not plan.segments:
         return row
-    rep = verify(plan, problem)
+    rep = report if report is not None else verify(plan, problem)
     row.update(duration=plan.duration, max_violation=float(rep.max_violation),
                verified=bool(rep.ok), continuity_error=float(rep.continuity_error),
                waypoint_error=float(rep.waypoint_error), violations=list(rep.violations))
@@ -109,10 +170,13 @@ def _row(name: str, plan: Plan, problem: Problem) -> dict[str, Any]:
     return row
 
 
-def compare(plans: dict[str, Plan], problem: Problem) -> dict[str, Any]:
+def compare(plans: dict[str, Plan], problem: Problem,
+            reports: dict[str, VerifyReport] | None = None) -> dict[str, Any]:
     """JSON-ready comparison: ``{"rows": [one per method], "best": name | None,
-    "best_duration": s | None}``; ``duration_ratio`` = duration / best."""
-    rows = [_row(name, plan, problem) for name, plan in plans.items()]
+    "best_duration": s | None}``; ``duration_ratio`` = duration / best.
+    ``reports``: ``verify(plan, problem)`` already computed per method (reused)."""
+    reports = reports or {}
+    rows = [_row(name, plan, problem, reports.get(name)) for name, plan in plans.items()]
     done = [r for r in rows if r["duration"] is not None]
     best = min(done, key=lambda r: r["duration"]) if done else None
     for r in done:

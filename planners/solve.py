@@ -192,14 +192,17 @@ def solve(arm: Arm, request: dict[str, Any]) -> PlanResult:
         if m != "switching":
             plans[m] = _run_method(m, prob, warm, opts)
     results: dict[str, MethodResult] = {}
+    reports: dict[str, verify.VerifyReport] = {}
     for m, p in plans.items():
         res = MethodResult(p)
         if p.ok and p.segments:
-            res.verification = _jsonable(verify.verify(p, prob).to_dict())
+            reports[m] = verify.verify(p, prob)
+            res.verification = _jsonable(reports[m].to_dict())
             if opts.get("dynamics"):
                 res.plan, res.torque = attach_dynamics(arm, p)
         results[m] = res
-    comparison = _jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob))
+    comparison = _jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob,
+                                           reports))
     lim = prob.limits
     limits = {k: _floats(getattr(lim, k)) for k in LIMIT_FIELDS}
     return PlanResult(arm.name, arm.joint_names, results, comparison, limits,

@@ -1,13 +1,18 @@
 """Persistent storage of plans, jobs and user robots: stdlib SQLite in WAL mode.
 
-One short-lived connection per operation (safe across the request thread
-pool and the job threads). Documents are stored as JSON text.
+One connection per thread, kept open (sqlite3 connections must stay in their
+thread; the request thread pool and the job threads are long-lived). Keeping
+it open matters for speed: closing the last connection to a WAL database
+checkpoints and fsyncs (about 10 ms a request here), and with
+``synchronous=NORMAL`` a WAL commit does not fsync. Each operation is its own
+transaction. Documents are stored as JSON text.
 """
 
 from __future__ import annotations
 
 import json
 import sqlite3
+import threading
 import time
 import uuid
 from collections.abc import Iterator
@@ -38,26 +43,35 @@ class Store:
 
     def __init__(self, path: str | Path) -> None:
         self.path = str(path)
+        self._local = threading.local()
         if self.path != ":memory:":
             Path(self.path).parent.mkdir(parents=True, exist_ok=True)
         with self._db() as db:
             db.execute("PRAGMA journal_mode=WAL")
             db.executescript(_SCHEMA)
 
+    def _connect(self) -> sqlite3.Connection:
+        db = sqlite3.connect(self.path, timeout=30.0)
+        db.execute("PRAGMA synchronous=NORMAL")
+        return db
+
     @contextmanager
     def _db(self) -> Iterator[sqlite3.Connection]:
-        db = sqlite3.connect(self.path, timeout=30.0)
-        try:
-            db.execute("PRAGMA synchronous=NORMAL")
-            with db:
-                yield db
-        finally:
-            db.close()
+        """This thread's connection, inside one transaction (committed on exit)."""
+        db: sqlite3.Connection | None = getattr(self._local, "db", None)
+        if db is None:
+            db = self._local.db = self._connect()
+        with db:
+            yield db
 
     def ping(self) -> bool:
+        """A fresh connection answers (not this thread's cached one)."""
         try:
-            with self._db() as db:
+            db = self._connect()
+            try:
                 db.execute("SELECT 1").fetchone()
+            finally:
+                db.close()
             return True
         except sqlite3.Error:
             return False

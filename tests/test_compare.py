@@ -3,6 +3,7 @@ through unchanged, JSON-ready rows, ratios to the best."""
 
 from __future__ import annotations
 
+import itertools
 import json
 
 import numpy as np
@@ -113,3 +114,64 @@ def test_torque_violation_against_pinocchio() -> None:
     loose = replace(tight, limits=replace(LIM, max_effort=2 * peak))
     assert compare.torque_violation(sw, loose) == 0
     assert "torque viol" in compare.format_table(compare.compare({"switching": sw}, tight))
+
+
+def _slow_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Reference: one segment at a time, every point against every segment."""
+    best = np.full(len(points), np.inf)
+    for a, b in itertools.pairwise(vertices):
+        d = b - a
+        s = np.clip((points - a) @ d / max(float(d @ d), 1e-300), 0.0, 1.0)
+        best = np.minimum(best, np.linalg.norm(points - a - s[:, None] * d, axis=1))
+    return best
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_pruned_polyline_distance_equals_every_segment(seed: int,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """The k-d-tree-pruned distance (and its max) is the all-segments distance, also
+    when few neighbours force the exact fallback and for degenerate segments."""
+    rng = np.random.default_rng(seed)
+    dim = (2, 3, 6)[seed % 3]
+    walk = np.cumsum(rng.normal(size=(300, dim)) * rng.choice([0.0, 0.01, 0.1], (300, 1)), 0)
+    walk[50:55] = walk[50]  # repeated vertices: zero-length segments
+    points = walk[rng.integers(0, 300, 400)] + rng.normal(size=(400, dim)) * 0.05
+    ref = _slow_polyline_distance(points, walk)
+    for neighbours in (16, 2):
+        monkeypatch.setattr(compare, "_NEIGHBOURS", neighbours)
+        got = compare.polyline_distance(points, walk)
+        np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-15,
+                                   err_msg=f"seed={seed} neighbours={neighbours}")
+        assert compare.max_polyline_distance(points, walk) == pytest.approx(
+            float(np.max(ref)), rel=1e-12), f"seed={seed} neighbours={neighbours}"
+
+
+def test_switching_deviations_match_a_dense_independent_grid() -> None:
+    """The plan's deviations against an independent computation: hand positions from
+    Pinocchio (not our kinematics) at the same times, every segment evaluated; and
+    a 4x denser time grid bounds them from above within the sampling error."""
+    from dynamics import oracle
+
+    prob = _problem()
+    plan = switching.plan(prob)
+    dev = compare.deviations(plan, prob)
+    orc = oracle.for_arm(ARM)
+    traj = plan.trajectory()
+    vertices = traj.at_time(np.asarray(plan.waypoint_times, float))[0]
+    s = np.linspace(0.0, 1.0, compare.HAND_PATH_SAMPLES + 1)[:-1]
+    line = np.concatenate([a + s[:, None] * (b - a) for a, b in itertools.pairwise(vertices)]
+                          + [vertices[-1:]])
+
+    def hand(qs: np.ndarray) -> np.ndarray:
+        return np.array([np.asarray(orc.hand_transform(q))[:3, 3] for q in qs])
+
+    hand_line = hand(line)
+    same = traj.at_time(compare._sample_times(plan))[0]
+    assert dev["joint_deviation"] == pytest.approx(
+        float(np.max(_slow_polyline_distance(same, vertices))), rel=1e-12)
+    assert dev["hand_deviation"] == pytest.approx(
+        float(np.max(_slow_polyline_distance(hand(same), hand_line))), rel=1e-9, abs=1e-12)
+    dense = traj.at_time(np.linspace(0.0, plan.duration, 4 * compare.TIME_SAMPLES + 1))[0]
+    fine = float(np.max(_slow_polyline_distance(hand(dense), hand_line)))
+    assert dev["hand_deviation"] <= fine + 1e-12
+    assert dev["hand_deviation"] == pytest.approx(fine, rel=1e-3)
