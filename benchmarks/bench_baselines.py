@@ -10,12 +10,18 @@ switching plan's peak node torques (at least 1.3x the gravity torque along it an
 then the switching plan is a kinematic lower bound, and the IPOPT and TOPP
 plans are dynamically feasible (at nodes / gridpoints).
 
+Between the check points (IPOPT: ``optimal.TORQUE_FRACTIONS`` of each segment;
+TOPP: gridpoints) the torque is also measured densely with Pinocchio (65 points per
+segment). ``python -m benchmarks.bench_baselines --between`` runs only that
+measurement for IPOPT on the torque-limited set.
+
 Run: ``python -m benchmarks.run baselines`` (or ``make bench``).
 """
 
 from __future__ import annotations
 
 import statistics
+import sys
 import time
 from dataclasses import replace
 from typing import Any
@@ -52,6 +58,19 @@ def _node_torque_ratio(plan: Plan, prob: Problem) -> float:
             q, qd = s.state_at(tau)
             worst = max(worst, float(np.max(np.abs(orc.rnea(q, qd, s.qdd)) / effort)))
     return worst
+
+
+def dense_torque_excess(plan: Plan, prob: Problem, per_segment: int = 64) -> float:
+    """max |τ| / effort - 1 at ``per_segment`` + 1 evenly spaced points of every
+    segment, ends included (Pinocchio); negative if the plan stays inside."""
+    orc, effort = oracle.for_arm(prob.arm), prob.limits.max_effort
+    worst = 0.0
+    fracs = np.linspace(0.0, 1.0, per_segment + 1)
+    for s in plan.segments:
+        qs, qds = s.state_at(fracs * s.duration)
+        for q, qd in zip(qs, qds, strict=True):
+            worst = max(worst, float(np.max(np.abs(orc.rnea(q, qd, s.qdd)) / effort)))
+    return worst - 1.0
 
 
 def _tight(prob: Problem, sw: Plan) -> Problem:
@@ -92,6 +111,8 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool) -> dict[str, Any
             row["op_torque"] = _node_torque_ratio(plans["optimal"], prob)
             row["mid_torque"] = {k: compare.torque_violation(p, prob)
                                  for k, p in plans.items() if p.ok}
+            row["dense_torque"] = {k: dense_torque_excess(p, prob)
+                                   for k, p in plans.items() if p.ok}
         rows.append(row)
     return {"points": points, "torque": torque, "rows": rows}
 
@@ -142,6 +163,10 @@ def _details(cats: list[dict[str, Any]]) -> list[str]:
                      for m in METHODS}
             line += ("; worst torque excess at segment quarter points (recurrence) " +
                      ", ".join(f"{m} {100 * v:.2f}%" for m, v in worst.items()))
+            dense = {m: max((r["dense_torque"].get(m, -1.0) for r in rows), default=-1.0)
+                     for m in METHODS}
+            line += ("; worst max(|τ|/effort) - 1 at 65 points per segment (Pinocchio) " +
+                     ", ".join(f"{m} {100 * v:+.2f}%" for m, v in dense.items()))
         out.append(line)
     return out
 
@@ -171,5 +196,34 @@ def main() -> str:
     return "\n".join(lines)
 
 
+def between_checks(seeds: range = SEEDS) -> str:
+    """IPOPT only, torque-limited set: how far the torque exceeds its limit between
+    the check points (dense Pinocchio), with duration against the switching plan."""
+    arm = robots.get("puma560")
+    lim = Limits.from_arm(arm)
+    lines = [f"## IPOPT torque between check points (fractions {optimal.TORQUE_FRACTIONS}, "
+             f"hull {optimal.TORQUE_HULL})", "",
+             "| problem | duration / switching | excess at quarter points | excess at 65 "
+             "points/segment | build s | solve s | iterations |", "|---|---|---|---|---|---|---|"]
+    worst = -1.0
+    for points in SHAPES:
+        for seed in seeds:
+            prob = _problem(arm, lim, seed, points)
+            sw = switching.plan(prob)
+            prob = _tight(prob, sw)
+            op = optimal.plan(prob, warm_start=sw, time_limit=120.0)
+            if not op.ok:
+                lines.append(f"| {points}-point seed {seed} | {op.status}: {op.reason} | | | | | |")
+                continue
+            dense = dense_torque_excess(op, prob)
+            worst = max(worst, dense)
+            lines.append(f"| {points}-point seed {seed} | {op.duration / sw.duration:.5f} | "
+                         f"{100 * compare.torque_violation(op, prob):.2f}% | {100 * dense:+.2f}% | "
+                         f"{op.info['build_time']:.2f} | {op.info['solve_time']:.2f} | "
+                         f"{op.info['iterations']} |")
+    lines += ["", f"Worst excess between check points: {100 * worst:+.2f}%."]
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
-    print(main())
+    print(between_checks() if "--between" in sys.argv else main())

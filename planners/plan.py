@@ -8,6 +8,8 @@ the exact constant-acceleration integration of segment k. The servo needs
 nothing more: these are the paper's switching points.
 
 Arrays are per joint (n,), SI units (rad or m, /s, /s²; s).
+:func:`chain` builds such a list from a start state, durations and
+accelerations (the exact constant-acceleration integration).
 """
 
 from __future__ import annotations
@@ -47,6 +49,31 @@ class Segment:
     def end_state(self) -> tuple[np.ndarray, np.ndarray]:
         q, qd = self.state_at(self.duration)
         return np.asarray(q), np.asarray(qd)
+
+
+def chain(q0: np.ndarray, qd0: np.ndarray, durations: np.ndarray, accels: np.ndarray,
+          t0: float = 0.0) -> list[Segment]:
+    """Contiguous constant-acceleration segments from the start state ``q0``, ``qd0``
+    (n,), ``durations`` (S,) s and accelerations ``accels`` (S, n), starting at time
+    ``t0`` s; each start state is the exact integration of the segment before.
+    Zero-duration pieces are dropped and consecutive pieces with the same acceleration
+    (to 1e-9 relative) merged: both leave the motion unchanged."""
+    segs: list[Segment] = []
+    q, qd, t = np.asarray(q0, float).copy(), np.asarray(qd0, float).copy(), float(t0)
+    for h, a in zip(np.asarray(durations, float), np.asarray(accels, float), strict=True):
+        if h <= 0.0:
+            continue
+        last = segs[-1] if segs else None
+        if last is not None and np.all(np.abs(last.qdd - a) <= 1e-9 * (1 + np.abs(a))):
+            # The same acceleration continues: one longer segment is the same motion.
+            seg = Segment(last.t, last.duration + float(h), last.q, last.qd, last.qdd)
+            segs[-1] = seg
+        else:
+            seg = Segment(t, float(h), q, qd, a.copy())
+            segs.append(seg)
+        q, qd = seg.end_state()
+        t += float(h)
+    return segs
 
 
 @dataclass(eq=False)

@@ -34,8 +34,8 @@ import numpy as np
 
 from dynamics import recurrence
 from dynamics.errors import InvalidRequest
-from planners.optimal import chain, fill_free
-from planners.plan import Plan, Segment, Status
+from planners.optimal_starts import fill_free
+from planners.plan import Plan, Segment, Status, chain
 from planners.problem import Problem
 
 METHOD = "topp"

@@ -10,7 +10,7 @@ import pytest
 
 from dynamics import oracle, robots
 from dynamics.errors import InvalidRequest
-from planners import optimal, switching
+from planners import optimal, optimal_starts, switching
 from planners.problem import Limits, Problem, Waypoint
 from planners.verify import verify
 
@@ -169,7 +169,7 @@ def test_bad_time_limit_names_the_field(bad: float) -> None:
 def test_polish_removes_waypoint_miss() -> None:
     prob = _problem(8, 3)
     lay = optimal.Layout(6, 2, 4)
-    x = optimal._x_three_phase(prob, lay)
+    x = optimal_starts.x_three_phase(prob, lay)
     h, a, _, _ = lay.split(x)
     a_bad = a + 1e-7  # a miss of ~1e-7 at every waypoint
     fixed = optimal.polish(prob, lay, h, a_bad)
