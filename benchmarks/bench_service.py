@@ -1,10 +1,16 @@
-"""Service load test on loopback: switching plans (6-DOF, 5 waypoints)
-through HTTP with an httpx asyncio driver, and /health latency while IPOPT
-jobs run. Bounded in count and time; the server is a uvicorn subprocess on a
-free 127.0.0.1 port with its own temporary database.
+"""Service load test on loopback: switching plans (PUMA 560, 6-DOF, 5
+waypoints) through HTTP with an httpx asyncio driver at 1 and several plans
+in flight, and /health latency while IPOPT jobs run.
 
-Anchors measured in the same run: the same request solved in-process
-(``service.worker.run_request``), and /health on the idle server.
+Bounded in count and time: ``ROUNDS`` rounds of ``PER_ROUND`` requests per
+level, each round capped at ``ROUND_CAP`` s. The server is a uvicorn
+subprocess on a free 127.0.0.1 port with its own temporary database, once per
+entry of ``SERVERS`` (uvicorn processes). The machine is shared, so every
+figure is the median over rounds, and the load average is printed.
+
+Anchor measured in the same run: the same request solved in-process
+(``service.worker.run_request``, what the route calls), and /health on the
+idle server.
 """
 
 from __future__ import annotations
@@ -25,10 +31,13 @@ import httpx
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-REQUESTS = 200  # plan requests in the load test
-CONCURRENCY = 8
-TIME_CAP = 60.0  # s, whatever the count
+LEVELS = (1, 4, 8)  # plans in flight
+ROUNDS = 5
+PER_ROUND = 60  # plan requests per round
+ROUND_CAP = 20.0  # s per round, whatever the count
+SERVERS = (1, 2)  # uvicorn --workers
 HEALTH_PROBES = 40
+DIRECT = 30  # in-process solves for the anchor
 
 
 def _request() -> dict[str, Any]:
@@ -42,52 +51,83 @@ def _slow() -> dict[str, Any]:
             "options": {"torque_limits": True, "allowed_planning_time": 20.0}}
 
 
-def _start(db: Path) -> tuple[subprocess.Popen[bytes], str]:
+def _start(db: Path, workers: int) -> tuple[subprocess.Popen[bytes], str]:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     env = {**os.environ, "PHASEPLAN_DB_PATH": str(db), "PHASEPLAN_JOB_WORKERS": "1"}
     proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "service.app:app", "--host",
-                             "127.0.0.1", "--port", str(port), "--log-level", "warning"],
+                             "127.0.0.1", "--port", str(port), "--log-level", "warning",
+                             "--workers", str(workers)],
                             cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+                            stderr=subprocess.DEVNULL, start_new_session=True)
     url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        try:
-            if httpx.get(url + "/ready", timeout=1).status_code == 200:
-                return proc, url
+    deadline = time.monotonic() + 90
+    ready = 0
+    while time.monotonic() < deadline and ready < 3 * workers:
+        try:  # every worker process must answer: ask a few times in a row
+            ready = ready + 1 if httpx.get(url + "/ready", timeout=2).status_code == 200 else 0
         except httpx.HTTPError:
-            pass
+            ready = 0
         time.sleep(0.1)
-    proc.kill()
-    raise RuntimeError("server did not start")
+    if ready < 3 * workers:
+        _stop(proc)
+        raise RuntimeError("server did not start")
+    return proc, url
 
 
-async def _load(url: str) -> tuple[list[float], float, int]:
+def _stop(proc: subprocess.Popen[bytes]) -> None:
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.wait(30)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(10)
+
+
+async def _round(client: httpx.AsyncClient, inflight: int) -> tuple[list[float], float, int]:
+    """PER_ROUND plan requests, ``inflight`` at a time: (latencies s, wall s, non-201)."""
     body = _request()
     lat: list[float] = []
     errors = 0
-    sem = asyncio.Semaphore(CONCURRENCY)
-    stop = time.monotonic() + TIME_CAP
+    stop = time.monotonic() + ROUND_CAP
+    todo = iter(range(PER_ROUND))
 
-    async with httpx.AsyncClient(base_url=url, timeout=30) as client:
-        async def one() -> None:
-            nonlocal errors
+    async def worker() -> None:
+        nonlocal errors
+        for _ in todo:
             if time.monotonic() > stop:
                 return
-            async with sem:
-                t0 = time.perf_counter()
-                r = await client.post("/plans", json=body)
-                if r.status_code == 201:
-                    lat.append(time.perf_counter() - t0)
-                else:
-                    errors += 1
+            t0 = time.perf_counter()
+            r = await client.post("/plans", json=body)
+            if r.status_code == 201:
+                lat.append(time.perf_counter() - t0)
+            else:
+                errors += 1
 
-        t0 = time.perf_counter()
-        await asyncio.gather(*(one() for _ in range(REQUESTS)))
-        wall = time.perf_counter() - t0
-    return lat, wall, errors
+    t0 = time.perf_counter()
+    await asyncio.gather(*(worker() for _ in range(inflight)))
+    return lat, time.perf_counter() - t0, errors
+
+
+async def _load(url: str) -> dict[int, dict[str, float]]:
+    """Per in-flight level: medians over rounds of p50, p99 (s) and plans/s."""
+    out: dict[int, dict[str, float]] = {}
+    limits = httpx.Limits(max_connections=max(LEVELS), max_keepalive_connections=max(LEVELS))
+    async with httpx.AsyncClient(base_url=url, timeout=30, limits=limits) as client:
+        await _round(client, max(LEVELS))  # warm every connection and worker
+        for level in LEVELS:
+            p50, p99, rate, errs = [], [], [], 0
+            for _ in range(ROUNDS):
+                lat, wall, errors = await _round(client, level)
+                errs += errors
+                if lat:
+                    p50.append(float(np.percentile(lat, 50)))
+                    p99.append(float(np.percentile(lat, 99)))
+                    rate.append(len(lat) / wall)
+            out[level] = {"p50": statistics.median(p50), "p99": statistics.median(p99),
+                          "rate": statistics.median(rate), "errors": errs}
+    return out
 
 
 def _health(url: str, n: int) -> list[float]:
@@ -101,53 +141,75 @@ def _health(url: str, n: int) -> list[float]:
     return out
 
 
-def _ms(x: float) -> str:
-    return f"{x * 1e3:.2f}"
+def _health_under_jobs(url: str) -> tuple[list[float], list[float], int]:
+    """/health idle, then while two IPOPT jobs run (they are cancelled after)."""
+    idle = _health(url, HEALTH_PROBES)
+    jobs = [httpx.post(url + "/plans", json=_slow(), timeout=30) for _ in range(2)]
+    time.sleep(0.5)  # let a worker pick one up
+    running = sum(httpx.get(url + f"/jobs/{j.json()['id']}", timeout=10).json()["status"]
+                  == "running" for j in jobs if j.status_code == 202)
+    busy = _health(url, HEALTH_PROBES)
+    for j in jobs:
+        if j.status_code == 202:
+            httpx.delete(url + f"/jobs/{j.json()['id']}", timeout=10)
+    return idle, busy, running
 
 
-def main() -> str:
+def _direct() -> float:
     from service.worker import run_request
 
     body = _request()
     run_request(body)  # warm
-    direct = []
-    for _ in range(20):
+    times = []
+    for _ in range(DIRECT):
         t0 = time.perf_counter()
         run_request(body)
-        direct.append(time.perf_counter() - t0)
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _ms(x: float) -> str:
+    return f"{x * 1e3:.1f}"
+
+
+def _server_rows(workers: int, d50: float) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
-        proc, url = _start(Path(tmp) / "bench.sqlite3")
+        proc, url = _start(Path(tmp) / "bench.sqlite3", workers)
         try:
-            httpx.post(url + "/plans", json=body, timeout=30)  # warm the server
-            lat, wall, errors = asyncio.run(_load(url))
-            idle = _health(url, HEALTH_PROBES)
-            jobs = [httpx.post(url + "/plans", json=_slow(), timeout=30) for _ in range(2)]
-            busy = _health(url, HEALTH_PROBES)
-            for j in jobs:
-                if j.status_code == 202:
-                    httpx.delete(url + f"/jobs/{j.json()['id']}", timeout=10)
+            load = asyncio.run(_load(url))
+            idle, busy, running = _health_under_jobs(url) if workers == 1 else ([], [], 0)
         finally:
-            proc.send_signal(signal.SIGTERM)
-            proc.wait(20)
-    p50, p99 = np.percentile(lat, 50), np.percentile(lat, 99)
-    d50 = statistics.median(direct)
-    h_idle, h_busy = statistics.median(idle), statistics.median(busy)
-    rows = [
-        "| measure | value | anchor | ratio |", "|---|---|---|---|",
-        f"| POST /plans p50 latency (ms), {CONCURRENCY} concurrent | {_ms(p50)} | "
-        f"in-process solve {_ms(d50)} | {p50 / d50:.1f}x |",
-        f"| POST /plans p99 latency (ms) | {_ms(p99)} | | |",
-        f"| throughput (plans/s) | {len(lat) / wall:.1f} | in-process {1 / d50:.1f} | "
-        f"{len(lat) / wall * d50:.2f}x |",
-        f"| non-201 answers (503 busy) | {errors} of {len(lat) + errors} | | |",
-        f"| GET /health p50 (ms) while 2 IPOPT jobs run | {_ms(h_busy)} | idle {_ms(h_idle)} | "
-        f"{h_busy / h_idle:.1f}x |",
-        f"| GET /health max (ms) while IPOPT runs | {_ms(max(busy))} | idle max "
-        f"{_ms(max(idle))} | |",
-    ]
-    return ("## service\n\nSwitching plans, PUMA 560 (6-DOF), 5 waypoints, rest to rest, "
-            f"{len(lat)} requests over loopback (httpx asyncio, {CONCURRENCY} in flight), "
-            "uvicorn 1 process, 1 job worker. Medians of the same run.\n\n" + "\n".join(rows))
+            _stop(proc)
+    rows = []
+    for level, m in load.items():
+        rows.append(f"| {workers} | {level} | {_ms(m['p50'])} | {_ms(m['p99'])} | "
+                    f"{m['rate']:.0f} | {m['p50'] / d50:.2f}x | {m['rate'] * d50:.2f} | "
+                    f"{m['errors']:.0f} |")
+    if idle:
+        rows.append(f"| {workers} | GET /health idle | {_ms(statistics.median(idle))} | "
+                    f"max {_ms(max(idle))} | | | | |")
+        rows.append(f"| {workers} | GET /health, {running} IPOPT job(s) running | "
+                    f"{_ms(statistics.median(busy))} | max {_ms(max(busy))} | | "
+                    f"{statistics.median(busy) / statistics.median(idle):.1f}x idle | | |")
+    return rows
+
+
+def main() -> str:
+    load0 = os.getloadavg()[0]
+    d50 = _direct()
+    rows = ["| uvicorn processes | plans in flight | p50 ms | p99 ms | plans/s | "
+            "p50 / in-process | plans/s x in-process time | non-201 |",
+            "|---|---|---|---|---|---|---|---|"]
+    for workers in SERVERS:
+        rows += _server_rows(workers, d50)
+    load1 = os.getloadavg()[0]
+    return ("## service\n\nPOST /plans, switching only, PUMA 560 (6-DOF), 5 joint waypoints, "
+            f"rest to rest, over loopback (httpx asyncio). Per level {ROUNDS} rounds of "
+            f"{PER_ROUND} requests; medians over rounds. Anchor: the same request solved "
+            f"in-process (`service.worker.run_request`), median of {DIRECT}: "
+            f"**{_ms(d50)} ms** ({1 / d50:.0f} plans/s on one core). 1 job worker process. "
+            f"Load average (1 min) {load0:.1f} before, {load1:.1f} after, on "
+            f"{os.cpu_count()} cores.\n\n" + "\n".join(rows))
 
 
 if __name__ == "__main__":

@@ -166,11 +166,14 @@ def attach_dynamics(arm: Arm, plan: Plan) -> tuple[Plan, dict[str, list[float]]]
     return replace(plan, segments=segs), torque
 
 
-def solve(arm: Arm, request: dict[str, Any]) -> PlanResult:
+def solve(arm: Arm, request: dict[str, Any],
+          prebuilt: problem.Problem | None = None) -> PlanResult:
     """Plan ``request`` (a plan-request dict) on ``arm`` with every method asked.
 
     Raises the library's errors for a bad problem (before any method runs);
-    a method that fails reports a non-ok status instead."""
+    a method that fails reports a non-ok status instead. ``prebuilt``:
+    ``build_problem(arm, request)`` if the caller already built it (used
+    unless the request carries a payload, which changes the arm)."""
     start = time.perf_counter()
     opts = request.get("options") or {}
     payload = opts.get("payload")
@@ -180,7 +183,8 @@ def solve(arm: Arm, request: dict[str, Any]) -> PlanResult:
         arm = arm.with_payload(payload_mod.from_inertia(
             float(payload["mass"]), np.asarray(payload.get("com", [0, 0, 0]), dtype=float),
             np.asarray(payload.get("inertia", [0, 0, 0]), dtype=float)))
-    prob = build_problem(arm, request)
+    prob = (prebuilt if prebuilt is not None and not payload
+            else build_problem(arm, request))
     methods = [m for m in METHODS if m in request.get("methods", ["switching"])]
     plans: dict[str, Plan] = {}
     # switching always runs: it is cheap and warm-starts / guides the baselines.

@@ -190,9 +190,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     defs: dict[str, dict[str, Any]] = {}
 
     def robot_def(name: str) -> dict[str, Any] | None:
+        """A stored user robot's definition (cached; a miss asks the database for that
+        name only, so robots stored by another service process are found)."""
         if name not in defs:
-            defs.update(store.robots())
-        return defs.get(name)
+            found = store.robot(name)
+            if found is None:
+                return None
+            defs[name] = found
+        return defs[name]
 
     def on_solves(solves: list[tuple[str, str, float]]) -> None:
         for m, s, sec in solves:

@@ -10,6 +10,7 @@ import logging
 from typing import Any
 
 from dynamics.errors import PhaseplanError
+from planners.problem import Problem
 from planners.solve import solve
 from service import userarms
 from service.errors import library_problem, problem_body
@@ -19,13 +20,13 @@ log = logging.getLogger("phaseplan.worker")
 
 
 def run_request(request: dict[str, Any], robot_def: dict[str, Any] | None = None,
-                plan_id: str | None = None) -> dict[str, Any]:
+                plan_id: str | None = None, problem: Problem | None = None) -> dict[str, Any]:
     """Solve ``request``; never raises. Returns ``{"status": "ok", "response",
     "solves": [(method, status, seconds)]}`` or ``{"status": "error", "error":
-    problem}``."""
+    problem}``. ``problem``: ``build_problem`` of this request, if the caller has it."""
     try:
         arm = userarms.resolve(str(request["robot"]), robot_def)
-        result = solve(arm, request)
+        result = solve(arm, request, problem)
         pid = plan_id or new_id()
         solves = [(m, r.plan.status, float(r.plan.compute_time))
                   for m, r in result.results.items()]

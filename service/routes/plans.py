@@ -16,6 +16,7 @@ from typing import Any, Literal
 
 from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
+from pydantic import TypeAdapter
 
 from dynamics.errors import InvalidRequest
 from planners.solve import build_problem, plan_from_dict
@@ -28,6 +29,7 @@ from service.worker import run_request
 router = APIRouter(tags=["plans"])
 MAX_POINTS = 100_000
 BINARY = {"type": "string", "format": "binary"}
+_PLAN_RESPONSE = TypeAdapter(PlanResponse)
 PlanErrors = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
                       "infeasible_problem", "busy", "body_too_large", "malformed_json")
 
@@ -44,17 +46,18 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
     """Plan a motion through the waypoints with each method asked for."""
     st = state(request)
     req = _request_dict(body)
-    arm = userarms.resolve(body.robot, st.robot_defs(body.robot))
-    build_problem(arm, req)  # validates (IK included) before anything is queued
+    robot_def = st.robot_defs(body.robot)
+    arm = userarms.resolve(body.robot, robot_def)
+    prob = build_problem(arm, req)  # validates (IK included) before anything is queued
     if set(body.methods) == {"switching"}:
         if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
             raise ServiceError("busy", "too many plans are being solved",
                                headers={"Retry-After": str(st.settings.retry_after)})
         try:
-            outcome = run_request(req, st.robot_defs(body.robot))
+            outcome = run_request(req, robot_def, problem=prob)
         finally:
             st.sync_slots.release()
-        return _finish(st, req, outcome, response)
+        return _finish(st, req, outcome)
     job = st.jobs.submit(req)
     waited = min(wait, st.settings.max_wait)
     if waited > 0:
@@ -66,7 +69,10 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
     return JSONResponse(JobOut(**job).model_dump(), status_code=202, headers=headers)
 
 
-def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any], response: Response) -> Any:
+def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any]) -> Response:
+    """The 201 answer, serialised here (in the request thread) exactly as FastAPI
+    would for ``response_model=PlanResponse`` (validate, then pydantic's JSON), which
+    spares FastAPI's second thread-pool hop for the validation."""
     if outcome["status"] != "ok":
         err = outcome["error"]
         return JSONResponse(err, status_code=err["status"], media_type="application/problem+json")
@@ -74,8 +80,9 @@ def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any], response: Res
     st.store.save_plan(resp["id"], req["robot"], req, resp)
     for method, status, seconds in outcome["solves"]:
         st.metrics.observe_solve(method, status, seconds)
-    response.headers["Location"] = f"/plans/{resp['id']}"
-    return resp
+    body = _PLAN_RESPONSE.dump_json(_PLAN_RESPONSE.validate_python(resp), by_alias=True)
+    return Response(body, status_code=201, media_type="application/json",
+                    headers={"Location": f"/plans/{resp['id']}"})
 
 
 def _stored(request: Request, plan_id: str) -> dict[str, Any]:
