@@ -37,6 +37,7 @@ PER_ROUND = 60  # plan requests per round
 ROUND_CAP = 20.0  # s per round, whatever the count
 SERVERS = (1, 2)  # uvicorn --workers
 HEALTH_PROBES = 40
+PROBED_ROUNDS = 2  # extra rounds at the top level with /health probed alongside
 DIRECT = 30  # in-process solves for the anchor
 
 
@@ -76,6 +77,29 @@ def _start(db: Path, workers: int) -> tuple[subprocess.Popen[bytes], str]:
     return proc, url
 
 
+def _tree_cpu(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` and all its descendants (Linux
+    /proc): the server's own cost per request, whatever else loads the machine."""
+    stats: dict[int, tuple[int, float]] = {}
+    tick = os.sysconf("SC_CLK_TCK")
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        stats[int(entry.name)] = (int(fields[1]), (int(fields[11]) + int(fields[12])) / tick)
+    tree, total, grew = {pid}, 0.0, True
+    while grew:
+        more = {p for p, (ppid, _) in stats.items() if ppid in tree} - tree
+        tree |= more
+        grew = bool(more)
+    for p in tree:
+        total += stats.get(p, (0, 0.0))[1]
+    return total
+
+
 def _stop(proc: subprocess.Popen[bytes]) -> None:
     proc.send_signal(signal.SIGTERM)
     try:
@@ -110,24 +134,45 @@ async def _round(client: httpx.AsyncClient, inflight: int) -> tuple[list[float],
     return lat, time.perf_counter() - t0, errors
 
 
-async def _load(url: str) -> dict[int, dict[str, float]]:
-    """Per in-flight level: medians over rounds of p50, p99 (s) and plans/s."""
+async def _probe(url: str, until: asyncio.Event, out: list[float]) -> None:
+    """GET /health every 20 ms on its own connection until ``until`` is set."""
+    async with httpx.AsyncClient(base_url=url, timeout=30) as client:
+        while not until.is_set():
+            t0 = time.perf_counter()
+            await client.get("/health")
+            out.append(time.perf_counter() - t0)
+            await asyncio.sleep(0.02)
+
+
+async def _load(url: str, pid: int) -> tuple[dict[int, dict[str, float]], list[float]]:
+    """Per in-flight level: medians over rounds of p50, p99 (s), plans/s and server
+    CPU s per plan; and /health latencies (s) probed during the busiest level."""
     out: dict[int, dict[str, float]] = {}
+    health: list[float] = []
     limits = httpx.Limits(max_connections=max(LEVELS), max_keepalive_connections=max(LEVELS))
     async with httpx.AsyncClient(base_url=url, timeout=30, limits=limits) as client:
         await _round(client, max(LEVELS))  # warm every connection and worker
         for level in LEVELS:
-            p50, p99, rate, errs = [], [], [], 0
+            p50, p99, rate, cpu, errs = [], [], [], [], 0
             for _ in range(ROUNDS):
+                c0 = _tree_cpu(pid)
                 lat, wall, errors = await _round(client, level)
                 errs += errors
                 if lat:
+                    cpu.append((_tree_cpu(pid) - c0) / (len(lat) + errors))
                     p50.append(float(np.percentile(lat, 50)))
                     p99.append(float(np.percentile(lat, 99)))
                     rate.append(len(lat) / wall)
             out[level] = {"p50": statistics.median(p50), "p99": statistics.median(p99),
-                          "rate": statistics.median(rate), "errors": errs}
-    return out
+                          "rate": statistics.median(rate), "cpu": statistics.median(cpu),
+                          "errors": errs}
+        done = asyncio.Event()  # extra rounds, not in the figures above: /health probed
+        probe = asyncio.create_task(_probe(url, done, health))
+        for _ in range(PROBED_ROUNDS):
+            await _round(client, max(LEVELS))
+        done.set()
+        await probe
+    return out, health
 
 
 def _health(url: str, n: int) -> list[float]:
@@ -155,17 +200,19 @@ def _health_under_jobs(url: str) -> tuple[list[float], list[float], int]:
     return idle, busy, running
 
 
-def _direct() -> float:
+def _direct() -> tuple[float, float]:
+    """In-process ``run_request``: median wall and CPU s."""
     from service.worker import run_request
 
     body = _request()
     run_request(body)  # warm
-    times = []
+    wall, cpu = [], []
     for _ in range(DIRECT):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         run_request(body)
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        cpu.append(time.process_time() - c0)
+        wall.append(time.perf_counter() - t0)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def _ms(x: float) -> str:
@@ -176,29 +223,34 @@ def _server_rows(workers: int, d50: float) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
         proc, url = _start(Path(tmp) / "bench.sqlite3", workers)
         try:
-            load = asyncio.run(_load(url))
+            load, loaded = asyncio.run(_load(url, proc.pid))
             idle, busy, running = _health_under_jobs(url) if workers == 1 else ([], [], 0)
         finally:
             _stop(proc)
     rows = []
     for level, m in load.items():
         rows.append(f"| {workers} | {level} | {_ms(m['p50'])} | {_ms(m['p99'])} | "
-                    f"{m['rate']:.0f} | {m['p50'] / d50:.2f}x | {m['rate'] * d50:.2f} | "
+                    f"{m['rate']:.0f} | {m['p50'] / d50:.2f}x | {_ms(m['cpu'])} | "
                     f"{m['errors']:.0f} |")
+    if loaded:
+        rows.append(f"| {workers} | GET /health while {max(LEVELS)} plans in flight | "
+                    f"{_ms(statistics.median(loaded))} | {_ms(float(np.percentile(loaded, 99)))}"
+                    f" (max {_ms(max(loaded))}) | | | | |")
     if idle:
         rows.append(f"| {workers} | GET /health idle | {_ms(statistics.median(idle))} | "
-                    f"max {_ms(max(idle))} | | | | |")
+                    f"{_ms(float(np.percentile(idle, 99)))} (max {_ms(max(idle))}) | | | | |")
         rows.append(f"| {workers} | GET /health, {running} IPOPT job(s) running | "
-                    f"{_ms(statistics.median(busy))} | max {_ms(max(busy))} | | "
+                    f"{_ms(statistics.median(busy))} | {_ms(float(np.percentile(busy, 99)))} "
+                    f"(max {_ms(max(busy))}) | | "
                     f"{statistics.median(busy) / statistics.median(idle):.1f}x idle | | |")
     return rows
 
 
 def main() -> str:
     load0 = os.getloadavg()[0]
-    d50 = _direct()
+    d50, c50 = _direct()
     rows = ["| uvicorn processes | plans in flight | p50 ms | p99 ms | plans/s | "
-            "p50 / in-process | plans/s x in-process time | non-201 |",
+            "p50 / in-process | server CPU ms per plan | non-201 |",
             "|---|---|---|---|---|---|---|---|"]
     for workers in SERVERS:
         rows += _server_rows(workers, d50)
@@ -207,9 +259,11 @@ def main() -> str:
             f"rest to rest, over loopback (httpx asyncio). Per level {ROUNDS} rounds of "
             f"{PER_ROUND} requests; medians over rounds. Anchor: the same request solved "
             f"in-process (`service.worker.run_request`), median of {DIRECT}: "
-            f"**{_ms(d50)} ms** ({1 / d50:.0f} plans/s on one core). 1 job worker process. "
-            f"Load average (1 min) {load0:.1f} before, {load1:.1f} after, on "
-            f"{os.cpu_count()} cores.\n\n" + "\n".join(rows))
+            f"**{_ms(d50)} ms** wall, {_ms(c50)} ms CPU ({1 / d50:.0f} plans/s on one core). "
+            "Server CPU per plan is the uvicorn process tree's user + system time over a "
+            "round / requests (robust to other load; the client's CPU is not in it). "
+            f"1 job worker process. Load average (1 min) {load0:.1f} before, {load1:.1f} "
+            f"after, on {os.cpu_count()} cores.\n\n" + "\n".join(rows))
 
 
 if __name__ == "__main__":

@@ -127,8 +127,10 @@ class MetricsMiddleware:
 
 def _meta_routes(app: FastAPI) -> None:
     @app.get("/health", response_model=Health, tags=["service"])
-    def health() -> Health:
+    async def health() -> Health:
         """Liveness: answers while the process runs (no auth)."""
+        # async: answered on the event loop, never queued behind the request thread
+        # pool (sync plans and ?wait= job waits hold its threads)
         return Health(status="ok")
 
     @app.get("/ready", response_model=Ready, tags=["service"],

@@ -32,9 +32,12 @@ class Settings(BaseSettings):
     solve_time_limit: float = Field(
         default=120.0, gt=0, le=3600,
         description="Hard wall-clock limit (s) of one job; its worker process is killed past it.")
-    sync_solves: int = Field(default=4, ge=1, le=64,
-                             description="Switching-only plans solved at once in the request; "
-                                         "more answer 503.")
+    sync_solves: int = Field(default=1, ge=1, le=64,
+                             description="Switching-only plans solved at once in the request "
+                                         "(per process; more wait, then 503). 1: the solve is "
+                                         "CPU-bound Python + small numpy calls, so threads only "
+                                         "contend for the GIL (4 at once cost 2-3x CPU per "
+                                         "plan); use uvicorn --workers for more cores.")
     sync_wait: float = Field(default=5.0, ge=0, le=60,
                              description="How long a switching plan waits for one of the "
                                          "sync_solves slots before 503.")
