@@ -7,8 +7,12 @@ variable bounds, so one built solver serves every request of the same shape
 (``planners.optimal_solver`` caches them; ``prebuild`` builds one ahead of a
 request). With torque limits, |F(q, q̇, a_k)| <= max_effort at the
 ``TORQUE_FRACTIONS`` of every segment, F the paper's recurrence in casadi
-symbols. Between the check points the torque can exceed: measured up to
-+12.6% of max_effort (``TORQUE_BETWEEN_CHECKS``, also in ``info``).
+symbols; at the quarter points the Bézier control points of the quadratics
+through (0, ¼, ½) and (½, ¾, 1) are bounded instead (``TORQUE_HULL``), so the
+quadratic interpolant of the torque stays inside. Between the check points the
+torque can still exceed: measured up to +0.24% of max_effort
+(``TORQUE_BETWEEN_CHECKS``, also in ``info``; before: up to +12.6% with checks at
+0, ½, 1 only). ``python -m benchmarks.bench_baselines --between`` measures it.
 The switching plan's duration is then reported as the kinematic lower bound
 (a true bound only where the switching plan is the kinematic optimum).
 
@@ -49,14 +53,17 @@ from planners.polish import polish, to_plan
 from planners.problem import Problem
 
 __all__ = ["IPOPT_OPTIONS", "KINEMATIC_OPTIONS", "METHOD", "TORQUE_BETWEEN_CHECKS",
-           "TORQUE_FRACTIONS", "TORQUE_HULL", "TORQUE_SEGMENTS", "WALL_BUCKETS", "Layout",
-           "Plan", "chain", "check_time_limit", "fill_free", "plan", "plan_in_subprocess",
-           "polish", "prebuild", "solve_once", "wall_bucket"]
+           "TORQUE_BETWEEN_CHECKS_MAX", "TORQUE_FRACTIONS", "TORQUE_HULL", "TORQUE_SEGMENTS",
+           "WALL_BUCKETS", "Layout", "Plan", "chain", "check_time_limit", "fill_free", "plan",
+           "plan_in_subprocess", "polish", "prebuild", "solve_once", "wall_bucket"]
 
 METHOD = "optimal"
 #: Measured: how far |τ| / max_effort exceeds 1 between the check points (PUMA 560).
-TORQUE_BETWEEN_CHECKS = ("up to +12.6% of max_effort (PUMA 560, benchmarks.bench_baselines "
-                         "torque-limited set, 65 Pinocchio points per segment)")
+TORQUE_BETWEEN_CHECKS = ("|τ| may exceed max_effort between the check points: measured up to "
+                         "+0.24% (PUMA 560, benchmarks.bench_baselines torque-limited set, "
+                         "65 Pinocchio points per segment)")
+#: The worst measured excess between check points, as a fraction of max_effort.
+TORQUE_BETWEEN_CHECKS_MAX = 0.0024
 
 
 def check_time_limit(time_limit: float) -> float:
@@ -116,7 +123,8 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
                                    max_wall_time=wall_bucket(time_limit)))
     if built.torque:
         info.update(torque_check_fractions=list(TORQUE_FRACTIONS),
-                    torque_between_checks=TORQUE_BETWEEN_CHECKS)
+                    torque_between_checks=TORQUE_BETWEEN_CHECKS,
+                    torque_between_checks_max=TORQUE_BETWEEN_CHECKS_MAX)
     starts, notes = initial_points(problem, built.layout, warm, extra_starts)
     info.update(notes)
     runs: list[dict[str, Any]] = []

@@ -31,12 +31,15 @@ from planners.problem import Problem
 #: Segments per interval with torque limits (the optimum is no longer bang-bang
 #: in a few pieces; more pieces approximate it better and cost more).
 TORQUE_SEGMENTS = 6
-#: Where on each segment (fraction of its duration) |F| <= max_effort is imposed. The
-#: ends alone let IPOPT exceed the limit by up to 80% mid-segment (PUMA, 5 waypoints).
-TORQUE_FRACTIONS = (0.0, 0.5, 1.0)
-#: Constrain the Bézier control points of the quadratics through consecutive check
-#: points instead of the odd check points themselves (see ``torque_rows``).
-TORQUE_HULL = False
+#: Where on each segment (fraction of its duration) the torque is evaluated. Measured
+#: worst excess between them (PUMA 560, benchmarks.bench_baselines torque set, 65
+#: Pinocchio points per segment): ends only +80%; (0, ½, 1) +12.6%; (0, ½, 1) with
+#: the hull +14.3%; quarters +1.75%; quarters with the hull +0.24%.
+TORQUE_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
+#: Bound the Bézier control points of the quadratics through consecutive check points
+#: (0, ¼, ½ and ½, ¾, 1) instead of the torques at ¼ and ¾ (see ``torque_rows``): same
+#: cost, and the quadratic interpolant of the torque stays within the limit.
+TORQUE_HULL = True
 IPOPT_OPTIONS: dict[str, Any] = {
     "tol": 1e-9,
     "acceptable_tol": 1e-6,
@@ -177,10 +180,13 @@ def torque_rows(tau: Any, segments: int) -> Any:
 def build(problem: Problem, layout: Layout, wall: float, graph: str) -> Built:
     """Build the NLP and the IPOPT solver for this shape (no JIT); ``wall`` is IPOPT's
     ``max_wall_time`` (s). Kinematic NLPs are SX. With torque limits, ``graph="sx"``
-    (default) inlines the recurrence: build ~50 ms per torque evaluation, IPOPT
-    iterations ~4x cheaper than ``graph="mx"``, which wraps the mapped recurrence
-    function in MX (build ~0.1 s). Measured on PUMA 560, 2 waypoints, K = 12 (2
-    evaluations per segment): sx 1.1 s build + 1.4 s solve, mx 0.1 s + 4.8 s."""
+    (default) inlines the recurrence: build ~50 ms per torque evaluation (one per
+    check point and segment), IPOPT iterations ~4x cheaper than ``graph="mx"``, which
+    wraps the mapped recurrence function in MX (build ~0.1 s). Measured on PUMA 560,
+    2 waypoints, K = 12, 2 evaluations per segment: sx 1.1 s build + 1.4 s solve,
+    mx 0.1 s + 4.8 s. K = 6 and 5 evaluations per segment against 3 (same process,
+    loaded machine): 2 waypoints build 3.8 s vs 1.6 s, 41 vs 18 ms per iteration;
+    5 waypoints build 14.9 s vs 9.7 s, 163 vs 119 ms per iteration."""
     t0 = time.perf_counter()
     torque = problem.torque_limits
     sym = ca.MX if torque and graph == "mx" else ca.SX

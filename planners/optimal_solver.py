@@ -57,7 +57,8 @@ def prebuild(arm: Arm, n_waypoints: int, *, time_limit: float = 10.0,
              graph: str = "sx") -> float:
     """Build (and cache) the torque-limited solver for ``arm`` with ``n_waypoints``
     waypoints ahead of the first request, e.g. in a worker's initializer: its build
-    (PUMA 560: ~2 s for 2 waypoints, ~10 s for 5) is then not charged to a request's
+    (PUMA 560, 5 check points per segment: ~4 s for 2 waypoints, ~15 s for 5, on
+    a loaded 2-core machine) is then not charged to a request's
     time limit. Only the shape matters (bounds come with each request).
     Returns the build time (s; 0 if already cached)."""
     dummy = Waypoint(np.zeros(arm.dof), np.zeros(arm.dof))

@@ -118,6 +118,15 @@ def test_torque_limited_node_torques_within_limits_by_pinocchio() -> None:
             worst = max(worst, float(np.max(np.abs(orc.rnea(q, qd, s.qdd)) / limits.max_effort)))
     assert worst <= 1 + 1e-6, worst
     assert worst > 1 - 1e-3  # and it is active somewhere
+    # Between the check points (65 per segment): with quarter points and the Bézier hull
+    # this case stays within 1e-6 (measured); start/middle/end checks reached +2.5%.
+    between = 0.0
+    for s in op.segments:
+        qs, qds = s.state_at(np.linspace(0.0, s.duration, 65))
+        for q, qd in zip(qs, qds, strict=True):
+            between = max(between, float(np.max(np.abs(orc.rnea(q, qd, s.qdd))
+                                                / limits.max_effort)))
+    assert between <= 1 + 5e-3, (between, [(s.t, s.duration) for s in op.segments])
 
 
 def test_second_request_reuses_the_solver() -> None:
