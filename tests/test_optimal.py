@@ -143,8 +143,9 @@ def test_tiny_time_limit_times_out() -> None:
     assert "time limit" in p.reason
     # Once the solver for this limit's bucket is built, IPOPT itself is stopped at the
     # deadline: this shape needs ~100 iterations of ~1 ms from the three-phase start.
-    optimal.plan(prob, time_limit=0.01, segments=24)
-    p = optimal.plan(prob, time_limit=0.01, segments=24)
+    # 50 ms leaves room for building the first guess on a loaded machine (seen: 18 ms).
+    optimal.plan(prob, time_limit=0.05, segments=24)
+    p = optimal.plan(prob, time_limit=0.05, segments=24)
     assert p.status == "timeout", p.info
     assert p.info["solver_reused"]
     assert p.info["solver_status"] in ("User_Requested_Stop", "Maximum_WallTime_Exceeded")
