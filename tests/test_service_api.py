@@ -8,6 +8,7 @@ import itertools
 import re
 import warnings
 from collections.abc import Iterator
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -230,3 +231,44 @@ def test_hand_waypoint_is_reached(api: TestClient) -> None:
     seg = next(s for s in plan["segments"] if abs(s["t"] - tw) < 1e-12)
     np.testing.assert_allclose(orc.hand_transform(np.array(seg["q"])), t, atol=1e-6,
                                err_msg=f"hand waypoint {hand}")
+
+
+def test_store_threads_share_one_file(tmp_path: Path) -> None:
+    """Each thread keeps its own connection; every commit is visible to a fresh
+    connection (another Store, as another uvicorn process would have), NaN and
+    infinity survive the JSON text, and robot(name) finds only stored names."""
+    import sqlite3
+    import threading
+
+    from service.store import Store
+
+    path = tmp_path / "s.sqlite3"
+    store = Store(path)
+    doc = {"x": [1.5, float("inf")], "nested": {"k": "v"}, "nan": float("nan")}
+    errors: list[str] = []
+
+    def work(k: int) -> None:
+        try:
+            for i in range(20):
+                store.save_plan(f"p{k}-{i}", "puma560", {"k": k}, {**doc, "i": i})
+                got = store.get_plan(f"p{k}-{i}")
+                if got is None or got["i"] != i or got["x"][1] != float("inf"):
+                    errors.append(f"thread {k} plan {i}: {got}")
+        except sqlite3.Error as exc:
+            errors.append(f"thread {k}: {exc}")
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    other = Store(path)
+    got = other.get_plan("p5-19")
+    assert got is not None and got["nested"] == {"k": "v"} and np.isnan(got["nan"])
+    with sqlite3.connect(path) as db:
+        assert db.execute("SELECT COUNT(*) FROM plans").fetchone()[0] == 120
+    assert other.robot("arm1") is None
+    store.save_robot("arm1", {"name": "arm1", "dh": {"rows": []}})
+    assert other.robot("arm1") == {"name": "arm1", "dh": {"rows": []}}
+    assert other.ping()
