@@ -130,8 +130,9 @@ def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
     s = np.linspace(0.0, 1.0, HAND_PATH_SAMPLES + 1)[:-1]
     dense = np.concatenate([a + s[:, None] * (b - a) for a, b in itertools.pairwise(vertices)]
                            + [vertices[-1:]])
-    hand_path = hand_frame(problem.arm, dense)[..., :3, 3]  # hand_state(...).position
-    hand = hand_frame(problem.arm, q)[..., :3, 3]
+    # hand_state(...).position of both point sets in one batched call
+    both = hand_frame(problem.arm, np.concatenate([q, dense]))[..., :3, 3]
+    hand, hand_path = both[:len(q)], both[len(q):]
     return {"joint_deviation": max_polyline_distance(q, vertices),
             "hand_deviation": max_polyline_distance(hand, hand_path)}
 
