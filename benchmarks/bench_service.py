@@ -39,6 +39,7 @@ SERVERS = (1, 2)  # uvicorn --workers
 HEALTH_PROBES = 40
 PROBED_ROUNDS = 2  # extra rounds at the top level with /health probed alongside
 DIRECT = 30  # in-process solves for the anchor
+JOB_WORKERS = 2  # job worker processes: both IPOPT jobs of the /health probe run at once
 
 
 def _request() -> dict[str, Any]:
@@ -56,7 +57,7 @@ def _start(db: Path, workers: int) -> tuple[subprocess.Popen[bytes], str]:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    env = {**os.environ, "PHASEPLAN_DB_PATH": str(db), "PHASEPLAN_JOB_WORKERS": "1"}
+    env = {**os.environ, "PHASEPLAN_DB_PATH": str(db), "PHASEPLAN_JOB_WORKERS": str(JOB_WORKERS)}
     proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "service.app:app", "--host",
                              "127.0.0.1", "--port", str(port), "--log-level", "warning",
                              "--workers", str(workers)],
@@ -187,7 +188,10 @@ def _health(url: str, n: int) -> list[float]:
 
 
 def _health_under_jobs(url: str) -> tuple[list[float], list[float], int]:
-    """/health idle, then while two IPOPT jobs run (they are cancelled after)."""
+    """/health idle, then while two IPOPT jobs run (they are cancelled after).
+
+    Each IPOPT job keeps one core busy in its worker process; the probe shows the
+    event loop still answers (the service process does not wait on the jobs)."""
     idle = _health(url, HEALTH_PROBES)
     jobs = [httpx.post(url + "/plans", json=_slow(), timeout=30) for _ in range(2)]
     time.sleep(0.5)  # let a worker pick one up
@@ -262,8 +266,8 @@ def main() -> str:
             f"**{_ms(d50)} ms** wall, {_ms(c50)} ms CPU ({1 / d50:.0f} plans/s on one core). "
             "Server CPU per plan is the uvicorn process tree's user + system time over a "
             "round / requests (robust to other load; the client's CPU is not in it). "
-            f"1 job worker process. Load average (1 min) {load0:.1f} before, {load1:.1f} "
-            f"after, on {os.cpu_count()} cores.\n\n" + "\n".join(rows))
+            f"{JOB_WORKERS} job worker processes. Load average (1 min) {load0:.1f} before, "
+            f"{load1:.1f} after, on {os.cpu_count()} cores.\n\n" + "\n".join(rows))
 
 
 if __name__ == "__main__":
