@@ -272,7 +272,13 @@ def profile_from(p: Pieces, T: ArrayLike) -> Profile:
     root = np.where(p.alpha == 0.0, lin, np.where(d1 <= d2, r1, r2))
     vc = np.clip(np.where(np.isfinite(root), root, 0.0), lo_v, hi_v)
     target = np.where(T > 0, p.D / np.where(T > 0, T, 1.0), 0.0)
-    score = np.where(inside, np.abs(vc - target), np.inf)
+    # the distance this piece's profile misses by (clipping to its range)
+    resid = np.abs(p.alpha * vc * vc + b * vc + p.c)
+    exact = inside & (resid <= ROUND_TOL * (np.abs(p.D) + np.abs(p.v0 * p.v0 / p.a1)
+                                            + np.abs(p.v1 * p.v1 / p.a3) + np.abs(vc * T)))
+    some = np.any(exact, axis=-1, keepdims=True)
+    score = np.where(some, np.where(exact, np.abs(vc - target), np.inf),
+                     np.where(inside, resid, np.inf))
     hot = np.arange(score.shape[-1]) == np.argmin(score, axis=-1)[..., None]  # one-hot
     vc_k = np.sum(np.where(hot, vc, 0.0), axis=-1)
     a1 = np.sum(np.where(hot, p.a1, 0.0), axis=-1)

@@ -228,3 +228,14 @@ def test_one_phase_profiles_are_found_despite_rounding() -> None:
                                       1.2209550165692802, -1.3118042997671393,
                                       -4.779898145609557, 4.314093108279671,
                                       -2.4594444260710278, 2.7420397154134997))
+
+
+def test_profile_at_a_piece_boundary_is_exact() -> None:
+    """Regression (soak [6, 130611]): the coast velocity equals v1, so two
+    pieces contain T; the one whose root had to be clipped missed by 3e-9."""
+    args = (-0.16683371737246677, 3.079131227447319, -0.16689043669370712,
+            -3.0790172863579173, -4.721448932139203, 3.7625337784018758,
+            -3.1109401322629586, 6.185424428724861)
+    prof = phase.profile(1.9795687153691135, *args)
+    x, v = phase.end_state(args[0], args[1], prof)
+    assert abs(float(x) - args[2]) < 1e-14 and abs(float(v) - args[3]) < 1e-14

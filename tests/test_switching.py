@@ -211,10 +211,11 @@ def test_zero_length_and_duplicate_waypoints(wps: list[dict[str, object]]) -> No
     assert len(plan.waypoint_times) == len(wps)
 
 
-@pytest.mark.parametrize("seed", [[3, 4905], [777, 9], [0, 7]])
+@pytest.mark.parametrize("seed", [[3, 4905], [6, 130611], [777, 9], [0, 7]])
 def test_soak_regressions(seed: list[int]) -> None:
     """Requests that once failed the soak (a dropped sliver segment broke
-    continuity at 1e-9; a one-phase profile lost to rounding)."""
+    continuity at 1e-9; a one-phase profile lost to rounding; a profile clipped
+    to the wrong piece missed its position by 3e-9)."""
     req = random_request(np.random.default_rng(seed))
     ok, msg, _ = run_request(req)
     assert ok, msg
