@@ -272,3 +272,25 @@ def test_store_threads_share_one_file(tmp_path: Path) -> None:
     store.save_robot("arm1", {"name": "arm1", "dh": {"rows": []}})
     assert other.robot("arm1") == {"name": "arm1", "dh": {"rows": []}}
     assert other.ping()
+
+
+def test_sync_slots_full_answers_busy_then_201(tmp_path: Path) -> None:
+    """With every sync slot taken a switching plan waits sync_wait s, then 503 busy +
+    Retry-After; once a slot is free the same request is solved (201, Location)."""
+    app = create_app(Settings(db_path=tmp_path / "db.sqlite3", start_workers=False,
+                              sync_solves=1, sync_wait=0.05))
+    with TestClient(app) as c:
+        slots = app.state.sync_slots
+        assert slots.acquire(timeout=1)
+        try:
+            r = c.post("/plans", json=cases.switching())
+            assert r.status_code == 503, r.text
+            assert r.json()["code"] == "busy" and r.headers["retry-after"] == "1"
+            assert r.headers["content-type"].startswith("application/problem+json")
+        finally:
+            slots.release()
+        r = c.post("/plans", json=cases.switching())
+        assert r.status_code == 201, r.text
+        assert r.headers["location"] == f"/plans/{r.json()['id']}"
+        assert r.headers["content-type"] == "application/json"
+        assert c.get(r.headers["location"]).json() == r.json()
