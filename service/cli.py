@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -69,6 +70,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         fmt = "svg" if args.plot.endswith(".svg") else "png"
         Path(args.plot).write_bytes(plots.render(out["response"], args.kind, fmt))
+    if args.table:
+        from planners.compare import format_table
+
+        print(format_table(out["response"]["comparison"]))
+        return 0
     json.dump(out["response"], sys.stdout)
     sys.stdout.write("\n")
     return 0
@@ -134,11 +140,13 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--methods", default=None, help="comma-separated: switching,optimal,topp")
     s.add_argument("--plot", default=None, help="write a plot (.png or .svg)")
     s.add_argument("--kind", default="time", choices=["time", "phase"])
+    s.add_argument("--table", action="store_true",
+                   help="print the methods' comparison table instead of the JSON")
     s.set_defaults(func=cmd_plan)
     s = sub.add_parser("batch", help="plan every line of a JSONL file")
     s.add_argument("input")
     s.add_argument("-o", "--output", required=True)
-    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     s.add_argument("--executor", choices=["process", "dask"], default="process")
     s.add_argument("--address", default=None, help="dask scheduler address")
     s.add_argument("--timeout", type=float, default=300.0, help="s per item")

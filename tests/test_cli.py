@@ -37,6 +37,20 @@ def test_plan_to_stdout_with_plot(tmp_path: Path) -> None:
     assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
 
 
+def test_plan_table_compares_methods(tmp_path: Path) -> None:
+    req = tmp_path / "req.json"
+    req.write_text(json.dumps(cases.switching()))
+    out = _cli("plan", str(req), "--methods", "switching,topp", "--table")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0].split()[:3] == ["method", "status", "duration"]
+    rows = {line.split()[0]: line.split() for line in lines[2:]}
+    assert set(rows) == {"switching", "topp"}
+    assert rows["switching"][1] == "ok"
+    # The time-optimal plan is never slower than TOPP on the same waypoints.
+    assert float(rows["switching"][2]) <= float(rows["topp"][2]) + 1e-9
+
+
 @pytest.mark.parametrize(("content", "code"), [
     ("{not json", "malformed_json"),
     (json.dumps({**cases.switching(), "robot": "r2d2"}), "unknown_robot"),
