@@ -37,7 +37,7 @@ def joint_transforms(arm: Arm, q: np.ndarray) -> np.ndarray:
 def link_frames(arm: Arm, q: np.ndarray) -> np.ndarray:
     """W_0 .. W_n (link frame -> base frame), shape (..., n+1, 4, 4)."""
     a = joint_transforms(arm, q)
-    w = [np.broadcast_to(arm.base, a.shape[:-3] + (4, 4))]
+    w = [np.broadcast_to(arm.base, (*a.shape[:-3], 4, 4))]
     for i in range(arm.dof):
         w.append(w[-1] @ a[..., i, :, :])
     return np.stack(w, axis=-3)
@@ -49,7 +49,7 @@ def partials(arm: Arm, q: np.ndarray) -> np.ndarray:
     a = joint_transforms(arm, q)
     w = link_frames(arm, q)
     n = arm.dof
-    u = np.zeros(a.shape[:-3] + (n, n, 4, 4))
+    u = np.zeros((*a.shape[:-3], n, n, 4, 4))
     for j in range(n):
         x = w[..., j, :, :] @ arm.joints[j].Q @ a[..., j, :, :]
         u[..., j, j, :, :] = x
@@ -64,10 +64,10 @@ def second_partials(arm: Arm, q: np.ndarray) -> np.ndarray:
     A_1 … A_i with Q inserted before A_j and before A_k (twice when j = k)."""
     a = joint_transforms(arm, q)
     n = arm.dof
-    u3 = np.zeros(a.shape[:-3] + (n, n, n, 4, 4))
+    u3 = np.zeros((*a.shape[:-3], n, n, n, 4, 4))
     for j in range(n):
         for k in range(n):
-            x = np.broadcast_to(arm.base, a.shape[:-3] + (4, 4))
+            x = np.broadcast_to(arm.base, (*a.shape[:-3], 4, 4))
             for i in range(n):
                 factor = a[..., i, :, :]
                 if i == j:

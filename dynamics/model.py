@@ -308,7 +308,7 @@ class Arm:
     def with_payload(self, payload: Body) -> Arm:
         """The same arm with ``payload`` (given in the last link frame) rigidly
         added to the last link."""
-        bodies = self.bodies[:-1] + (self.bodies[-1].combined(payload),)
+        bodies = (*self.bodies[:-1], self.bodies[-1].combined(payload))
         return Arm(self.name, self.joints, bodies, self.gravity, self.base, self.tool,
                    self.source, self.spherical_wrist)
 
