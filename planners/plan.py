@@ -160,6 +160,9 @@ class Trajectory:
         if not (dt > 0 and np.isfinite(dt)):
             raise ValueError(f"dt must be positive and finite, got {dt}")
         times = np.arange(0.0, self.duration, dt)
-        times = np.append(times, self.duration)
+        # When the duration is a multiple of dt up to rounding, arange may end at
+        # the duration itself (or a rounding error short of it): drop that point
+        # so that the times stay strictly increasing.
+        times = np.append(times[times < self.duration - 1e-9 * dt], self.duration)
         q, qd, qdd = self.at_time(times)
         return times, q, qd, qdd

@@ -96,6 +96,20 @@ def test_chain_is_contiguous_and_exact(seed: int) -> None:
     assert segs[-1].t + segs[-1].duration == pytest.approx(t0 + total, abs=1e-12), where
 
 
+@pytest.mark.parametrize("dt", [0.1, 0.05, 0.01, 0.003])
+def test_sample_times_increase_when_the_duration_is_a_multiple_of_dt(dt: float) -> None:
+    """k·dt in floating point can exceed what arange(0, k·dt, dt) stops short of:
+    the final time must then not be repeated (a zero-length last interval)."""
+    for k in range(1, 400):
+        h = k * dt
+        segs = chain(np.array([0.0]), np.array([0.0]), np.array([h]), np.array([[1.0]]))
+        times = Plan("test", "ok", segs, [0.0, h]).trajectory().sample(dt)[0]
+        steps = np.diff(times)
+        where = f"k={k} dt={dt} duration={h!r} last steps={steps[-3:].tolist()}"
+        assert times[-1] == h and len(times) == k + 1, where
+        assert np.all(steps > 0.5 * dt) and np.all(steps < dt * (1 + 1e-6)), where
+
+
 def test_chain_of_nothing_and_a_trajectory_of_nothing() -> None:
     assert chain(np.zeros(2), np.zeros(2), np.zeros(3), np.ones((3, 2))) == []
     with pytest.raises(ValueError):
