@@ -10,6 +10,7 @@ bad request is a 4xx at once, never a failed job.
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any, Literal
@@ -143,16 +144,20 @@ PLOT_ERRORS = problems("not_found", "validation_error", "invalid_request")
 
 _RENDERED: OrderedDict[tuple[str, str, str], bytes] = OrderedDict()
 _RENDER_CACHE = 32  # stored plans never change, so a rendering can be reused
+_RENDER_LOCK = threading.Lock()  # sync routes run on several threads at once
 
 
 def _cached(key: tuple[str, str, str], make: Callable[[], bytes]) -> bytes:
-    if key in _RENDERED:
-        _RENDERED.move_to_end(key)
-        return _RENDERED[key]
-    data = make()
-    _RENDERED[key] = data
-    while len(_RENDERED) > _RENDER_CACHE:
-        _RENDERED.popitem(last=False)
+    with _RENDER_LOCK:
+        data = _RENDERED.get(key)
+        if data is not None:
+            _RENDERED.move_to_end(key)
+            return data
+    data = make()  # outside the lock: two threads may render the same key once each
+    with _RENDER_LOCK:
+        _RENDERED[key] = data
+        while len(_RENDERED) > _RENDER_CACHE:
+            _RENDERED.popitem(last=False)
     return data
 
 
