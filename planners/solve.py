@@ -142,9 +142,11 @@ def _run_method(method: str, prob: problem.Problem, warm: Plan | None,
                            time.perf_counter() - start)
 
 
-def attach_dynamics(arm: Arm, plan: Plan) -> tuple[Plan, dict[str, list[float]]]:
+def attach_dynamics(arm: Arm, plan: Plan, max_effort: np.ndarray | None = None
+                    ) -> tuple[Plan, dict[str, list[float]]]:
     """D, E at every segment start (one batched call) and the peak |τ| per
-    joint over _TORQUE_SAMPLES points of every segment, against max_effort."""
+    joint over _TORQUE_SAMPLES points of every segment, against ``max_effort``
+    (N·m or N, shape (n,); the problem's limit, the arm's when None)."""
     q = np.stack([s.q for s in plan.segments])
     qd = np.stack([s.qd for s in plan.segments])
     d_mat, e_vec = recurrence.terms(arm, q, qd)
@@ -160,7 +162,7 @@ def attach_dynamics(arm: Arm, plan: Plan) -> tuple[Plan, dict[str, list[float]]]
     tau = recurrence.torques(arm, np.concatenate(qs), np.concatenate(qds),
                              np.concatenate(qdds))
     peak = np.max(np.abs(np.asarray(tau)), axis=0)
-    effort = arm.max_effort
+    effort = arm.max_effort if max_effort is None else np.asarray(max_effort, dtype=float)
     torque = {"peak": _floats(peak), "max_effort": _floats(effort),
               "ratio": _floats(peak / effort)}
     return replace(plan, segments=segs), torque
@@ -203,7 +205,7 @@ def solve(arm: Arm, request: dict[str, Any],
             reports[m] = verify.verify(p, prob)
             res.verification = _jsonable(reports[m].to_dict())
             if opts.get("dynamics"):
-                res.plan, res.torque = attach_dynamics(arm, p)
+                res.plan, res.torque = attach_dynamics(arm, p, prob.limits.max_effort)
         results[m] = res
     comparison = _jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob,
                                            reports))
