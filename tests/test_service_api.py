@@ -170,6 +170,32 @@ def test_user_robot_from_dh(api: TestClient) -> None:
     assert plan.status_code == 201 and plan.json()["plans"]["switching"]["status"] == "ok"
 
 
+def test_user_robot_stored_by_another_process(api: TestClient,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    """A robot POSTed to one service process is in the shared database only; this
+    process (its registry emptied of the robot) must still answer every route."""
+    rows = [{"a": 0.3, "mass": 1.0, "com": [-0.15, 0, 0], "inertia": [0.01, 0.02, 0.02]},
+            {"a": 0.2, "mass": 0.5, "com": [-0.1, 0, 0], "inertia": [0.01, 0.01, 0.01]}]
+    assert api.post("/robots", json={"name": "elsewhere", "dh": {"rows": rows}}).status_code == 201
+    monkeypatch.delitem(robots._USER, "elsewhere")
+    assert "elsewhere" in {r["name"] for r in api.get("/robots").json()}
+    monkeypatch.delitem(robots._USER, "elsewhere")
+    fk = api.post("/kinematics/forward", json={"robot": "elsewhere", "q": [0.0, np.pi / 2]})
+    assert fk.status_code == 200, fk.text
+    np.testing.assert_allclose(fk.json()["hand"]["position"], [0.3, 0.2, 0.0], atol=1e-12)
+    monkeypatch.delitem(robots._USER, "elsewhere")
+    q = [0.4, -0.3]
+    tau = api.post("/dynamics/inverse", json={"robot": "elsewhere", "q": q, "qd": [0, 0],
+                                              "qdd": [0, 0]})
+    assert tau.status_code == 200, tau.text
+    ref = oracle.for_arm(robots.get("elsewhere")).rnea(np.array(q), np.zeros(2), np.zeros(2))
+    np.testing.assert_allclose(tau.json()["tau"], ref, atol=1e-9)
+    monkeypatch.delitem(robots._USER, "elsewhere")
+    assert api.get("/dynamics/opcount", params={"robot": "elsewhere"}).status_code == 200
+    assert api.post("/kinematics/forward",
+                    json={"robot": "nowhere", "q": [0.0]}).json()["code"] == "unknown_robot"
+
+
 def test_metrics_and_opcount(api: TestClient) -> None:
     api.post("/plans", json=cases.switching())
     text = api.get("/metrics").text

@@ -6,12 +6,28 @@ from typing import Any
 
 from fastapi import Request
 
+from dynamics import robots
+from dynamics.errors import UnknownRobot
+from dynamics.model import Arm
+from service import userarms
 from service.errors import CODES, ServiceError
 from service.schemas import Problem
 
 
 def state(request: Request) -> Any:
     return request.app.state
+
+
+def arm(request: Request, name: str) -> Arm:
+    """The arm called ``name``: built-in, registered in this process, or stored by
+    another service process (registered here on first use). Raises UnknownRobot."""
+    try:
+        return robots.get(name)
+    except UnknownRobot:
+        definition = state(request).robot_defs(name)
+        if definition is None:
+            raise
+        return userarms.register(definition)
 
 
 def not_found(kind: str, ident: str, pointer: str = "") -> ServiceError:

@@ -5,11 +5,12 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 import numpy as np
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Request
 
-from dynamics import lagrange, opcount, oracle, recurrence, robots
+from dynamics import lagrange, opcount, oracle, recurrence
 from dynamics import payload as payload_mod
 from planners.solve import _jsonable
+from service.routes.common import arm as arm_named
 from service.routes.common import problems
 from service.schemas import InverseDynamicsRequest, InverseDynamicsResponse, RobotName
 
@@ -19,10 +20,10 @@ router = APIRouter(tags=["dynamics"])
 @router.post("/dynamics/inverse", response_model=InverseDynamicsResponse,
              responses=problems("validation_error", "invalid_request", "unknown_robot",
                                 "invalid_model"))
-def inverse_dynamics(body: InverseDynamicsRequest) -> InverseDynamicsResponse:
+def inverse_dynamics(body: InverseDynamicsRequest, request: Request) -> InverseDynamicsResponse:
     """Joint torques/forces (N·m, N) for (q, qd, qdd) by the paper's recurrence,
     Uicker/Kahn's Lagrange form or Pinocchio's RNEA; optional payload on the hand."""
-    arm = robots.get(body.robot)
+    arm = arm_named(request, body.robot)
     q, qd, qdd = (arm.check_q(v, f) for v, f in ((body.q, "q"), (body.qd, "qd"),
                                                   (body.qdd, "qdd")))
     if body.payload is not None:
@@ -38,7 +39,8 @@ def inverse_dynamics(body: InverseDynamicsRequest) -> InverseDynamicsResponse:
 
 
 @router.get("/dynamics/opcount", responses=problems("validation_error", "unknown_robot"))
-def opcount_route(robot: Annotated[RobotName, Query()] = "puma560") -> dict[str, Any]:
+def opcount_route(request: Request,
+                  robot: Annotated[RobotName, Query()] = "puma560") -> dict[str, Any]:
     """Operation counts of the recurrence and the Lagrange form, counted by running
     them on the counting backend."""
-    return _jsonable(opcount.counts(robots.get(robot)))
+    return _jsonable(opcount.counts(arm_named(request, robot)))

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 
-from dynamics import ik, robots
+from dynamics import ik
 from dynamics.errors import UnreachablePose
 from dynamics.kinematics import hand_state
+from service.routes.common import arm as arm_named
 from service.routes.common import problems
 from service.schemas import (
     ForwardRequest,
@@ -23,10 +24,10 @@ ERRORS = problems("validation_error", "invalid_request", "unknown_robot", "unrea
 
 
 @router.post("/kinematics/forward", response_model=ForwardResponse, responses=ERRORS)
-def forward(body: ForwardRequest) -> ForwardResponse:
+def forward(body: ForwardRequest, request: Request) -> ForwardResponse:
     """Joint state -> hand position (m), angles (rad, R = Rz(psi) Ry(theta) Rx(phi)) and,
     with ``qd``, velocity (m/s), angular velocity and angle rates (rad/s)."""
-    arm = robots.get(body.robot)
+    arm = arm_named(request, body.robot)
     q = arm.check_q(body.q, "q")
     qd = None if body.qd is None else arm.check_q(body.qd, "qd")
     hs = hand_state(arm, q, qd)
@@ -39,9 +40,9 @@ def forward(body: ForwardRequest) -> ForwardResponse:
 
 
 @router.post("/kinematics/inverse", response_model=InverseResponse, responses=ERRORS)
-def inverse(body: InverseRequest) -> InverseResponse:
+def inverse(body: InverseRequest, request: Request) -> InverseResponse:
     """Hand pose -> every joint solution within limits, nearest to ``near`` first."""
-    arm = robots.get(body.robot)
+    arm = arm_named(request, body.robot)
     near = None if body.near is None else arm.check_q(body.near, "near")
     sols = ik.solve(arm, np.array(body.hand.position), np.array(body.hand.angles), near=near)
     if not sols:

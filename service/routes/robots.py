@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import logging
+
 from fastapi import APIRouter, Request, Response
 
 from dynamics import robots
+from dynamics.errors import PhaseplanError
 from dynamics.model import Arm
 from service import userarms
-from service.routes.common import problems, state
+from service.routes.common import arm, problems, state
 from service.schemas import JointInfo, RobotCreate, RobotInfo
 
 router = APIRouter(tags=["robots"])
+log = logging.getLogger("phaseplan.service")
 
 
 def robot_info(arm: Arm) -> RobotInfo:
@@ -23,8 +27,15 @@ def robot_info(arm: Arm) -> RobotInfo:
 
 
 @router.get("/robots", response_model=list[RobotInfo])
-def list_robots() -> list[RobotInfo]:
+def list_robots(request: Request) -> list[RobotInfo]:
     """Every known arm (built-in first) with its joint limits."""
+    known = set(robots.names())
+    for name in state(request).store.robots():  # also those another process stored
+        if name not in known:
+            try:
+                arm(request, name)
+            except PhaseplanError:
+                log.exception("stored robot %s no longer loads", name)
     return [robot_info(robots.get(n)) for n in robots.names()]
 
 
