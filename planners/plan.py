@@ -10,6 +10,8 @@ nothing more: these are the paper's switching points.
 Arrays are per joint (n,), SI units (rad or m, /s, /s²; s).
 :func:`chain` builds such a list from a start state, durations and
 accelerations (the exact constant-acceleration integration).
+:func:`plan_from_dict` reads a plan back from its JSON shape (written by
+``planners.solve.plan_to_dict``; the service's ``plans`` entries).
 """
 
 from __future__ import annotations
@@ -166,3 +168,17 @@ class Trajectory:
         times = np.append(times[times < self.duration - 1e-9 * dt], self.duration)
         q, qd, qdd = self.at_time(times)
         return times, q, qd, qdd
+
+
+def plan_from_dict(method: str, d: dict[str, Any]) -> Plan:
+    """The :class:`Plan` of one JSON plan entry (``planners.solve.plan_to_dict``'s
+    shape; verification and torque are dropped)."""
+    segs = []
+    for s in d["segments"]:
+        dyn = s.get("dynamics")
+        segs.append(Segment(float(s["t"]), float(s["duration"]), np.asarray(s["q"], float),
+                            np.asarray(s["qd"], float), np.asarray(s["qdd"], float),
+                            None if dyn is None else SegmentDynamics(
+                                np.asarray(dyn["D"], float), np.asarray(dyn["E"], float))))
+    return Plan(method, d["status"], segs, [float(t) for t in d["waypoint_times"]],
+                float(d["compute_time"]), d.get("reason", ""), dict(d.get("info", {})))

@@ -5,8 +5,9 @@
 for switching-only plans, in a job worker process otherwise), by the CLI
 (``phaseplan plan`` / ``batch``) and by dask workers. ``request`` is a plan
 request as a plain dict (the JSON shape of ``service.schemas.PlanRequest``).
-The JSON codec of plans (``plan_to_dict`` / ``plan_from_dict``) lives here
-too, so every caller writes and reads the same shape.
+The JSON codec of plans (``plan_to_dict`` here, ``plan_from_dict`` in
+``planners.plan``, re-exported) is shared, so every caller writes and reads the
+same shape.
 """
 
 from __future__ import annotations
@@ -22,9 +23,12 @@ from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from dynamics.model import Arm
 from planners import compare, optimal, problem, switching, topp, verify
-from planners.plan import Plan, Segment, SegmentDynamics, Status
+from planners.plan import Plan, SegmentDynamics, Status, plan_from_dict
 
 log = logging.getLogger("phaseplan.solve")
+
+__all__ = ["METHODS", "MethodResult", "PlanResult", "attach_dynamics", "build_problem",
+           "plan_from_dict", "plan_to_dict", "solve"]
 
 METHODS = ("switching", "optimal", "topp")
 LIMIT_FIELDS = ("min_position", "max_position", "min_velocity", "max_velocity",
@@ -79,19 +83,6 @@ def plan_to_dict(plan: Plan, verification: dict[str, Any] | None = None,
     if "solver_status" in plan.info:
         out["solver_status"] = str(plan.info["solver_status"])
     return out
-
-
-def plan_from_dict(method: str, d: dict[str, Any]) -> Plan:
-    """Inverse of :func:`plan_to_dict` (verification and torque are dropped)."""
-    segs = []
-    for s in d["segments"]:
-        dyn = s.get("dynamics")
-        segs.append(Segment(s["t"], s["duration"], np.array(s["q"]), np.array(s["qd"]),
-                            np.array(s["qdd"]),
-                            None if dyn is None else SegmentDynamics(np.array(dyn["D"]),
-                                                                     np.array(dyn["E"]))))
-    return Plan(method, d["status"], segs, list(d["waypoint_times"]), d["compute_time"],
-                d.get("reason", ""), dict(d.get("info", {})))
 
 
 def _jsonable(v: Any) -> Any:

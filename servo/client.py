@@ -16,7 +16,7 @@ import numpy as np
 from dynamics import robots
 from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.model import Arm
-from planners.plan import Plan, Segment, SegmentDynamics
+from planners.plan import Plan, plan_from_dict
 from servo import methods, report, simulate
 from servo.reference import sample
 from servo.transport import Transport
@@ -37,16 +37,7 @@ def default_request(arm: Arm, seed: int = 0) -> dict[str, Any]:
 
 def plan_from_json(body: dict[str, Any], method: str) -> Plan:
     """A :class:`Plan` from one entry of a plan response's ``plans``."""
-    segs = []
-    for s in body["segments"]:
-        dyn = s.get("dynamics")
-        segs.append(Segment(float(s["t"]), float(s["duration"]), np.asarray(s["q"], float),
-                            np.asarray(s["qd"], float), np.asarray(s["qdd"], float),
-                            SegmentDynamics(np.asarray(dyn["D"], float),
-                                            np.asarray(dyn["E"], float)) if dyn else None))
-    return Plan(method, body.get("status", "ok"), segs,
-                [float(x) for x in body.get("waypoint_times", [])],
-                float(body.get("compute_time", 0.0)))
+    return plan_from_dict(method, body)
 
 
 def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,
