@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import robots
-from dynamics.errors import InvalidRequest, PhaseplanError
+from dynamics.errors import PhaseplanError
 from dynamics.model import Arm
 from planners.plan import Plan, plan_from_dict
 from servo import methods, report, simulate
@@ -76,12 +76,8 @@ def execute(arm: Arm, plan: Plan, names: list[str]) -> list[simulate.Log]:
 def run(url: str, robot: str, controller: str, request: dict[str, Any] | None = None, *,
         plot: str | None = None) -> dict[str, Any]:
     """Fetch a plan, execute it with ``controller``, return the JSON report."""
-    if controller not in methods.CONTROLLERS:
-        raise InvalidRequest(f"unknown controller {controller!r}; known: "
-                             f"{', '.join(methods.names())}", pointer="/controller",
-                             controller=controller, known=methods.names())
+    needs = methods.controller_class(controller).needs_dynamics  # before any request
     arm = robots.get(robot)
-    needs = methods.CONTROLLERS[controller].needs_dynamics
     plan, plan_id = fetch_plan(url, robot, request, needs)
     (log,) = execute(arm, plan, [controller])
     out = {"robot": robot, "plan": _plan_info(plan, plan_id), "report": report.summarize(log)}

@@ -29,15 +29,19 @@ def names() -> list[str]:
     return list(CONTROLLERS)
 
 
-def make(name: str, arm: Arm, ref: Reference, **options: Any) -> Controller:
-    """The controller called ``name`` for the believed ``arm`` along ``ref``."""
+def controller_class(name: str) -> type[Controller]:
+    """The controller class called ``name``; raises InvalidRequest naming the known ones."""
     try:
-        cls = CONTROLLERS[name]
+        return CONTROLLERS[name]
     except KeyError:
         raise InvalidRequest(f"unknown controller {name!r}; known: {', '.join(CONTROLLERS)}",
                              pointer="/controller", controller=name,
                              known=list(CONTROLLERS)) from None
-    return cls(arm, ref, **options)
+
+
+def make(name: str, arm: Arm, ref: Reference, **options: Any) -> Controller:
+    """The controller called ``name`` for the believed ``arm`` along ``ref``."""
+    return controller_class(name)(arm, ref, **options)
 
 
 def available(name: str) -> bool:
