@@ -78,8 +78,8 @@ def counts(arm: Arm, locked: Iterable[int] = (), *, shuffle_as_product: bool = F
     ``{"recurrence": {...}, "lagrange": {...}, "terms": {...} (Paul's D and E by
     the recurrence), "paul_servo": {...} (τ = D q̈ + E given D, E),
     "newton_euler": {...} (Hollerbach's formula, for reference), "dof", "locked"}``.
-    ``locked``: 0-based joint indices."""
-    lock = frozenset(int(i) for i in locked)
+    ``locked``: 0-based joint indices (InvalidRequest at /locked outside 0..n-1)."""
+    lock = recurrence.locked_set(arm, locked)
     q, qd, qdd = _state(arm, lock)
     rec = Counting(shuffle_as_product)
     recurrence.torques(arm, q, qd, qdd, ops=rec, locked=lock)

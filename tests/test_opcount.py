@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from dynamics import lagrange, opcount, oracle, recurrence, robots
+from dynamics.errors import InvalidRequest
 from dynamics.model import Arm, JointLimits
 from dynamics.ops import Counting
 from dynamics.robots.dh import DHLink, arm_from_dh
@@ -62,6 +63,13 @@ def test_locking_the_hand_reduces_both_counts() -> None:
         for key in ("matrix_products", "traces", "scalar_multiplications"):
             assert locked[method][key] < free[method][key], (method, key)
     assert locked["locked"] == [3, 4, 5]
+
+
+@pytest.mark.parametrize("locked", [(6,), (-1,), (2, 9)])
+def test_locked_joint_outside_the_arm_is_a_clear_error(locked: tuple[int, ...]) -> None:
+    with pytest.raises(InvalidRequest) as info:
+        opcount.counts(robots.get("puma560"), locked=locked)
+    assert info.value.pointer == "/locked" and info.value.values["dof"] == 6, info.value
 
 
 def test_counting_backend_computes_the_same_torques() -> None:
