@@ -51,9 +51,11 @@ def _validated(data: Any, methods: str | None) -> dict[str, Any]:
     try:
         return PlanRequest.model_validate(data).model_dump(mode="json", exclude_none=True)
     except ValidationError as exc:
-        e = exc.errors()[0]
-        loc = "/" + "/".join(str(p) for p in e["loc"])
-        raise CliError("validation_error", f"{loc}: {e['msg']}") from None
+        from service.errors import validation_errors
+
+        e = exc.errors()[0]  # the same JSON pointer as the service's 422 answer
+        item = validation_errors([{**e, "loc": ("body", *e["loc"])}])[0]
+        raise CliError("validation_error", f"{item['pointer'] or '/'}: {e['msg']}") from None
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -95,10 +97,17 @@ def cmd_batch(args: argparse.Namespace) -> int:
 
 def cmd_serve(args: argparse.Namespace) -> int:
     import uvicorn
+    from pydantic import ValidationError
 
     from service.settings import Settings
 
-    settings = Settings()
+    try:
+        settings = Settings()
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        var = "PHASEPLAN_" + "_".join(str(p) for p in e["loc"]).upper()
+        raise CliError("invalid_setting",
+                       f"{var}={e.get('input')!r}: {e['msg']}".replace("\n", " ")) from None
     host = args.host or settings.host
     port = settings.port if args.port is None else args.port
     uvicorn.run("service.app:app", host=host, port=port, workers=args.workers,
@@ -122,7 +131,11 @@ def cmd_servo(args: argparse.Namespace) -> int:
 def cmd_opcount(args: argparse.Namespace) -> int:
     from dynamics import opcount, robots
 
-    locked = [int(x) for x in args.locked.split(",") if x.strip()] if args.locked else []
+    try:
+        locked = [int(x) for x in args.locked.split(",") if x.strip()] if args.locked else []
+    except ValueError:
+        raise CliError("invalid_request", f"--locked must be comma-separated joint indices, "
+                       f"got {args.locked!r}") from None
     print(opcount.format_table(opcount.counts(robots.get(args.robot), locked=locked)))
     return 0
 

@@ -188,3 +188,22 @@ def test_serve_binds_loopback() -> None:
         proc.wait(20)
         for suffix in ("", "-wal", "-shm"):
             (ROOT / f".pytest_serve.sqlite3{suffix}").unlink(missing_ok=True)
+
+
+@pytest.mark.parametrize(("argv", "env", "expected"), [
+    (["opcount", "--locked", "4,x"], {}, "invalid_request: --locked"),
+    (["opcount", "--locked", "9"], {}, "invalid_request: locked joints must be in 0..5"),
+    (["serve"], {"PHASEPLAN_JOB_WORKERS": "0"}, "invalid_setting: PHASEPLAN_JOB_WORKERS='0'"),
+    (["serve"], {"PHASEPLAN_PORT": "http"}, "invalid_setting: PHASEPLAN_PORT='http'"),
+])
+def test_bad_flags_and_settings_are_one_line_usage_errors(
+        argv: list[str], env: dict[str, str], expected: str, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from service import cli
+
+    for key, value in env.items():
+        monkeypatch.setenv(key, value)
+    monkeypatch.setattr("uvicorn.run", lambda *a, **k: pytest.fail("the server started"))
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and err.startswith(f"phaseplan: {expected}"), err
