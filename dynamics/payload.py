@@ -26,17 +26,24 @@ import numpy as np
 
 from dynamics import ops as O
 from dynamics import recurrence
-from dynamics.errors import InvalidRequest
+from dynamics.errors import InvalidModel, InvalidRequest
 from dynamics.model import Arm, Body
 
 PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 _PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 
 
-def from_inertia(mass: float, com: object, inertia: object, name: str = "payload") -> Body:
+def from_inertia(mass: float, com: object, inertia: object, name: str = "payload", *,
+                 pointer: str = "/payload") -> Body:
     """A payload of ``mass`` (kg), centre of mass ``com`` (3,) in the last link's
-    frame (m) and inertia about its centre of mass (3,) or (3, 3) (kg·m²)."""
-    return Body(mass, np.asarray(com, float), np.asarray(inertia, float), name=name)
+    frame (m) and inertia about its centre of mass (3,) or (3, 3) (kg·m²).
+    Raises InvalidModel at ``pointer``/<field> (the payload's place in the request)."""
+    try:
+        return Body(mass, np.asarray(com, float), np.asarray(inertia, float), name=name)
+    except InvalidModel as exc:  # Body names its model place 'links/<name>/<field>'
+        fld = exc.pointer.rsplit("/", 1)[-1]
+        raise InvalidModel(exc.message.split(": ", 1)[-1], pointer=f"{pointer}/{fld}",
+                           **exc.values) from None
 
 
 def from_dimensions(mass: float, longest_dimension: float, shape: str = "point", *,

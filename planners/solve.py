@@ -175,7 +175,8 @@ def solve(arm: Arm, request: dict[str, Any],
 
         arm = arm.with_payload(payload_mod.from_inertia(
             float(payload["mass"]), np.asarray(payload.get("com", [0, 0, 0]), dtype=float),
-            np.asarray(payload.get("inertia", [0, 0, 0]), dtype=float)))
+            np.asarray(payload.get("inertia", [0, 0, 0]), dtype=float),
+            pointer="/options/payload"))
     prob = (prebuilt if prebuilt is not None and not payload
             else build_problem(arm, request))
     methods = [m for m in METHODS if m in request.get("methods", ["switching"])]
