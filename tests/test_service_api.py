@@ -196,6 +196,25 @@ def test_user_robot_stored_by_another_process(api: TestClient,
                     json={"robot": "nowhere", "q": [0.0]}).json()["code"] == "unknown_robot"
 
 
+@pytest.mark.parametrize(("path", "extra", "pointer", "code"), [
+    ("/dynamics/inverse", {"qd": [1e200] * 6}, "/qd", "invalid_request"),
+    ("/dynamics/inverse", {"payload": {"mass": 1.0, "inertia": [1.0, 0.0, 0.0]}},
+     "/payload/inertia", "invalid_model"),
+    ("/plans", {"payload": {"mass": 1.0, "inertia": [-1.0, 1.0, 1.0]}},
+     "/options/payload/inertia", "invalid_model"),
+])
+def test_overflow_and_bad_payload_name_the_request_field(api: TestClient, path: str,
+                                                         extra: dict[str, object],
+                                                         pointer: str, code: str) -> None:
+    if path == "/plans":
+        body: dict[str, object] = {**cases.switching(), "options": extra}
+    else:
+        body = {"robot": "puma560", "q": [0.0] * 6, "qd": [0.0] * 6, "qdd": [0.0] * 6, **extra}
+    r = api.post(path, json=body)
+    assert r.status_code == 422, r.text
+    assert r.json()["code"] == code and r.json()["errors"][0]["pointer"] == pointer, r.text
+
+
 def test_metrics_and_opcount(api: TestClient) -> None:
     api.post("/plans", json=cases.switching())
     text = api.get("/metrics").text

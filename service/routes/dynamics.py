@@ -9,6 +9,7 @@ from fastapi import APIRouter, Query, Request
 
 from dynamics import lagrange, opcount, oracle, recurrence
 from dynamics import payload as payload_mod
+from dynamics.errors import InvalidRequest
 from planners.solve import _jsonable
 from service.routes.common import arm as arm_named
 from service.routes.common import problems
@@ -29,13 +30,23 @@ def inverse_dynamics(body: InverseDynamicsRequest, request: Request) -> InverseD
     if body.payload is not None:
         arm = arm.with_payload(payload_mod.from_inertia(
             body.payload.mass, np.array(body.payload.com), np.array(body.payload.inertia)))
-    if body.method == "recurrence":
-        tau = recurrence.torques(arm, q, qd, qdd)
-    elif body.method == "lagrange":
-        tau = lagrange.torques(arm, q, qd, qdd)
-    else:
-        tau = oracle.for_arm(arm).rnea(q, qd, qdd)
-    return InverseDynamicsResponse(tau=np.asarray(tau, dtype=float).tolist(), method=body.method)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is answered below
+        if body.method == "recurrence":
+            tau = recurrence.torques(arm, q, qd, qdd)
+        elif body.method == "lagrange":
+            tau = lagrange.torques(arm, q, qd, qdd)
+        else:
+            tau = oracle.for_arm(arm).rnea(q, qd, qdd)
+        tau = np.asarray(tau, dtype=float)
+    if not np.all(np.isfinite(tau)):  # e.g. qd ~ 1e200: q̇² overflows
+        size = {f: float(np.max(np.abs(v))) for f, v in (("q", q), ("qd", qd), ("qdd", qdd))}
+        worst = max(size, key=lambda f: size[f])
+        raise InvalidRequest(f"the joint forces overflow (beyond ±{np.finfo(float).max:.3g}) "
+                             f"for these inputs; the largest is |{worst}| = {size[worst]:.3g}",
+                             pointer=f"/{worst}", value=size[worst],
+                             limit=float(np.finfo(float).max), **{f"max_abs_{f}": size[f]
+                                                                  for f in size})
+    return InverseDynamicsResponse(tau=tau.tolist(), method=body.method)
 
 
 @router.get("/dynamics/opcount", responses=problems("validation_error", "unknown_robot"))
