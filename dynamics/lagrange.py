@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import ops as O
+from dynamics.counting import Counting
 from dynamics.model import Arm
 from dynamics.recurrence import collect, constants, locked_set
 
@@ -66,7 +67,7 @@ def torques(arm: Arm, q: Any, qd: Any, qdd: Any, *, ops: O.Ops = O.NUMPY,
     q, q̇, q̈ of shape (..., n) (numpy) or SX columns (casadi). ``locked``
     joints (0-based) have q̇ = q̈ = 0 (zero flags: their terms are skipped) and
     NaN force (held by the brake), as in ``recurrence.torques``."""
-    if ops is O.NUMPY or isinstance(ops, O.Counting):
+    if ops is O.NUMPY or isinstance(ops, Counting):
         for name, value in (("q", q), ("qd", qd), ("qdd", qdd)):
             arm.check_q(value, name)
     n, c = arm.dof, constants(arm, ops)

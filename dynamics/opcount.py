@@ -1,5 +1,5 @@
 """Operation counts of the two formulations, produced by RUNNING them on the
-counting backend (:class:`dynamics.ops.Counting`) — never by a formula.
+counting backend (:class:`dynamics.counting.Counting`) — never by a formula.
 
 What is counted (see ``ops.py`` for the table): general 4x4 products, 4x4 sums,
 scalings, traces tr(A Bᵀ) (16 mults + 15 adds each), scalar operations, and the
@@ -47,8 +47,8 @@ from typing import Any
 import numpy as np
 
 from dynamics import lagrange, recurrence
+from dynamics.counting import Counting
 from dynamics.model import Arm
-from dynamics.ops import Counting
 
 KEYS = ("matrix_products", "matrix_sums", "matrix_scalings", "traces", "shuffles",
         "transforms", "trig", "scalar_multiplications", "scalar_additions")

@@ -44,6 +44,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import ops as O
+from dynamics.counting import Counting
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
 
@@ -186,7 +187,7 @@ def forces(arm: Arm, sw: Sweep, m: list[Any], ops: O.Ops, lock: frozenset[int]) 
 
 
 def _check(arm: Arm, ops: O.Ops, **arrays: Any) -> None:
-    if ops is O.NUMPY or isinstance(ops, O.Counting):
+    if ops is O.NUMPY or isinstance(ops, Counting):
         for name, value in arrays.items():
             arm.check_q(value, name)
 

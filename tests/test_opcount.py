@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from dynamics import lagrange, opcount, oracle, recurrence, robots
+from dynamics.counting import Counting
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm, JointLimits
-from dynamics.ops import Counting
 from dynamics.robots.dh import DHLink, arm_from_dh
 
 
