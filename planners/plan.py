@@ -11,11 +11,13 @@ Arrays are per joint (n,), SI units (rad or m, /s, /s²; s).
 :func:`chain` builds such a list from a start state, durations and
 accelerations (the exact constant-acceleration integration).
 :func:`plan_from_dict` reads a plan back from its JSON shape (written by
-``planners.solve.plan_to_dict``; the service's ``plans`` entries).
+``planners.solve.plan_to_dict``; the service's ``plans`` entries);
+:func:`jsonable` makes any info/values tree strict-JSON-ready.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -182,3 +184,20 @@ def plan_from_dict(method: str, d: dict[str, Any]) -> Plan:
                                 np.asarray(dyn["D"], float), np.asarray(dyn["E"], float))))
     return Plan(method, d["status"], segs, [float(t) for t in d["waypoint_times"]],
                 float(d["compute_time"]), d.get("reason", ""), dict(d.get("info", {})))
+
+
+def jsonable(value: Any) -> Any:
+    """``value`` made safe for strict JSON: mappings (keys as str), lists/tuples,
+    numpy arrays and scalars become plain Python; NaN/±inf become the strings
+    "nan"/"inf"/"-inf"; anything else unknown becomes its ``str``."""
+    if isinstance(value, Mapping):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if isinstance(value, (np.ndarray, np.generic)):
+        return jsonable(value.tolist())
+    if isinstance(value, float):
+        return value if np.isfinite(value) else str(value)
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    return str(value)

@@ -23,7 +23,7 @@ from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from dynamics.model import Arm
 from planners import compare, optimal, problem, switching, topp, verify
-from planners.plan import Plan, SegmentDynamics, Status, plan_from_dict
+from planners.plan import Plan, SegmentDynamics, Status, jsonable, plan_from_dict
 
 log = logging.getLogger("phaseplan.solve")
 
@@ -78,28 +78,11 @@ def plan_to_dict(plan: Plan, verification: dict[str, Any] | None = None,
     out: dict[str, Any] = {
         "status": plan.status, "reason": plan.reason, "duration": plan.duration,
         "waypoint_times": [float(t) for t in plan.waypoint_times], "segments": segs,
-        "compute_time": float(plan.compute_time), "info": _jsonable(plan.info),
+        "compute_time": float(plan.compute_time), "info": jsonable(plan.info),
         "verification": verification, "torque": torque}
     if "solver_status" in plan.info:
         out["solver_status"] = str(plan.info["solver_status"])
     return out
-
-
-def _jsonable(v: Any) -> Any:
-    if isinstance(v, dict):
-        return {str(k): _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, np.ndarray):
-        return _jsonable(v.tolist())
-    if isinstance(v, (np.floating, float)):
-        f = float(v)
-        return f if np.isfinite(f) else str(f)
-    if isinstance(v, (np.integer, np.bool_)):
-        return v.item()
-    if v is None or isinstance(v, (bool, int, str)):
-        return v
-    return str(v)
 
 
 def build_problem(arm: Arm, request: dict[str, Any]) -> problem.Problem:
@@ -195,11 +178,11 @@ def solve(arm: Arm, request: dict[str, Any],
         res = MethodResult(p)
         if p.ok and p.segments:
             reports[m] = verify.verify(p, prob)
-            res.verification = _jsonable(reports[m].to_dict())
+            res.verification = jsonable(reports[m].to_dict())
             if opts.get("dynamics"):
                 res.plan, res.torque = attach_dynamics(arm, p, prob.limits.max_effort)
         results[m] = res
-    comparison = _jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob,
+    comparison = jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob,
                                            reports))
     lim = prob.limits
     limits = {k: _floats(getattr(lim, k)) for k in LIMIT_FIELDS}

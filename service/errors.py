@@ -11,7 +11,6 @@ every error answer has ``type``, ``title``, ``status``, ``detail``, a stable
 from __future__ import annotations
 
 import logging
-import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -21,6 +20,7 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from dynamics.errors import PhaseplanError
+from planners.plan import jsonable
 
 log = logging.getLogger("phaseplan.service")
 
@@ -61,21 +61,6 @@ class ServiceError(Exception):
         self.values = values
 
 
-def _jsonable(value: Any) -> Any:
-    """Values safe for strict JSON (NaN/inf become strings)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if hasattr(value, "tolist"):
-        return _jsonable(value.tolist())
-    if value is None or isinstance(value, (bool, int, float, str)):
-        return value
-    return str(value)
-
-
 def problem_body(code: str, detail: str, errors: Iterable[Mapping[str, Any]] = (),
                  status: int | None = None, **extra: Any) -> dict[str, Any]:
     """The problem+json document for ``code``."""
@@ -83,7 +68,7 @@ def problem_body(code: str, detail: str, errors: Iterable[Mapping[str, Any]] = (
     body: dict[str, Any] = {
         "type": PROBLEM_TYPE + code, "title": title, "status": status or default_status,
         "detail": detail, "code": code, "errors": [dict(e) for e in errors]}
-    body.update({k: _jsonable(v) for k, v in extra.items() if k not in body})
+    body.update({k: jsonable(v) for k, v in extra.items() if k not in body})
     return body
 
 

@@ -122,3 +122,16 @@ def test_segment_state_at_is_the_constant_acceleration_integral() -> None:
     q, qd = seg.state_at(np.array([0.0, 1.0, 2.0]))
     np.testing.assert_allclose(q, [[1.0, -1.0], [1.0, 0.5], [0.0, 5.0]], atol=1e-15)
     np.testing.assert_allclose(qd, [[0.5, 0.0], [-0.5, 3.0], [-1.5, 6.0]], atol=1e-15)
+
+
+def test_jsonable_gives_strict_json_with_the_values_kept() -> None:
+    import json
+
+    from planners.plan import jsonable
+
+    tree = {1: np.array([1.5, np.nan]), "b": (np.float32(2.5), np.int64(3), np.bool_(True)),
+            "c": [float("inf"), -np.inf, None, "s", False], "d": {"e": object}}
+    out = json.loads(json.dumps(jsonable(tree), allow_nan=False))
+    assert out == {"1": [1.5, "nan"], "b": [2.5, 3, True], "c": ["inf", "-inf", None, "s", False],
+                   "d": {"e": str(object)}}
+    assert type(out["b"][1]) is int and type(out["b"][2]) is bool

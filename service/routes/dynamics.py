@@ -10,7 +10,7 @@ from fastapi import APIRouter, Query, Request
 from dynamics import lagrange, opcount, oracle, recurrence
 from dynamics import payload as payload_mod
 from dynamics.errors import InvalidRequest
-from planners.solve import _jsonable
+from planners.plan import jsonable
 from service.routes.common import arm as arm_named
 from service.routes.common import problems
 from service.schemas import InverseDynamicsRequest, InverseDynamicsResponse, RobotName
@@ -54,4 +54,4 @@ def opcount_route(request: Request,
                   robot: Annotated[RobotName, Query()] = "puma560") -> dict[str, Any]:
     """Operation counts of the recurrence and the Lagrange form, counted by running
     them on the counting backend."""
-    return _jsonable(opcount.counts(arm_named(request, robot)))
+    return jsonable(opcount.counts(arm_named(request, robot)))
