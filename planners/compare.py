@@ -31,6 +31,7 @@ from scipy.spatial import cKDTree
 
 from dynamics import recurrence
 from dynamics.kinematics import hand_frame
+from dynamics.model import Arm
 from planners.plan import Plan
 from planners.problem import Problem
 from planners.verify import VerifyReport, verify
@@ -137,19 +138,24 @@ def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
             "hand_deviation": max_polyline_distance(hand, hand_path)}
 
 
+def sampled_torques(arm: Arm, plan: Plan,
+                    fractions: tuple[float, ...] = TORQUE_FRACTIONS) -> np.ndarray:
+    """Joint forces τ (m, n) (N·m or N; the paper's recurrence, one batched call) at
+    ``fractions`` of every segment's duration, each with that segment's q̈."""
+    qs, qds, qdds = [], [], []
+    for s in plan.segments:
+        q, qd = s.state_at(np.asarray(fractions, float) * s.duration)
+        qs.append(q)
+        qds.append(qd)
+        qdds.append(np.broadcast_to(s.qdd, q.shape))
+    return np.asarray(recurrence.torques(arm, np.concatenate(qs), np.concatenate(qds),
+                                         np.concatenate(qdds)))
+
+
 def torque_violation(plan: Plan, problem: Problem) -> float:
     """Largest relative excess max(0, |τ|/max_effort - 1) at ``TORQUE_FRACTIONS`` of
     every segment (τ from the paper's recurrence, batched); 0 within the limits."""
-    segs = plan.segments
-    qs, qds, qdds = [], [], []
-    for frac in TORQUE_FRACTIONS:
-        for s in segs:
-            q, qd = s.state_at(frac * s.duration)
-            qs.append(q)
-            qds.append(qd)
-            qdds.append(s.qdd)
-    tau = np.asarray(recurrence.torques(problem.arm, np.array(qs), np.array(qds),
-                                        np.array(qdds)))
+    tau = sampled_torques(problem.arm, plan)
     return float(max(0.0, np.max(np.abs(tau) / problem.limits.max_effort) - 1.0))
 
 

@@ -33,7 +33,8 @@ __all__ = ["METHODS", "MethodResult", "PlanResult", "attach_dynamics", "build_pr
 METHODS = ("switching", "optimal", "topp")
 LIMIT_FIELDS = ("min_position", "max_position", "min_velocity", "max_velocity",
                 "min_acceleration", "max_acceleration", "max_effort")
-_TORQUE_SAMPLES = 5  # per segment, both ends included (q̈ jumps at segment ends)
+#: Where the peak torque is sampled on each segment (both ends: q̈ jumps there).
+_TORQUE_FRACTIONS = compare.TORQUE_FRACTIONS
 
 
 @dataclass
@@ -119,22 +120,14 @@ def _run_method(method: str, prob: problem.Problem, warm: Plan | None,
 def attach_dynamics(arm: Arm, plan: Plan, max_effort: np.ndarray | None = None
                     ) -> tuple[Plan, dict[str, list[float]]]:
     """D, E at every segment start (one batched call) and the peak |τ| per
-    joint over _TORQUE_SAMPLES points of every segment, against ``max_effort``
+    joint at _TORQUE_FRACTIONS of every segment, against ``max_effort``
     (N·m or N, shape (n,); the problem's limit, the arm's when None)."""
     q = np.stack([s.q for s in plan.segments])
     qd = np.stack([s.qd for s in plan.segments])
     d_mat, e_vec = recurrence.terms(arm, q, qd)
     segs = [replace(s, dynamics=SegmentDynamics(np.asarray(d_mat[k]), np.asarray(e_vec[k])))
             for k, s in enumerate(plan.segments)]
-    frac = np.linspace(0.0, 1.0, _TORQUE_SAMPLES)
-    qs, qds, qdds = [], [], []
-    for s in plan.segments:
-        sq, sqd = s.state_at(frac * s.duration)
-        qs.append(sq)
-        qds.append(sqd)
-        qdds.append(np.broadcast_to(s.qdd, sq.shape))
-    tau = recurrence.torques(arm, np.concatenate(qs), np.concatenate(qds),
-                             np.concatenate(qdds))
+    tau = compare.sampled_torques(arm, plan, _TORQUE_FRACTIONS)
     peak = np.max(np.abs(np.asarray(tau)), axis=0)
     effort = arm.max_effort if max_effort is None else np.asarray(max_effort, dtype=float)
     torque = {"peak": _floats(peak), "max_effort": _floats(effort),
