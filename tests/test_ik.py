@@ -147,12 +147,14 @@ def test_resolved_rate_against_finite_differences_of_fk(name: str,
                                                         rng: np.random.Generator) -> None:
     arm = robots.get(name)
     h = 1e-6
+    checked = 0
     for q in random_q(arm, rng, 30):
         v, rates = rng.normal(0, 0.1, 3), rng.normal(0, 0.1, 3)
         try:
             qd = ik.resolved_rate(arm, q, v, rates)
         except SingularConfiguration:
             continue
+        checked += 1
         plus, minus = K.hand_state(arm, q + h * qd), K.hand_state(arm, q - h * qd)
         dang = plus.angles - minus.angles
         dang -= 2 * np.pi * np.round(dang / (2 * np.pi))
@@ -163,6 +165,8 @@ def test_resolved_rate_against_finite_differences_of_fk(name: str,
             jac = K.hand_coordinates_jacobian(arm, q)
             null = np.linalg.svd(jac)[2][-1]
             assert abs(null @ qd) < 1e-9 * scale
+    # random configurations are almost never singular: most must have been checked
+    assert checked >= 25, f"{name}: only {checked} of 30 random configurations checked"
 
 
 def test_resolved_rate_singularity_policy() -> None:
