@@ -3,59 +3,30 @@
 
 from __future__ import annotations
 
-import os
-import socket
 import subprocess
 import sys
-import time
 from collections.abc import Iterator
 from pathlib import Path
 
-import httpx
 import numpy as np
 import pytest
 
 from dynamics import robots
 from dynamics.errors import InvalidRequest, PhaseplanError
 from servo import client
+from tests.service_fixtures import ROOT, Server, free_port
 
 pytestmark = pytest.mark.integration
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    port = _free_port()
-    env = {**os.environ, "PHASEPLAN_DB_PATH": str(tmp_path_factory.mktemp("db") / "p.sqlite3")}
-    proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "service.app:app", "--host",
-                             "127.0.0.1", "--port", str(port)], cwd=ROOT, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    url = f"http://127.0.0.1:{port}"
+    srv = Server(tmp_path_factory.mktemp("db") / "p.sqlite3")
+    srv.start()
     try:
-        deadline = time.monotonic() + 60
-        while True:
-            try:
-                if httpx.get(f"{url}/health", timeout=1.0).status_code == 200:
-                    break
-            except httpx.TransportError:
-                pass
-            if proc.poll() is not None or time.monotonic() > deadline:
-                err = proc.stderr.read().decode() if proc.stderr else ""
-                raise RuntimeError(f"server did not start: {err[-2000:]}")
-            time.sleep(0.2)
-        yield url
+        yield srv.url
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        srv.stop()
 
 
 def test_run_exact_and_paul_through_the_service(server: str, tmp_path: Path) -> None:
@@ -90,7 +61,7 @@ def test_bad_input_is_reported(server: str) -> None:
     with pytest.raises(PhaseplanError):
         client.run(server, "puma560", "exact", bad)
     with pytest.raises(PhaseplanError) as unreachable:
-        client.run(f"http://127.0.0.1:{_free_port()}", "puma560", "exact")
+        client.run(f"http://127.0.0.1:{free_port()}", "puma560", "exact")
     assert unreachable.value.pointer == "/url"
 
 
