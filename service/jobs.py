@@ -153,7 +153,13 @@ class JobRunner:
                 with self._lock:
                     self.running.pop(job_id, None)
                 if not self.stopping:
-                    self.done_events.setdefault(job_id, threading.Event()).set()
+                    # wake the waiters and forget the job's events (one pair per job
+                    # would otherwise stay for the life of the process); a later wait()
+                    # finds no event and reads the finished job from the store
+                    self.cancel_events.pop(job_id, None)
+                    done = self.done_events.pop(job_id, None)
+                    if done is not None:
+                        done.set()
 
     def _run(self, slot: Slot, job_id: str) -> None:
         if not self.store.claim_job(job_id, os.getpid()):

@@ -61,3 +61,10 @@ def test_hard_limit_queue_full_and_cancel(api: TestClient) -> None:
     assert ok.json()["plans"]["optimal"]["status"] == "ok"
     ready = api.get("/ready").json()
     assert ready["database"] and ready["workers"] == 1
+    # every job above has finished: the runner keeps no per-job events for them
+    runner = api.app.state.jobs  # type: ignore[attr-defined]
+    deadline = time.monotonic() + 10
+    while (runner.done_events or runner.cancel_events) and time.monotonic() < deadline:
+        time.sleep(0.02)  # the runner thread forgets a job just after recording it
+    assert not runner.done_events and not runner.cancel_events, (
+        list(runner.done_events), list(runner.cancel_events))
