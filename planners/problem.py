@@ -81,7 +81,7 @@ class Problem:
 
 
 LIMIT_KEYS = ("min_position", "max_position", "min_velocity", "max_velocity",
-              "min_acceleration", "max_acceleration")
+              "min_acceleration", "max_acceleration", "max_effort")
 WAYPOINT_KEYS = ("q", "qd", "hand")
 HAND_KEYS = ("position", "angles", "velocity", "angle_rates")
 #: Relative slack for limit checks on user input (rounding of JSON numbers).
@@ -173,9 +173,16 @@ def build_limits(arm: Arm, limits: dict[str, Any] | None, velocity_scaling: floa
                              pointer=f"/limits/min_position/{j}", joint=j,
                              value=float(out["min_position"][j]),
                              limit=float(out["max_position"][j]))
+    effort = vals.get("max_effort", arm.max_effort)
+    bad = np.flatnonzero(~((effort > 0) & np.isfinite(effort)))
+    if bad.size:
+        j = int(bad[0])
+        raise InvalidRequest(f"max_effort[{j}] = {effort[j]} must be positive and finite",
+                             pointer=f"/limits/max_effort/{j}", joint=j,
+                             value=float(effort[j]), limit=0.0)
     return Limits(out["min_position"], out["max_position"], out["min_velocity"] * vs,
                   out["max_velocity"] * vs, out["min_acceleration"] * acs,
-                  out["max_acceleration"] * acs, arm.max_effort)
+                  out["max_acceleration"] * acs, effort)
 
 
 def _hand_waypoint(arm: Arm, hand: object, near: np.ndarray | None,

@@ -38,6 +38,18 @@ def test_limits_override_and_scaling() -> None:
     assert np.allclose(prob.limits.max_acceleration, 0.25 * ARM.max_acceleration)
 
 
+def test_max_effort_limit_is_accepted_and_checked() -> None:
+    effort = (0.5 * ARM.max_effort).tolist()
+    prob = pb.build(ARM, _wps(), {"max_effort": effort}, torque_limits=True)
+    assert np.array_equal(prob.limits.max_effort, 0.5 * ARM.max_effort)
+    assert np.array_equal(pb.build(ARM, _wps()).limits.max_effort, ARM.max_effort)
+    for bad in (0.0, -2.0, float("inf")):
+        with pytest.raises(InvalidRequest) as exc:
+            pb.build(ARM, _wps(), {"max_effort": [*effort[:2], bad, *effort[3:]]})
+        assert exc.value.pointer == "/limits/max_effort/2", str(exc.value)
+        assert str(bad) in str(exc.value), str(exc.value)
+
+
 @pytest.mark.parametrize(("wps", "limits", "kw", "pointer"), [
     ([{"q": MID.tolist()}], None, {}, "/waypoints"),
     (_wps({"q": [0.0] * (N - 1)}), None, {}, "/waypoints/1/q"),
