@@ -119,7 +119,8 @@ def _edge(M: np.ndarray, tau: np.ndarray | float) -> np.ndarray:
     """Whether duration tau is feasible from candidate a to b for joint j:
     M (3, ..., m, m, n) = (t_min, gap_lo, gap_hi), or (1, ...) when no pair has
     a gap; tau broadcast on the left."""
-    tau = np.asarray(tau)[..., None, None, None]
+    if not isinstance(tau, float):
+        tau = np.asarray(tau)[..., None, None, None]
     if M.shape[0] == 1:
         return M[0] <= tau
     return (M[0] <= tau) & ~((M[1] < tau) & (tau < M[2]))
@@ -131,7 +132,7 @@ def _forward(M: np.ndarray, tau: np.ndarray) -> np.ndarray:
     R = np.empty((K + 1, m, n), dtype=bool)
     R[0] = True
     for k in range(K):
-        R[k + 1] = np.any(R[k][:, None, :] & _edge(M[:, k], tau[k]), axis=0)
+        R[k + 1] = (R[k][:, None, :] & _edge(M[:, k], tau[k])).any(axis=0)
     return R
 
 
@@ -141,7 +142,7 @@ def _backward(M: np.ndarray, tau: np.ndarray) -> np.ndarray:
     R = np.empty((K + 1, m, n), dtype=bool)
     R[K] = True
     for k in range(K - 1, -1, -1):
-        R[k] = np.any(R[k + 1][None, :, :] & _edge(M[:, k], tau[k]), axis=1)
+        R[k] = (R[k + 1][None, :, :] & _edge(M[:, k], tau[k])).any(axis=1)
     return R
 
 
@@ -150,15 +151,15 @@ def _least(Mk: np.ndarray, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
     ra (..., m, n) before and rb (..., m, n) after it: the smallest tau with,
     for every joint, a pair (a, b) for which tau is feasible. Mk (3, m, m, n)."""
     ok = ra[..., :, None, :] & rb[..., None, :, :]
-    tau = np.max(np.min(np.where(ok, Mk[0], np.inf), axis=(-3, -2)), axis=-1)
+    tau = np.where(ok, Mk[0], np.inf).min(axis=(-3, -2)).max(axis=-1)
     if Mk.shape[0] == 1:
         return tau
     t_min, lo, hi = Mk[0], Mk[1], Mk[2]
     for _ in range(2 * Mk.shape[-1] + 2):
         t = tau[..., None, None, None]
         nxt = np.where(t_min > t, t_min, np.where((lo < t) & (t < hi), hi, t))
-        new = np.max(np.min(np.where(ok, nxt, np.inf), axis=(-3, -2)), axis=-1)
-        if np.all(new <= tau):
+        new = np.where(ok, nxt, np.inf).min(axis=(-3, -2)).max(axis=-1)
+        if (new <= tau).all():
             break
         tau = np.maximum(tau, new)
     return tau
@@ -174,26 +175,26 @@ def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
         Rf = np.ones((M.shape[2], M.shape[4]), dtype=bool)
         for k in range(K):  # forward sweep: exact least tau_k
             tau[k] = min(tau[k], float(_least(M[:, k], Rf, Rb[k + 1])))
-            Rf = np.any(Rf[:, None, :] & _edge(M[:, k], tau[k]), axis=0)
+            Rf = (Rf[:, None, :] & _edge(M[:, k], tau[k])).any(axis=0)
         Rf_all = _forward(M, tau)  # valid below k while k decreases
         Rb = _backward(M, tau)  # kept valid above k incrementally
         for k in range(K - 2, -1, -1):  # pair exchange: raise tau_k, re-minimise tau_{k+1}
             trial = tau[k] * EXCHANGE
-            Rk = np.any(Rf_all[k][None, :, None, :] & _edge(M[:, k], trial), axis=1)
+            Rk = (Rf_all[k][None, :, None, :] & _edge(M[:, k], trial)).any(axis=1)
             nxt = _least(M[:, k + 1], Rk, np.broadcast_to(Rb[k + 2], Rk.shape))
             best = int(np.argmin(trial + nxt))
             if trial[best] + nxt[best] < tau[k] + tau[k + 1]:
                 tau[k], tau[k + 1] = trial[best], nxt[best]
-            Rb[k + 1] = np.any(Rb[k + 2][None, :, :] & _edge(M[:, k + 1], tau[k + 1]), axis=1)
+            Rb[k + 1] = (Rb[k + 2][None, :, :] & _edge(M[:, k + 1], tau[k + 1])).any(axis=1)
         Rf = np.ones((M.shape[2], M.shape[4]), dtype=bool)  # kept valid below k + 1
         for k in range(K - 1):  # the other way: raise tau_{k+1}, re-minimise tau_k
             trial = tau[k + 1] * EXCHANGE
-            Rk = np.any(Rb[k + 2][None, None, :, :] & _edge(M[:, k + 1], trial), axis=2)
+            Rk = (Rb[k + 2][None, None, :, :] & _edge(M[:, k + 1], trial)).any(axis=2)
             prev = _least(M[:, k], np.broadcast_to(Rf, Rk.shape), Rk)
             best = int(np.argmin(trial + prev))
             if trial[best] + prev[best] < tau[k] + tau[k + 1]:
                 tau[k], tau[k + 1] = prev[best], trial[best]
-            Rf = np.any(Rf[:, None, :] & _edge(M[:, k], tau[k]), axis=0)
+            Rf = (Rf[:, None, :] & _edge(M[:, k], tau[k])).any(axis=0)
         sweeps += 1
         if before - float(tau.sum()) <= 1e-12 * before:
             break

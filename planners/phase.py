@@ -208,6 +208,11 @@ def _gap_positive(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray
                   vmin: np.ndarray, amin: np.ndarray,
                   amax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The gap for v0, v1 > 0 (zeros elsewhere)."""
+    same = (v0 > 0) & (v1 > 0)
+    if not same.any():  # no joint/candidate pair moves forward at both ends: no gap
+        zero = np.zeros(np.broadcast_shapes(x0.shape, v0.shape, x1.shape, v1.shape,
+                                            vmin.shape, amin.shape, amax.shape))
+        return zero, zero.copy()
     b = -amin
     k = 0.5 / b + 0.5 / amax
     c = (x1 - x0) - 0.5 * v0 * v0 / b - 0.5 * v1 * v1 / amax
@@ -222,7 +227,7 @@ def _gap_positive(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray
     with np.errstate(divide="ignore", invalid="ignore"):
         coast = ((v0 - vmin) / b + (v1 - vmin) / amax + (c + k * vmin * vmin) / vmin)
     hi = np.where(u <= -vmin, reverse, coast)
-    gap = (v0 > 0) & (v1 > 0) & (c < 0) & near & (hi > lo)
+    gap = same & (c < 0) & near & (hi > lo)
     return np.where(gap, lo, 0.0), np.where(gap, hi, 0.0)
 
 
