@@ -160,10 +160,13 @@ def _min_time_up(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
     vp = np.where((top < 0.0) & (s <= top * top), -root, np.maximum(root, top))
     valid = (s >= -tol) & ((top < 0.0) | (s >= top * top - tol))
     bang = (vp - v0) / amax + (vp - v1) / b
+    over = vp > vmax
+    if not over.any():  # no peak reaches vmax: no coast (same values, fewer operations)
+        return np.where(valid, np.maximum(bang, 0.0), np.inf)
     coast = ((vmax - v0) / amax + (vmax - v1) / b
              + (D - (vmax * vmax - v0 * v0) / (2.0 * amax)
                 - (vmax * vmax - v1 * v1) / (2.0 * b)) / vmax)
-    t = np.where(vp > vmax, coast, bang)
+    t = np.where(over, coast, bang)
     return np.where(valid, np.maximum(t, 0.0), np.inf)
 
 
