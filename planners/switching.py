@@ -27,7 +27,7 @@ import time
 
 import numpy as np
 
-from planners import freevia, phase
+from planners import freevia, phase, phase_scalar
 from planners.plan import Plan, Segment
 from planners.problem import Limits, Problem
 
@@ -73,8 +73,11 @@ def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
             lim.max_acceleration)
     t_min = phase.min_time(*args)
     T = phase.common_duration(t_min, *phase.infeasible_interval(*args))
-    p = phase.pieces(*args)
-    prof = phase.profile_from(p, np.broadcast_to(T[..., None], t_min.shape))
+    T_all = np.broadcast_to(T[..., None], t_min.shape)
+    if t_min.size <= phase_scalar.SCALAR_MAX:  # few joints x segments: plain floats
+        prof = phase_scalar.profiles(T_all, *args)
+    else:
+        prof = phase.profile_from(phase.pieces(*args), T_all)
     return T, follow_lead(prof, q0, v0, q1, v1, t_min, lim)
 
 

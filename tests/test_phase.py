@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-from planners import phase
+from planners import phase, phase_scalar
 
 
 def _random_cases(rng: np.random.Generator, n: int) -> tuple[np.ndarray, ...]:
@@ -239,3 +239,33 @@ def test_profile_at_a_piece_boundary_is_exact() -> None:
     prof = phase.profile(1.9795687153691135, *args)
     x, v = phase.end_state(args[0], args[1], prof)
     assert abs(float(x) - args[2]) < 1e-14 and abs(float(v) - args[3]) < 1e-14
+
+
+@pytest.mark.parametrize("seed", [21, 22])
+def test_scalar_profiles_equal_the_array_path(seed: int) -> None:
+    """phase_scalar (plain floats, used by switching for small problems) gives
+    the array path's profiles bit for bit: durations at t_min, just above it,
+    at the end of a gap, and well above; nonzero start positions; near-equal
+    states."""
+    rng = np.random.default_rng(seed)
+    n = 12_000
+    x0, v0, x1, v1, vmin, vmax, amin, amax = _random_cases(rng, n)
+    shift = rng.uniform(-3, 3, n) * (rng.random(n) < 0.5)
+    x0, x1 = x0 + shift, x1 + shift
+    near = rng.random(n) < 0.1  # near-duplicate states
+    v1 = np.where(near, np.clip(v0 * (1 + 1e-12 * rng.normal(size=n)), vmin, vmax), v1)
+    x1 = np.where(near, x0 + v0 * 1e-13 * rng.normal(size=n), x1)
+    case = (x0, v0, x1, v1, vmin, vmax, amin, amax)
+    t_min = phase.min_time(*case)
+    lo, hi = phase.infeasible_interval(*case)
+    dur = phase.common_duration(t_min[:, None], lo[:, None], hi[:, None])
+    dur = dur * rng.choice([1.0, 1.0, 1.0 + 1e-12, 1.01, 1.3, 3.0], n)
+    dur = np.where((lo < dur) & (dur < hi), rng.choice([0.0, 1.0], n) * (hi - lo) + lo, dur)
+    dur = np.where((lo < dur) & (dur < hi), hi, dur)
+    want = phase.profile(dur, *case)
+    got = phase_scalar.profiles(dur, *case)
+    for name in ("a1", "a3", "vc", "t1", "t2", "t3"):
+        a, b = getattr(want, name), getattr(got, name)
+        bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))))
+        assert bad.size == 0, (f"{name}: array {a[bad[0]]!r} scalar {b[bad[0]]!r} at "
+                               f"T={dur[bad[0]]!r}, {_fmt(case, int(bad[0]))}")

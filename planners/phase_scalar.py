@@ -1,0 +1,128 @@
+"""``phase.profile`` for one joint in plain Python floats.
+
+The same operations in the same order as ``phase.pieces`` and
+``phase.profile_from`` (IEEE double arithmetic and a correctly rounded
+square root in both), so the results are the same bit for bit (up to the
+sign of a zero); ``tests/test_phase.py`` compares the two on random cases.
+It exists for speed: a float operation costs ~50 ns, a numpy call on a tiny
+array ~1 µs, and a 2-point 6-joint plan needs about 24 piece evaluations.
+
+Units as in ``phase``: x in rad or m, v in /s, a in /s², T in s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planners.phase import DURATION_TOL, ROUND_TOL, Profile
+
+INF = math.inf
+EPS8 = 8.0 * float(np.finfo(float).eps)
+#: Element count up to which ``profiles`` loops over floats.
+SCALAR_MAX = 64
+
+
+def _duration_at(vc: float, v0: float, v1: float, a1: float, a3: float, alpha: float,
+                 c: float) -> float:
+    scale = abs(c) + abs(v0 * v0 / a1) + abs(v1 * v1 / a3)
+    at_rest = 0.0 if abs(c) <= EPS8 * scale else INF  # vc = 0: wait at rest if R(0) = 0
+    t2 = at_rest if vc == 0.0 else (c - alpha * vc * vc) / vc
+    t2 = max(t2, 0.0)
+    return max((vc - v0) / a1, 0.0) + max((v1 - vc) / a3, 0.0) + t2
+
+
+def profile1(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
+             amin: float, amax: float) -> tuple[float, float, float, float, float, float]:
+    """(a1, a3, vc, t1, t2, t3) of the profile of duration T (phase.profile)."""
+    D = x1 - x0
+    low, high = min(v0, v1), max(v0, v1)
+    pts = (vmin, min(low, 0.0), min(max(0.0, low), high), max(high, 0.0), vmax)
+    tol = DURATION_TOL * (1.0 + T)
+    beta_b = []
+    cand = []  # (ok, strict, inside, a1, a3, alpha, c, sigma, u_a, u_b)
+    any_strict = False
+    for k in range(4):
+        lo, hi = pts[k], pts[k + 1]
+        mid = 0.5 * (lo + hi)
+        a1 = amax if mid >= v0 else amin
+        a3 = amin if mid >= v1 else amax
+        alpha = 0.5 / a1 - 0.5 / a3
+        c = D + 0.5 * v0 * v0 / a1 - 0.5 * v1 * v1 / a3
+        sigma = 1.0 if mid >= 0.0 else -1.0
+        ulo = min(abs(lo), abs(hi))
+        uhi = max(abs(lo), abs(hi))
+        w = c / alpha if alpha != 0.0 else 0.0
+        root = math.sqrt(max(w, 0.0))
+        sa = sigma * alpha
+        tol_d = ROUND_TOL * (abs(D) + abs(v0 * v0 / a1) + abs(v1 * v1 / a3))
+        tol_w = tol_d / abs(alpha) if alpha != 0.0 else 0.0
+        u_a = min(max(ulo, root), uhi) if sa < 0.0 else ulo
+        u_b = max(min(uhi, root), ulo) if sa > 0.0 else uhi
+        if sa > 0.0:
+            ok = w >= ulo * ulo - tol_w
+        elif sa < 0.0:
+            ok = w <= uhi * uhi + tol_w
+        else:
+            ok = sigma * c >= -tol_d
+        ok = ok and hi > lo and u_a <= u_b
+        if ok:
+            t_lo = _duration_at(sigma * u_b, v0, v1, a1, a3, alpha, c)
+            t_hi = INF if u_a == 0.0 else _duration_at(sigma * u_a, v0, v1, a1, a3, alpha, c)
+        else:
+            t_lo, t_hi = INF, -INF
+        strict = ok and t_lo <= T and t_hi >= T
+        inside = ok and t_lo - tol <= T and t_hi + tol >= T
+        any_strict = any_strict or strict
+        cand.append((strict, inside, a1, a3, alpha, c, sigma, u_a, u_b))
+        beta_b.append(v1 / a3 - v0 / a1 - T)
+    target = D / T if T > 0 else 0.0
+    scored = []  # (exact, inside, resid, |vc - target|, vc, a1, a3)
+    for k in range(4):
+        strict, inside, a1, a3, alpha, c, sigma, u_a, u_b = cand[k]
+        if any_strict:
+            inside = strict
+        b = beta_b[k]
+        disc = math.sqrt(max(b * b - 4.0 * alpha * c, 0.0))
+        q = -0.5 * (b + (disc if b >= 0.0 else -disc))
+        r1 = q / alpha if alpha != 0.0 else math.nan
+        r2 = c / q if q != 0.0 else 0.0
+        lin = -c / b if b != 0.0 else 0.0
+        lo_v, hi_v = (u_a, u_b) if sigma > 0 else (-u_b, -u_a)
+        if not math.isfinite(r1):
+            r1 = lin
+        d1 = abs(r1 - min(max(r1, lo_v), hi_v))
+        d2 = abs(r2 - min(max(r2, lo_v), hi_v))
+        if not math.isfinite(d1):
+            d1 = INF
+        root = lin if alpha == 0.0 else (r1 if d1 <= d2 else r2)
+        vc = min(max(root if math.isfinite(root) else 0.0, lo_v), hi_v)
+        resid = abs(alpha * vc * vc + b * vc + c)
+        exact = inside and resid <= ROUND_TOL * (abs(D) + abs(v0 * v0 / a1)
+                                                 + abs(v1 * v1 / a3) + abs(vc * T))
+        scored.append((exact, inside, resid, abs(vc - target), vc, a1, a3))
+    some = any(s[0] for s in scored)
+    best, best_score = 0, INF
+    for k, (exact, inside, resid, off, _, _, _) in enumerate(scored):
+        score = (off if exact else INF) if some else (resid if inside else INF)
+        if score < best_score:  # first minimum, as argmin
+            best, best_score = k, score
+    vc, a1, a3 = scored[best][4:]
+    t1 = max((vc - v0) / a1, 0.0)
+    t3 = max((v1 - vc) / a3, 0.0)
+    t2 = max(T - t1 - t3, 0.0)
+    return a1, a3, vc, t1, t2, t3
+
+
+def profiles(T: np.ndarray, x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
+             vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
+             amax: np.ndarray) -> Profile:
+    """``phase.profile`` for arrays broadcast to one shape (...), by
+    :func:`profile1` per element."""
+    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                 for a in (T, x0, v0, x1, v1, vmin, vmax, amin, amax)))
+    shape = arrs[0].shape
+    rows = [profile1(*e) for e in zip(*(a.ravel().tolist() for a in arrs), strict=True)]
+    out = np.array(rows, dtype=float).reshape(*shape, 6) if rows else np.empty((*shape, 6))
+    return Profile(*(out[..., i] for i in range(6)))
