@@ -82,9 +82,10 @@ def choose(problem: Problem, levels: int = LEVELS,
         if not np.any(M[2] > M[1]):
             M = M[:1]  # no candidate pair has a gap: t_min alone decides
         # (3, K, m, m, n): t_min, gap_lo, gap_hi
-        tau, sweeps = _descend(M, seg.copy())
+        edges = _Edges(M)
+        tau, sweeps = _descend(edges, seg.copy())
         info["sweeps"] += sweeps
-        pick = _read_back(M, tau, q, v, V)
+        pick = _read_back(edges, tau, q, v, V)
         q_new, v_new = X[np.arange(len(X))[:, None], pick, np.arange(q.shape[1])], \
             V[np.arange(len(V))[:, None], pick, np.arange(q.shape[1])]
         seg_new = _segment_times(q_new, v_new, lim)
@@ -126,23 +127,39 @@ def _edge(M: np.ndarray, tau: np.ndarray | float) -> np.ndarray:
     return (M[0] <= tau) & ~((M[1] < tau) & (tau < M[2]))
 
 
-def _forward(M: np.ndarray, tau: np.ndarray) -> np.ndarray:
+class _Edges:
+    """``_edge(M[:, k], tau)`` for scalar tau, memoised on (k, tau): the
+    sweeps and the read-back ask for the same edges many times."""
+
+    def __init__(self, M: np.ndarray) -> None:
+        self.M = M
+        self.memo: dict[tuple[int, float], np.ndarray] = {}
+
+    def __call__(self, k: int, tau: float) -> np.ndarray:
+        key = (k, float(tau))
+        out = self.memo.get(key)
+        if out is None:
+            out = self.memo[key] = _edge(self.M[:, k], float(tau))
+        return out
+
+
+def _forward(edge: _Edges, tau: np.ndarray) -> np.ndarray:
     """Rf[k] (K+1, m, n): candidates of via k reachable from the start."""
-    _, K, m, _, n = M.shape
+    _, K, m, _, n = edge.M.shape
     R = np.empty((K + 1, m, n), dtype=bool)
     R[0] = True
     for k in range(K):
-        R[k + 1] = (R[k][:, None, :] & _edge(M[:, k], tau[k])).any(axis=0)
+        R[k + 1] = (R[k][:, None, :] & edge(k, tau[k])).any(axis=0)
     return R
 
 
-def _backward(M: np.ndarray, tau: np.ndarray) -> np.ndarray:
+def _backward(edge: _Edges, tau: np.ndarray) -> np.ndarray:
     """Rb[k] (K+1, m, n): candidates of via k from which the goal is reachable."""
-    _, K, m, _, n = M.shape
+    _, K, m, _, n = edge.M.shape
     R = np.empty((K + 1, m, n), dtype=bool)
     R[K] = True
     for k in range(K - 1, -1, -1):
-        R[k] = (R[k + 1][None, :, :] & _edge(M[:, k], tau[k])).any(axis=1)
+        R[k] = (R[k + 1][None, :, :] & edge(k, tau[k])).any(axis=1)
     return R
 
 
@@ -165,19 +182,20 @@ def _least(Mk: np.ndarray, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
     return tau
 
 
-def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
+def _descend(edge: _Edges, tau: np.ndarray) -> tuple[np.ndarray, int]:
     """Gauss–Seidel over tau_k and pair exchanges; tau (K,) stays feasible."""
+    M = edge.M
     K = M.shape[1]
     sweeps = 0
     for _ in range(SWEEPS):
         before = float(tau.sum())
-        Rb = _backward(M, tau)
+        Rb = _backward(edge, tau)
         Rf = np.ones((M.shape[2], M.shape[4]), dtype=bool)
         for k in range(K):  # forward sweep: exact least tau_k
             tau[k] = min(tau[k], float(_least(M[:, k], Rf, Rb[k + 1])))
-            Rf = (Rf[:, None, :] & _edge(M[:, k], tau[k])).any(axis=0)
-        Rf_all = _forward(M, tau)  # valid below k while k decreases
-        Rb = _backward(M, tau)  # kept valid above k incrementally
+            Rf = (Rf[:, None, :] & edge(k, tau[k])).any(axis=0)
+        Rf_all = _forward(edge, tau)  # valid below k while k decreases
+        Rb = _backward(edge, tau)  # kept valid above k incrementally
         for k in range(K - 2, -1, -1):  # pair exchange: raise tau_k, re-minimise tau_{k+1}
             trial = tau[k] * EXCHANGE
             Rk = (Rf_all[k][None, :, None, :] & _edge(M[:, k], trial)).any(axis=1)
@@ -185,7 +203,7 @@ def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
             best = int(np.argmin(trial + nxt))
             if trial[best] + nxt[best] < tau[k] + tau[k + 1]:
                 tau[k], tau[k + 1] = trial[best], nxt[best]
-            Rb[k + 1] = (Rb[k + 2][None, :, :] & _edge(M[:, k + 1], tau[k + 1])).any(axis=1)
+            Rb[k + 1] = (Rb[k + 2][None, :, :] & edge(k + 1, tau[k + 1])).any(axis=1)
         Rf = np.ones((M.shape[2], M.shape[4]), dtype=bool)  # kept valid below k + 1
         for k in range(K - 1):  # the other way: raise tau_{k+1}, re-minimise tau_k
             trial = tau[k + 1] * EXCHANGE
@@ -194,23 +212,23 @@ def _descend(M: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, int]:
             best = int(np.argmin(trial + prev))
             if trial[best] + prev[best] < tau[k] + tau[k + 1]:
                 tau[k], tau[k + 1] = prev[best], trial[best]
-            Rf = (Rf[:, None, :] & _edge(M[:, k], tau[k])).any(axis=0)
+            Rf = (Rf[:, None, :] & edge(k, tau[k])).any(axis=0)
         sweeps += 1
         if before - float(tau.sum()) <= 1e-12 * before:
             break
     return tau, sweeps
 
 
-def _read_back(M: np.ndarray, tau: np.ndarray, q: np.ndarray, v: np.ndarray,
+def _read_back(edges: _Edges, tau: np.ndarray, q: np.ndarray, v: np.ndarray,
                V: np.ndarray) -> np.ndarray:
     """One chain per joint meeting tau: candidate indices (W, n), each via's
     candidate nearest the straight-line velocity among the admissible ones."""
-    _, K, _m, _, n = M.shape
-    Rf = _forward(M, tau)
+    _, K, _m, _, n = edges.M.shape
+    Rf = _forward(edges, tau)
     pick = np.zeros((K + 1, n), dtype=int)
     cols = np.arange(n)
     for k in range(K - 1, 0, -1):
-        edge = _edge(M[:, k], tau[k])[:, pick[k + 1], cols]  # (m, n): a -> chosen b
+        edge = edges(k, tau[k])[:, pick[k + 1], cols]  # (m, n): a -> chosen b
         ok = Rf[k] & edge
         line = q[k + 1] - q[k - 1]
         target = line / max(float(tau[k - 1] + tau[k]), 1e-300)
