@@ -30,8 +30,10 @@ goal } (then pushed past the gaps). The search:
    window; more levels cycle back to a wide grid), repeat.
 
 Cost per level: closed forms on (K, m, m, n) arrays (K segments, m = 11
-candidates, n joints) and O(K) boolean array passes; about 5 ms for 6
-joints and 5 waypoints (numpy call overhead dominates).
+candidates, n joints) and O(K) boolean array passes; a 6-joint 5-waypoint
+search (3 levels) takes ~6-7 ms on this machine, about half of it the
+closed-form tables (``phase._min_time_up``, ``phase._gap_positive`` on
+(K, m, m, n) arrays) and a quarter ``_least``; edges are memoised per level.
 """
 
 from __future__ import annotations

@@ -16,6 +16,10 @@ duration T, aiming at the straight joint-space line between the waypoints:
 
 ``info["path_deviation"]`` measures the distance from the polyline.
 
+``synchronize`` builds the profiles with ``phase_scalar`` (plain floats,
+bit-identical) when there are at most ``phase_scalar.SCALAR_MAX``
+joint-segments, else with the array path.
+
 Free via velocities (and free via positions) are chosen by ``freevia.py``
 to minimise the total time; the plan is the union of all joints' switching
 points: contiguous segments of constant acceleration.
