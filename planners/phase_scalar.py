@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from planners.phase import DURATION_TOL, ROUND_TOL, Profile
+from planners.phase import DURATION_TOL, EPS, ROUND_TOL, Profile
 
 INF = math.inf
 EPS8 = 8.0 * float(np.finfo(float).eps)
@@ -115,6 +115,79 @@ def profile1(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, 
     t3 = max((v1 - vc) / a3, 0.0)
     t2 = max(T - t1 - t3, 0.0)
     return a1, a3, vc, t1, t2, t3
+
+
+def _nanmin(a: float, b: float) -> float:
+    """np.minimum for floats (NaN propagates)."""
+    return math.nan if a != a or b != b else (b if b < a else a)
+
+
+def _nanmax(a: float, b: float) -> float:
+    """np.maximum for floats (NaN propagates)."""
+    return math.nan if a != a or b != b else (b if b > a else a)
+
+
+def _min_time_up(x0: float, v0: float, x1: float, v1: float, vmax: float, amin: float,
+                 amax: float) -> float:
+    """phase._min_time_up for floats."""
+    D = x1 - x0
+    b = -amin
+    s = (2.0 * amax * b * D + b * v0 * v0 + amax * v1 * v1) / (amax + b)
+    top = _nanmax(v0, v1)
+    tol = 64 * EPS * (top * top + abs(s) + (b * v0 * v0 + amax * v1 * v1) / (amax + b))
+    root = math.sqrt(_nanmax(s, 0.0))
+    vp = -root if (top < 0.0 and s <= top * top) else _nanmax(root, top)
+    valid = s >= -tol and (top < 0.0 or s >= top * top - tol)
+    if vp > vmax:
+        t = ((vmax - v0) / amax + (vmax - v1) / b
+             + (D - (vmax * vmax - v0 * v0) / (2.0 * amax)
+                - (vmax * vmax - v1 * v1) / (2.0 * b)) / vmax)
+    else:
+        t = (vp - v0) / amax + (vp - v1) / b
+    return _nanmax(t, 0.0) if valid else INF
+
+
+def _gap_positive(x0: float, v0: float, x1: float, v1: float, vmin: float, amin: float,
+                  amax: float) -> tuple[float, float]:
+    """phase._gap_positive for floats (vmin < 0, as validated limits are)."""
+    if not (v0 > 0 and v1 > 0):
+        return 0.0, 0.0
+    b = -amin
+    k = 0.5 / b + 0.5 / amax
+    c = (x1 - x0) - 0.5 * v0 * v0 / b - 0.5 * v1 * v1 / amax
+    top = _nanmin(v0, v1)
+    u = math.sqrt(_nanmax(-c / k, 0.0))
+    near = u <= top * (1.0 + 1e-9) + 1e-12
+    u = _nanmin(u, top)
+    lo = (v0 - u) / b + (v1 - u) / amax
+    if u <= -vmin:
+        w = _nanmax(u, 0.0)
+        hi = (v0 + w) / b + (v1 + w) / amax
+    else:
+        hi = (v0 - vmin) / b + (v1 - vmin) / amax + (c + k * vmin * vmin) / vmin
+    return (lo, hi) if (c < 0 and near and hi > lo) else (0.0, 0.0)
+
+
+def min_time_gap1(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
+                  amin: float, amax: float) -> tuple[float, float, float]:
+    """(phase.min_time, *phase.infeasible_interval) for floats."""
+    t = _nanmin(_min_time_up(x0, v0, x1, v1, vmax, amin, amax),
+                _min_time_up(-x0, -v0, -x1, -v1, -vmin, -amax, -amin))
+    up = _gap_positive(x0, v0, x1, v1, vmin, amin, amax)
+    down = _gap_positive(-x0, -v0, -x1, -v1, -vmax, -amax, -amin)
+    return t, _nanmax(up[0], down[0]), _nanmax(up[1], down[1])
+
+
+def min_time_gap(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
+                 vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
+                 amax: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t_min, gap_lo, gap_hi), arrays (...) broadcast, by :func:`min_time_gap1`."""
+    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                 for a in (x0, v0, x1, v1, vmin, vmax, amin, amax)))
+    shape = arrs[0].shape
+    rows = [min_time_gap1(*e) for e in zip(*(a.ravel().tolist() for a in arrs), strict=True)]
+    out = np.array(rows, dtype=float).reshape(*shape, 3) if rows else np.empty((*shape, 3))
+    return out[..., 0], out[..., 1], out[..., 2]
 
 
 def profiles(T: np.ndarray, x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,

@@ -75,10 +75,14 @@ def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
     between states (K, n)."""
     args = (q0, v0, q1, v1, lim.min_velocity, lim.max_velocity, lim.min_acceleration,
             lim.max_acceleration)
-    t_min = phase.min_time(*args)
-    T = phase.common_duration(t_min, *phase.infeasible_interval(*args))
+    small = np.broadcast(q0, v0, q1, v1).size <= phase_scalar.SCALAR_MAX
+    if small:  # few joints x segments: plain floats (the same values)
+        t_min, gap_lo, gap_hi = phase_scalar.min_time_gap(*args)
+    else:
+        t_min, (gap_lo, gap_hi) = phase.min_time(*args), phase.infeasible_interval(*args)
+    T = phase.common_duration(t_min, gap_lo, gap_hi)
     T_all = np.broadcast_to(T[..., None], t_min.shape)
-    if t_min.size <= phase_scalar.SCALAR_MAX:  # few joints x segments: plain floats
+    if small:
         prof = phase_scalar.profiles(T_all, *args)
     else:
         prof = phase.profile_from(phase.pieces(*args), T_all)

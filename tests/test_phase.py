@@ -269,3 +269,20 @@ def test_scalar_profiles_equal_the_array_path(seed: int) -> None:
         bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))))
         assert bad.size == 0, (f"{name}: array {a[bad[0]]!r} scalar {b[bad[0]]!r} at "
                                f"T={dur[bad[0]]!r}, {_fmt(case, int(bad[0]))}")
+
+
+def test_scalar_min_time_and_gap_equal_the_array_path() -> None:
+    """phase_scalar.min_time_gap gives phase.min_time and
+    phase.infeasible_interval bit for bit (nonzero start positions too)."""
+    rng = np.random.default_rng(23)
+    n = 30_000
+    x0, v0, x1, v1, vmin, vmax, amin, amax = _random_cases(rng, n)
+    shift = rng.uniform(-2, 2, n) * (rng.random(n) < 0.5)
+    case = (x0 + shift, v0, x1 + shift, v1, vmin, vmax, amin, amax)
+    want = (phase.min_time(*case), *phase.infeasible_interval(*case))
+    got = phase_scalar.min_time_gap(*case)
+    assert np.any(want[2] > want[1])  # some cases have a gap
+    for name, a, b in zip(("t_min", "gap_lo", "gap_hi"), want, got, strict=True):
+        bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))))
+        assert bad.size == 0, (f"{name}: array {a[bad[0]]!r} scalar {b[bad[0]]!r} at "
+                               f"{_fmt(case, int(bad[0]))}")
