@@ -18,7 +18,9 @@ import argparse
 import json
 import sys
 import time
+from collections import deque
 from concurrent.futures import ProcessPoolExecutor
+from itertools import islice
 from typing import Any
 
 import numpy as np
@@ -143,8 +145,13 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     chunks = [(a.seed, s, min(s + a.chunk, a.count)) for s in range(0, a.count, a.chunk)]
     done, failed = 0, 0
+    pending = iter(chunks)
     with ProcessPoolExecutor(a.workers) as pool:
-        for (_, s, e), fails in zip(chunks, pool.map(_chunk, chunks), strict=True):
+        # A bounded window of chunks in flight, so --max-seconds stops within one chunk.
+        window = deque((pool.submit(_chunk, c), c) for c in islice(pending, 2 * a.workers))
+        while window:
+            future, (_, s, e) = window.popleft()
+            fails = future.result()
             done += e - s
             for k, msg in fails:
                 failed += 1
@@ -153,8 +160,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{done}/{a.count} problems, {failed} failures, {rate:.0f}/s", flush=True)
             if time.perf_counter() - t0 > a.max_seconds:
                 print(f"stopped after {a.max_seconds} s (--max-seconds)")
-                pool.shutdown(cancel_futures=True)
+                for f, _ in window:
+                    f.cancel()
                 break
+            window.extend((pool.submit(_chunk, c), c) for c in islice(pending, 1))
     print(f"soak: {done} problems, {failed} failures, {time.perf_counter() - t0:.1f} s")
     return 1 if failed else 0
 
