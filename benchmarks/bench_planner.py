@@ -123,7 +123,7 @@ def main() -> str:
                 f"{np.median([d['relative'] for d in dev]):.1%} of the segment length)")
         tables.append(f"**{title}** ({CASES} seeded problems, puma560 limits)\n\n"
                       + "\n".join(lines + rows) + f"\n\n{note}")
-    return "\n\n".join(tables) + "\n"
+    return ("## Planner: switching vs toppra and IPOPT\n\n" + "\n\n".join(tables) + "\n")
 
 
 if __name__ == "__main__":
