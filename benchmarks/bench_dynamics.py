@@ -16,22 +16,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+from benchmarks.timing import median_us
 from dynamics import fast, fixed, lagrange, opcount, oracle, payload, recurrence, robots
 from dynamics.model import Arm
 
 STATES = 1000
 
 
-def _median_us(fn: Callable[[], object], number: int, repeat: int = 7) -> float:
-    """Median over ``repeat`` runs of the time per call of ``fn`` (µs)."""
-    fn()
-    runs = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        runs.append((time.perf_counter() - t0) / number * 1e6)
-    return statistics.median(runs)
 
 
 def _paired_ratio(fn: Callable[[], object], anchor: Callable[[], object], number: int,
@@ -73,22 +64,22 @@ def timing_rows(arm: Arm) -> list[tuple[str, float]]:
 
     per = float(STATES)
     return [
-        ("pin.rnea single call (anchor)", _median_us(lambda: orc.rnea(a, b, c), 2000)),
-        ("pin.rnea looped over 1000 states, per state", _median_us(pin_loop, 3) / per),
+        ("pin.rnea single call (anchor)", median_us(lambda: orc.rnea(a, b, c), 2000)),
+        ("pin.rnea looped over 1000 states, per state", median_us(pin_loop, 3) / per),
         (f"compiled recurrence ({comp.backend}) single call",
-         _median_us(lambda: comp.torques(a, b, c), 2000)),
+         median_us(lambda: comp.torques(a, b, c), 2000)),
         (f"compiled recurrence ({comp.backend}) batch of 1000, per state",
-         _median_us(lambda: comp.torques(q, qd, qdd), 20) / per),
-        ("casadi Function call (SX VM), single", _median_us(lambda: cas(a, b, c), 200)),
-        ("numpy recurrence single call", _median_us(lambda: recurrence.torques(arm, a, b, c),
+         median_us(lambda: comp.torques(q, qd, qdd), 20) / per),
+        ("casadi Function call (SX VM), single", median_us(lambda: cas(a, b, c), 200)),
+        ("numpy recurrence single call", median_us(lambda: recurrence.torques(arm, a, b, c),
                                                     50)),
         ("numpy recurrence batch of 1000, per state",
-         _median_us(lambda: recurrence.torques(arm, q, qd, qdd), 3) / per),
-        ("numpy Uicker/Kahn single call", _median_us(lambda: lagrange.torques(arm, a, b, c), 3)),
+         median_us(lambda: recurrence.torques(arm, q, qd, qdd), 3) / per),
+        ("numpy Uicker/Kahn single call", median_us(lambda: lagrange.torques(arm, a, b, c), 3)),
         ("numpy Uicker/Kahn batch of 1000, per state",
-         _median_us(lambda: lagrange.torques(arm, q, qd, qdd), 1, 3) / per),
+         median_us(lambda: lagrange.torques(arm, q, qd, qdd), 1, 3) / per),
         ("numpy D, E (Paul) batch of 1000, per state",
-         _median_us(lambda: recurrence.terms(arm, q, qd), 3) / per),
+         median_us(lambda: recurrence.terms(arm, q, qd), 3) / per),
     ]
 
 

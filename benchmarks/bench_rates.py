@@ -14,12 +14,11 @@ Run: ``.venv/bin/python -m benchmarks.run rates`` (or ``make bench``).
 from __future__ import annotations
 
 import statistics
-import time
-from collections.abc import Callable
 from functools import partial
 
 import numpy as np
 
+from benchmarks.timing import median_us
 from dynamics import ik, robots
 from dynamics.errors import SingularConfiguration, UnreachablePose
 from dynamics.model import Arm
@@ -28,15 +27,6 @@ DTS = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 STATES = {"puma560": 40, "stanford": 40, "ur5": 15}
 
 
-def _median_us(fn: Callable[[], object], number: int = 5, repeat: int = 5) -> float:
-    fn()
-    runs = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        runs.append((time.perf_counter() - t0) / number * 1e6)
-    return statistics.median(runs)
 
 
 def _states(arm: Arm, count: int, seed: int = 1973
@@ -59,7 +49,7 @@ def _rows(name: str) -> list[str]:
     arm = robots.get(name)
     states = _states(arm, STATES[name])
     q, v, r, _ = states[0]
-    t_whitney = _median_us(partial(ik.resolved_rate, arm, q, v, r))
+    t_whitney = median_us(partial(ik.resolved_rate, arm, q, v, r), repeat=5)
     rows = []
     for dt in DTS:
         errs, ok = [], []
@@ -72,7 +62,7 @@ def _rows(name: str) -> list[str]:
             errs.append(float(np.abs(fd - qd).max() / np.abs(qd).max()))
             ok.append(state)
         q, v, r, _ = ok[0]
-        t_fd = _median_us(partial(ik.finite_difference_rate, arm, q, v, r, dt))
+        t_fd = median_us(partial(ik.finite_difference_rate, arm, q, v, r, dt), repeat=5)
         rows.append(f"| {name} | {dt:.0e} | {statistics.median(errs):.2e} | {max(errs):.2e} | "
                     f"{len(errs)}/{len(states)} | {t_fd:.0f} | {t_whitney:.0f} | "
                     f"{t_fd / t_whitney:.1f} |")
