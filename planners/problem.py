@@ -144,6 +144,9 @@ def build_limits(arm: Arm, limits: dict[str, Any] | None, velocity_scaling: floa
     min_* default -max_*), velocity/acceleration scaled. Raises InvalidRequest."""
     vs = _scaling(velocity_scaling, "velocity_scaling")
     acs = _scaling(acceleration_scaling, "acceleration_scaling")
+    if limits is not None and not isinstance(limits, dict):
+        raise InvalidRequest("/limits must be an object", pointer="/limits",
+                             value=repr(limits)[:80])
     given = dict(limits or {})
     for key in given:
         if key not in LIMIT_KEYS:

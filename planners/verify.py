@@ -74,6 +74,11 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
     n = problem.dof
     if q.shape[1:] != (n,):
         return VerifyReport(False, np.inf, np.inf, np.inf, [f"segments are not {n}-joint"])
+    times = np.asarray(plan.waypoint_times, dtype=float)
+    if not all(np.all(np.isfinite(a)) for a in (t, dur, q, qd, qdd, times)):
+        # NaN compares False with every bound, so it would pass the checks below
+        return VerifyReport(False, np.inf, np.inf, np.inf,
+                            ["a segment or waypoint time holds a non-finite number"])
     pos_scale = np.maximum(1.0, lim.max_position - lim.min_position)
     vel_scale = np.maximum(-lim.min_velocity, lim.max_velocity)
     time_scale = max(1.0, float(t[-1] + dur[-1]))

@@ -84,7 +84,7 @@ def test_closed_form_equals_piecewise_family() -> None:
 
 
 def _lp_feasible(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float,
-                 vmax: float, amin: float, amax: float, steps: int = 240) -> bool:
+                 vmax: float, amin: float, amax: float, *, steps: int = 240) -> bool:
     """Independent check: piecewise-constant accelerations on a uniform grid,
     linear constraints, HiGHS. Feasible here implies feasible in truth."""
     if T == 0:
@@ -105,16 +105,19 @@ def test_minimum_time_against_lp() -> None:
     rng = np.random.default_rng(2)
     case = _random_cases(rng, 40)
     t_min = phase.min_time(*case)
+    checked = 0
     for i in range(40):
         args = [float(c[i]) for c in case]
         if t_min[i] < 1e-3:
             continue
-        assert not _lp_feasible(t_min[i] * (1 - 2e-3), *args), _fmt(case, i)
+        checked += 1
+        assert not _lp_feasible(float(t_min[i]) * (1 - 2e-3), *args), _fmt(case, i)
         lo, hi = phase.infeasible_interval(*args)
-        above = t_min[i] * (1 + 2e-2)
+        above = float(t_min[i]) * (1 + 2e-2)
         if lo < above < hi:
             above = float(hi) * 1.02
         assert _lp_feasible(above, *args), _fmt(case, i)
+    assert checked >= 30  # the loop must not skip (nearly) every case
 
 
 def test_gap_exists_and_matches_lp() -> None:
@@ -128,8 +131,8 @@ def test_gap_exists_and_matches_lp() -> None:
     assert lo == pytest.approx(2 * (1 - vt), rel=1e-12)
     assert hi == pytest.approx(2 * (1 + vt), rel=1e-12)  # through -vt
     assert not _lp_feasible(0.5 * (lo + hi), *args)
-    assert _lp_feasible(lo * 0.99, *args)
-    assert _lp_feasible(hi * 1.01, *args)
+    assert _lp_feasible(float(lo) * 0.99, *args)
+    assert _lp_feasible(float(hi) * 1.01, *args)
 
 
 def test_random_gaps_against_lp() -> None:

@@ -64,9 +64,20 @@ def test_max_effort_limit_is_accepted_and_checked() -> None:
     (_wps(), {"min_acceleration": [1.0] * N}, {}, "/limits/min_acceleration/0"),
     (_wps(), None, {"velocity_scaling": 0.0}, "/options/velocity_scaling"),
     (_wps(), None, {"acceleration_scaling": 1.5}, "/options/acceleration_scaling"),
+    (_wps(), None, {"velocity_scaling": float("nan")}, "/options/velocity_scaling"),
+    (_wps(), {"min_velocity": [0.5] * N}, {}, "/limits/min_velocity/0"),
+    (_wps(), {"max_acceleration": [1.0, float("nan")] + [1.0] * (N - 2)}, {},
+     "/limits/max_acceleration/1"),
+    (_wps(), {"min_position": [0.0] * N, "max_position": [-1.0] * N}, {},
+     "/limits/min_position/0"),
+    (_wps(), [1.0], {}, "/limits"),
+    (_wps({"hand": {"position": [0.1, 0.2], "angles": [0, 0, 0]}}), None, {},
+     "/waypoints/1/hand/position"),
+    (_wps({"hand": "x"}), None, {}, "/waypoints/1/hand"),
+    ("x", None, {}, "/waypoints"),
 ])
 def test_invalid_requests_name_the_field(wps: list[dict[str, Any]], limits: Any,
-                                         kw: dict[str, float], pointer: str) -> None:
+                                         kw: dict[str, Any], pointer: str) -> None:
     with pytest.raises(InvalidRequest) as exc:
         pb.build(ARM, wps, limits, **kw)
     assert exc.value.pointer == pointer, str(exc.value)

@@ -86,3 +86,19 @@ def test_missed_waypoint_and_final_state() -> None:
 def test_failed_plan_is_not_ok() -> None:
     rep = verify(Plan.failed("x", "infeasible", "no way"), _problem())
     assert not rep.ok and "no way" in rep.violations[0]
+
+
+@pytest.mark.parametrize("field", ["q", "qd", "qdd", "duration"])
+def test_non_finite_numbers_are_not_ok(field: str) -> None:
+    # NaN compares False with every bound: the verifier must reject it outright
+    plan = _rest_to_rest()
+    s = plan.segments[1]
+    parts = {"t": s.t, "duration": s.duration, "q": s.q.copy(), "qd": s.qd.copy(),
+             "qdd": s.qdd.copy()}
+    if field == "duration":
+        parts[field] = float("nan")
+    else:
+        parts[field][3] = np.nan
+    bad = Segment(parts["t"], parts["duration"], parts["q"], parts["qd"], parts["qdd"])
+    rep = verify(Plan("x", "ok", [plan.segments[0], bad], plan.waypoint_times), _problem())
+    assert not rep.ok, rep
