@@ -46,9 +46,11 @@ def test_two_point_is_exactly_time_optimal_against_lp() -> None:
         # slightly faster is impossible for at least one joint ...
         assert not all(_lp_feasible(T * (1 - 3e-3), *x) for x in args), f"trial {trial}"
         # ... and the plan's duration itself is possible for every joint (LP, a bit above)
-        assert all(_lp_feasible(T * (1 + 3e-3), *x) for x in args
-                   if not (phase.infeasible_interval(*x)[0] < T * (1 + 3e-3)
-                           < phase.infeasible_interval(*x)[1])), f"trial {trial}"
+        above = T * (1 + 3e-3)
+        gaps = [phase.infeasible_interval(*x) for x in args]
+        outside_gap = [x for x, (lo, hi) in zip(args, gaps, strict=True) if not lo < above < hi]
+        assert len(outside_gap) >= prob.dof - 1, f"trial {trial}"  # no vacuous all(); 6/6 now
+        assert all(_lp_feasible(above, *x) for x in outside_gap), f"trial {trial}"
 
 
 def test_duration_never_below_per_joint_minimum() -> None:

@@ -93,12 +93,27 @@ def test_non_finite_numbers_are_not_ok(field: str) -> None:
     # NaN compares False with every bound: the verifier must reject it outright
     plan = _rest_to_rest()
     s = plan.segments[1]
-    parts = {"t": s.t, "duration": s.duration, "q": s.q.copy(), "qd": s.qd.copy(),
-             "qdd": s.qdd.copy()}
-    if field == "duration":
-        parts[field] = float("nan")
-    else:
-        parts[field][3] = np.nan
-    bad = Segment(parts["t"], parts["duration"], parts["q"], parts["qd"], parts["qdd"])
+    arrays = {"q": s.q.copy(), "qd": s.qd.copy(), "qdd": s.qdd.copy()}
+    if field in arrays:
+        arrays[field][3] = np.nan
+    duration = float("nan") if field == "duration" else s.duration
+    bad = Segment(s.t, duration, arrays["q"], arrays["qd"], arrays["qdd"])
     rep = verify(Plan("x", "ok", [plan.segments[0], bad], plan.waypoint_times), _problem())
     assert not rep.ok, rep
+
+
+def test_asymmetric_limits_use_the_lower_bound() -> None:
+    # min_velocity/min_acceleration tighter than max: a reverse move that is
+    # inside the max bounds but not the min ones fails, relative to |min|
+    lim = {"max_velocity": ARM.max_velocity.tolist(),
+           "min_velocity": (-0.5 * ARM.max_velocity).tolist(),
+           "max_acceleration": ARM.max_acceleration.tolist(),
+           "min_acceleration": (-0.25 * ARM.max_acceleration).tolist()}
+    prob = pb.build(ARM, [{"q": MID.tolist()}, {"q": MID.tolist()}], lim)
+    slow = Segment(0.0, 1e-3, MID.copy(), -0.6 * ARM.max_velocity, np.zeros(N))
+    rep = verify(Plan("x", "ok", [slow], [0.0, 1e-3]), prob)
+    assert rep.max_violation == pytest.approx(0.2, rel=1e-9), rep.violations
+    brake = Segment(0.0, 1e-3, MID.copy(), np.zeros(N), -0.3 * ARM.max_acceleration)
+    rep = verify(Plan("x", "ok", [brake], [0.0, 1e-3]), prob)
+    assert rep.max_violation == pytest.approx(0.2, rel=1e-9), rep.violations
+    assert any("acceleration" in v for v in rep.violations)
