@@ -31,10 +31,6 @@ __all__ = ["METHODS", "MethodResult", "PlanResult", "attach_dynamics", "build_pr
            "plan_from_dict", "plan_to_dict", "solve"]
 
 METHODS = ("switching", "optimal", "topp")
-LIMIT_FIELDS = ("min_position", "max_position", "min_velocity", "max_velocity",
-                "min_acceleration", "max_acceleration", "max_effort")
-#: Where the peak torque is sampled on each segment (both ends: q̈ jumps there).
-_TORQUE_FRACTIONS = compare.TORQUE_FRACTIONS
 
 
 @dataclass
@@ -120,14 +116,14 @@ def _run_method(method: str, prob: problem.Problem, warm: Plan | None,
 def attach_dynamics(arm: Arm, plan: Plan, max_effort: np.ndarray | None = None
                     ) -> tuple[Plan, dict[str, list[float]]]:
     """D, E at every segment start (one batched call) and the peak |τ| per
-    joint at _TORQUE_FRACTIONS of every segment, against ``max_effort``
+    joint at ``compare.TORQUE_FRACTIONS`` of every segment, against ``max_effort``
     (N·m or N, shape (n,); the problem's limit, the arm's when None)."""
     q = np.stack([s.q for s in plan.segments])
     qd = np.stack([s.qd for s in plan.segments])
     d_mat, e_vec = recurrence.terms(arm, q, qd)
     segs = [replace(s, dynamics=SegmentDynamics(np.asarray(d_mat[k]), np.asarray(e_vec[k])))
             for k, s in enumerate(plan.segments)]
-    tau = compare.sampled_torques(arm, plan, _TORQUE_FRACTIONS)
+    tau = compare.sampled_torques(arm, plan, compare.TORQUE_FRACTIONS)
     peak = np.max(np.abs(np.asarray(tau)), axis=0)
     effort = arm.max_effort if max_effort is None else np.asarray(max_effort, dtype=float)
     torque = {"peak": _floats(peak), "max_effort": _floats(effort),
@@ -178,6 +174,6 @@ def solve(arm: Arm, request: dict[str, Any],
     comparison = jsonable(compare.compare({m: r.plan for m, r in results.items()}, prob,
                                            reports))
     lim = prob.limits
-    limits = {k: _floats(getattr(lim, k)) for k in LIMIT_FIELDS}
+    limits = {k: _floats(getattr(lim, k)) for k in problem.LIMIT_KEYS}
     return PlanResult(arm.name, arm.joint_names, results, comparison, limits,
                       time.perf_counter() - start)
