@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from planners.jit import njit
 from planners.phase import DURATION_TOL, EPS, ROUND_TOL, Profile
 
 INF = math.inf
@@ -117,16 +118,19 @@ def profile1(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, 
     return a1, a3, vc, t1, t2, t3
 
 
+@njit
 def _nanmin(a: float, b: float) -> float:
     """np.minimum for floats (NaN propagates)."""
     return math.nan if a != a or b != b else (b if b < a else a)
 
 
+@njit
 def _nanmax(a: float, b: float) -> float:
     """np.maximum for floats (NaN propagates)."""
     return math.nan if a != a or b != b else (b if b > a else a)
 
 
+@njit
 def _min_time_up(x0: float, v0: float, x1: float, v1: float, vmax: float, amin: float,
                  amax: float) -> float:
     """phase._min_time_up for floats."""
@@ -147,6 +151,7 @@ def _min_time_up(x0: float, v0: float, x1: float, v1: float, vmax: float, amin: 
     return _nanmax(t, 0.0) if valid else INF
 
 
+@njit
 def _gap_positive(x0: float, v0: float, x1: float, v1: float, vmin: float, amin: float,
                   amax: float) -> tuple[float, float]:
     """phase._gap_positive for floats (vmin < 0, as validated limits are)."""
@@ -168,6 +173,7 @@ def _gap_positive(x0: float, v0: float, x1: float, v1: float, vmin: float, amin:
     return (lo, hi) if (c < 0 and near and hi > lo) else (0.0, 0.0)
 
 
+@njit
 def min_time_gap1(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
                   amin: float, amax: float) -> tuple[float, float, float]:
     """(phase.min_time, *phase.infeasible_interval) for floats."""
