@@ -41,7 +41,7 @@ def njit(fn: F) -> F:
     """Compile ``fn`` with numba (nopython, cached), or return it unchanged."""
     if not ENABLED:
         return fn
-    return numba.njit(cache=True, nogil=True)(fn)  # type: ignore[no-any-return]
+    return numba.njit(cache=True, nogil=True)(fn)  # type: ignore[return-value]
 
 
 _WARM: list[Callable[[], object]] = []
