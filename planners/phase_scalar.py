@@ -26,6 +26,7 @@ EPS8 = 8.0 * float(np.finfo(float).eps)
 SCALAR_MAX = 8
 
 
+@njit
 def _duration_at(vc: float, v0: float, v1: float, a1: float, a3: float, alpha: float,
                  c: float) -> float:
     scale = abs(c) + abs(v0 * v0 / a1) + abs(v1 * v1 / a3)
@@ -36,82 +37,113 @@ def _duration_at(vc: float, v0: float, v1: float, a1: float, a3: float, alpha: f
     return (0.0 if r1 < 0.0 else r1) + (0.0 if r3 < 0.0 else r3) + t2
 
 
+# columns of the per-piece table in profile1
+_STRICT, _INSIDE, _A1, _A3, _ALPHA, _C, _SIGMA, _UA, _UB, _BETA = range(10)
+_EXACT, _RESID, _OFF, _VC = range(10, 14)
+
+
+@njit
+def _piece(k: int, buf: np.ndarray, T: float, D: float, v0: float, v1: float, lo: float,
+           hi: float, amin: float, amax: float) -> bool:
+    """Row k of ``buf``: piece k (vc in [lo, hi]) of phase.pieces and whether
+    it holds T strictly (phase.profile_from's ``strict``)."""
+    tol = DURATION_TOL * (1.0 + T)
+    mid = 0.5 * (lo + hi)
+    a1 = amax if mid >= v0 else amin
+    a3 = amin if mid >= v1 else amax
+    alpha = 0.5 / a1 - 0.5 / a3
+    c = D + 0.5 * v0 * v0 / a1 - 0.5 * v1 * v1 / a3
+    sigma = 1.0 if mid >= 0.0 else -1.0
+    ulo = min(abs(lo), abs(hi))
+    uhi = max(abs(lo), abs(hi))
+    w = c / alpha if alpha != 0.0 else 0.0
+    root = math.sqrt(max(w, 0.0))
+    sa = sigma * alpha
+    tol_d = ROUND_TOL * (abs(D) + abs(v0 * v0 / a1) + abs(v1 * v1 / a3))
+    tol_w = tol_d / abs(alpha) if alpha != 0.0 else 0.0
+    u_a = min(max(ulo, root), uhi) if sa < 0.0 else ulo
+    u_b = max(min(uhi, root), ulo) if sa > 0.0 else uhi
+    if sa > 0.0:
+        ok = w >= ulo * ulo - tol_w
+    elif sa < 0.0:
+        ok = w <= uhi * uhi + tol_w
+    else:
+        ok = sigma * c >= -tol_d
+    ok = ok and hi > lo and u_a <= u_b
+    if ok:
+        t_lo = _duration_at(sigma * u_b, v0, v1, a1, a3, alpha, c)
+        t_hi = INF if u_a == 0.0 else _duration_at(sigma * u_a, v0, v1, a1, a3, alpha, c)
+    else:
+        t_lo, t_hi = INF, -INF
+    strict = ok and t_lo <= T and t_hi >= T
+    inside = ok and t_lo - tol <= T and t_hi + tol >= T
+    row = buf[k]
+    row[_STRICT] = 1.0 if strict else 0.0
+    row[_INSIDE] = 1.0 if inside else 0.0
+    row[_A1], row[_A3], row[_ALPHA], row[_C] = a1, a3, alpha, c
+    row[_SIGMA], row[_UA], row[_UB] = sigma, u_a, u_b
+    row[_BETA] = v1 / a3 - v0 / a1 - T
+    return strict
+
+
+@njit
+def _score(row: np.ndarray, T: float, D: float, v0: float, v1: float, target: float,
+           any_strict: bool) -> bool:
+    """phase.profile_from's root, residual and score of one piece (row of
+    ``buf``, filled in); returns whether the root is exact."""
+    inside = row[_STRICT] != 0.0 if any_strict else row[_INSIDE] != 0.0
+    a1, a3, alpha, c = row[_A1], row[_A3], row[_ALPHA], row[_C]
+    sigma, u_a, u_b, b = row[_SIGMA], row[_UA], row[_UB], row[_BETA]
+    disc = math.sqrt(max(b * b - 4.0 * alpha * c, 0.0))
+    q = -0.5 * (b + (disc if b >= 0.0 else -disc))
+    r1 = q / alpha if alpha != 0.0 else math.nan
+    r2 = c / q if q != 0.0 else 0.0
+    lin = -c / b if b != 0.0 else 0.0
+    lo_v, hi_v = (u_a, u_b) if sigma > 0 else (-u_b, -u_a)
+    if not math.isfinite(r1):
+        r1 = lin
+    d1 = abs(r1 - min(max(r1, lo_v), hi_v))
+    d2 = abs(r2 - min(max(r2, lo_v), hi_v))
+    if not math.isfinite(d1):
+        d1 = INF
+    root = lin if alpha == 0.0 else (r1 if d1 <= d2 else r2)
+    vc = min(max(root if math.isfinite(root) else 0.0, lo_v), hi_v)
+    resid = abs(alpha * vc * vc + b * vc + c)
+    exact = inside and resid <= ROUND_TOL * (abs(D) + abs(v0 * v0 / a1)
+                                             + abs(v1 * v1 / a3) + abs(vc * T))
+    row[_INSIDE] = 1.0 if inside else 0.0
+    row[_EXACT] = 1.0 if exact else 0.0
+    row[_RESID], row[_OFF], row[_VC] = resid, abs(vc - target), vc
+    return exact
+
+
+@njit
 def profile1(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
              amin: float, amax: float) -> tuple[float, float, float, float, float, float]:
     """(a1, a3, vc, t1, t2, t3) of the profile of duration T (phase.profile)."""
     D = x1 - x0
     low, high = min(v0, v1), max(v0, v1)
     pts = (vmin, min(low, 0.0), min(max(0.0, low), high), max(high, 0.0), vmax)
-    tol = DURATION_TOL * (1.0 + T)
-    beta_b = []
-    cand = []  # (ok, strict, inside, a1, a3, alpha, c, sigma, u_a, u_b)
+    buf = np.empty((4, 14))
     any_strict = False
     for k in range(4):
-        lo, hi = pts[k], pts[k + 1]
-        mid = 0.5 * (lo + hi)
-        a1 = amax if mid >= v0 else amin
-        a3 = amin if mid >= v1 else amax
-        alpha = 0.5 / a1 - 0.5 / a3
-        c = D + 0.5 * v0 * v0 / a1 - 0.5 * v1 * v1 / a3
-        sigma = 1.0 if mid >= 0.0 else -1.0
-        ulo = min(abs(lo), abs(hi))
-        uhi = max(abs(lo), abs(hi))
-        w = c / alpha if alpha != 0.0 else 0.0
-        root = math.sqrt(max(w, 0.0))
-        sa = sigma * alpha
-        tol_d = ROUND_TOL * (abs(D) + abs(v0 * v0 / a1) + abs(v1 * v1 / a3))
-        tol_w = tol_d / abs(alpha) if alpha != 0.0 else 0.0
-        u_a = min(max(ulo, root), uhi) if sa < 0.0 else ulo
-        u_b = max(min(uhi, root), ulo) if sa > 0.0 else uhi
-        if sa > 0.0:
-            ok = w >= ulo * ulo - tol_w
-        elif sa < 0.0:
-            ok = w <= uhi * uhi + tol_w
-        else:
-            ok = sigma * c >= -tol_d
-        ok = ok and hi > lo and u_a <= u_b
-        if ok:
-            t_lo = _duration_at(sigma * u_b, v0, v1, a1, a3, alpha, c)
-            t_hi = INF if u_a == 0.0 else _duration_at(sigma * u_a, v0, v1, a1, a3, alpha, c)
-        else:
-            t_lo, t_hi = INF, -INF
-        strict = ok and t_lo <= T and t_hi >= T
-        inside = ok and t_lo - tol <= T and t_hi + tol >= T
+        strict = _piece(k, buf, T, D, v0, v1, pts[k], pts[k + 1], amin, amax)
         any_strict = any_strict or strict
-        cand.append((strict, inside, a1, a3, alpha, c, sigma, u_a, u_b))
-        beta_b.append(v1 / a3 - v0 / a1 - T)
     target = D / T if T > 0 else 0.0
-    scored = []  # (exact, inside, resid, |vc - target|, vc, a1, a3)
+    some = False
     for k in range(4):
-        strict, inside, a1, a3, alpha, c, sigma, u_a, u_b = cand[k]
-        if any_strict:
-            inside = strict
-        b = beta_b[k]
-        disc = math.sqrt(max(b * b - 4.0 * alpha * c, 0.0))
-        q = -0.5 * (b + (disc if b >= 0.0 else -disc))
-        r1 = q / alpha if alpha != 0.0 else math.nan
-        r2 = c / q if q != 0.0 else 0.0
-        lin = -c / b if b != 0.0 else 0.0
-        lo_v, hi_v = (u_a, u_b) if sigma > 0 else (-u_b, -u_a)
-        if not math.isfinite(r1):
-            r1 = lin
-        d1 = abs(r1 - min(max(r1, lo_v), hi_v))
-        d2 = abs(r2 - min(max(r2, lo_v), hi_v))
-        if not math.isfinite(d1):
-            d1 = INF
-        root = lin if alpha == 0.0 else (r1 if d1 <= d2 else r2)
-        vc = min(max(root if math.isfinite(root) else 0.0, lo_v), hi_v)
-        resid = abs(alpha * vc * vc + b * vc + c)
-        exact = inside and resid <= ROUND_TOL * (abs(D) + abs(v0 * v0 / a1)
-                                                 + abs(v1 * v1 / a3) + abs(vc * T))
-        scored.append((exact, inside, resid, abs(vc - target), vc, a1, a3))
-    some = any(s[0] for s in scored)
+        exact = _score(buf[k], T, D, v0, v1, target, any_strict)
+        some = some or exact
     best, best_score = 0, INF
-    for k, (exact, inside, resid, off, _, _, _) in enumerate(scored):
-        score = (off if exact else INF) if some else (resid if inside else INF)
+    for k in range(4):
+        row = buf[k]
+        if some:
+            score = row[_OFF] if row[_EXACT] != 0.0 else INF
+        else:
+            score = row[_RESID] if row[_INSIDE] != 0.0 else INF
         if score < best_score:  # first minimum, as argmin
             best, best_score = k, score
-    vc, a1, a3 = scored[best][4:]
+    vc, a1, a3 = buf[best, _VC], buf[best, _A1], buf[best, _A3]
     t1 = max((vc - v0) / a1, 0.0)
     t3 = max((v1 - vc) / a3, 0.0)
     t2 = max(T - t1 - t3, 0.0)
@@ -184,15 +216,41 @@ def min_time_gap1(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax:
     return t, _nanmax(up[0], down[0]), _nanmax(up[1], down[1])
 
 
+@njit
+def _min_time_gap_rows(args: np.ndarray) -> np.ndarray:
+    """min_time_gap1 on every row of ``args`` (N, 8) -> (N, 3)."""
+    out = np.empty((args.shape[0], 3))
+    for i in range(args.shape[0]):
+        a = args[i]
+        out[i, 0], out[i, 1], out[i, 2] = min_time_gap1(a[0], a[1], a[2], a[3], a[4], a[5],
+                                                        a[6], a[7])
+    return out
+
+
+@njit
+def _profile_rows(args: np.ndarray) -> np.ndarray:
+    """profile1 on every row of ``args`` (N, 9) -> (N, 6)."""
+    out = np.empty((args.shape[0], 6))
+    for i in range(args.shape[0]):
+        a = args[i]
+        p = profile1(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8])
+        for j in range(6):
+            out[i, j] = p[j]
+    return out
+
+
+def _rows(*arrays: np.ndarray) -> tuple[tuple[int, ...], np.ndarray]:
+    """The arrays broadcast to one shape (...) and stacked as rows (N, len(arrays))."""
+    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays))
+    return arrs[0].shape, np.stack([a.ravel() for a in arrs], axis=-1)
+
+
 def min_time_gap(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
                  vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
                  amax: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t_min, gap_lo, gap_hi), arrays (...) broadcast, by :func:`min_time_gap1`."""
-    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float)
-                                 for a in (x0, v0, x1, v1, vmin, vmax, amin, amax)))
-    shape = arrs[0].shape
-    rows = [min_time_gap1(*e) for e in zip(*(a.ravel().tolist() for a in arrs), strict=True)]
-    out = np.array(rows, dtype=float).reshape(*shape, 3) if rows else np.empty((*shape, 3))
+    shape, rows = _rows(x0, v0, x1, v1, vmin, vmax, amin, amax)
+    out = _min_time_gap_rows(rows).reshape(*shape, 3)
     return out[..., 0], out[..., 1], out[..., 2]
 
 
@@ -201,9 +259,6 @@ def profiles(T: np.ndarray, x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: 
              amax: np.ndarray) -> Profile:
     """``phase.profile`` for arrays broadcast to one shape (...), by
     :func:`profile1` per element."""
-    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float)
-                                 for a in (T, x0, v0, x1, v1, vmin, vmax, amin, amax)))
-    shape = arrs[0].shape
-    rows = [profile1(*e) for e in zip(*(a.ravel().tolist() for a in arrs), strict=True)]
-    out = np.array(rows, dtype=float).reshape(*shape, 6) if rows else np.empty((*shape, 6))
+    shape, rows = _rows(T, x0, v0, x1, v1, vmin, vmax, amin, amax)
+    out = _profile_rows(rows).reshape(*shape, 6)
     return Profile(*(out[..., i] for i in range(6)))
