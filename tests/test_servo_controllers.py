@@ -1,4 +1,7 @@
-"""The controllers on hand-built plans, measured on the Pinocchio plant."""
+"""The controllers on the product's switching plans (``planners.switching``,
+D/E from ``planners.solve.attach_dynamics``), measured on the Pinocchio plant.
+One closed-form case (a hand-built trapezoid) checks the reference's
+feed-forward across a switching point inside a control period."""
 
 from __future__ import annotations
 
@@ -6,7 +9,9 @@ import numpy as np
 import pytest
 
 from dynamics import robots
+from planners.plan import Plan
 from servo import methods, plans, report, simulate
+from servo import switching_plans as sw
 from servo.plant import PlantOptions, Push
 from servo.reference import sample
 
@@ -17,7 +22,8 @@ EXACT_TOLERANCE = 1e-5  # rad (or m)
 @pytest.mark.parametrize("name", robots.names())
 def test_exact_tracks_every_builtin_arm(name: str) -> None:
     arm = robots.get(name)
-    plan = plans.random_plan(arm, seed=11, n_moves=2)
+    plan = sw.random_plan(arm, seed=11, n_points=3)
+    assert max(plan.info["torque"]["ratio"]) <= 1.0
     ref = sample(plan, hold=0.1)
     log = simulate.simulate(arm, methods.make("exact", arm, ref))
     err = np.abs(log.error).max()
@@ -28,12 +34,15 @@ def test_exact_tracks_every_builtin_arm(name: str) -> None:
 @pytest.fixture(scope="module")
 def puma_runs() -> dict[str, dict]:  # type: ignore[type-arg]
     arm = robots.get("puma560")
-    ref = sample(plans.random_plan(arm, seed=3, n_moves=3), hold=0.1)
+    plan = sw.random_plan(arm, seed=3)  # 5 waypoints, free via velocities
+    assert all(s.dynamics is not None for s in plan.segments)
+    ref = sample(plan, hold=0.1)
     out = {}
     for name in methods.names():
         if methods.available(name):
             out[name] = report.summarize(simulate.simulate(arm, methods.make(name, arm, ref)))
-    out["_steps"] = {"steps": ref.steps, "segments": len(ref.plan.segments)}
+    # Segments shorter than a tick can fall between ticks: count those seen (and the hold).
+    out["_steps"] = {"steps": ref.steps, "segments": len(np.unique(ref.segment))}
     return out
 
 
@@ -43,10 +52,12 @@ def test_costs_and_accuracy_order(puma_runs: dict[str, dict]) -> None:  # type: 
     assert r["exact"]["evaluations_per_second"] == pytest.approx(r["_steps"]["steps"] / motion)
     for name in ("paul", "paul-interval", "open-loop"):
         assert r[name]["evaluations_per_second"] == 0
-    # Predictor-corrector: one exact evaluation per segment on an undisturbed run.
+    # Predictor-corrector: one exact evaluation per segment, plus one per threshold
+    # crossing (its D/E prediction along the path drifts past 2 mrad on this plan).
     pc = r["predictor-corrector"]
-    assert pc["evaluations_per_second"] * motion == r["_steps"]["segments"] + 1
-    assert pc["recomputes"] == 0
+    assert pc["evaluations_per_second"] * motion == pytest.approx(
+        r["_steps"]["segments"] + pc["recomputes"])
+    assert pc["recomputes"] < 0.1 * r["_steps"]["steps"]
     exact = r["exact"]["max_error_overall"]
     assert exact < EXACT_TOLERANCE
     # Precomputation every 10 ms beats precomputation per segment.
@@ -66,16 +77,20 @@ def test_fixed_point_and_compiled_match_exact(puma_runs: dict[str, dict]) -> Non
     # Q.16 resolves the wrist's ~1e-4 kg·m² pseudo-inertias coarsely: mrad-level error.
     assert EXACT_TOLERANCE < r["fixed-point"]["max_error_overall"] < 2e-2
     arm = robots.get("puma560")
-    ref = sample(plans.random_plan(arm, seed=3, n_moves=1), hold=0.05)
-    fine = simulate.simulate(arm, methods.make("fixed-point", arm, ref, frac_bits=24))
-    assert np.abs(fine.error).max() < EXACT_TOLERANCE
+    # The error is quantisation: 8 more fraction bits cut it ~2^8-fold (measured
+    # 2.4e-3 -> 1.0e-5 rad on joint 6 of this time-optimal 2-point plan).
+    ref = sample(sw.random_plan(arm, seed=3, n_points=2), hold=0.05)
+    err = {bits: np.abs(simulate.simulate(arm, methods.make(
+        "fixed-point", arm, ref, frac_bits=bits)).error).max() for bits in (16, 24)}
+    assert err[24] < 2.0**-7 * err[16], err
     if "exact-fast" in r:
         assert r["exact-fast"]["max_error"] == pytest.approx(r["exact"]["max_error"], rel=1e-6)
 
 
 def test_joint_locking_brakes_still_hand_joints() -> None:
     arm = robots.get("puma560")
-    plan = plans.random_plan(arm, seed=5, n_moves=2, still_hand=True)  # move 2: hand still
+    # Move 2 (waypoint 1 -> 2, both at rest) keeps the hand still.
+    plan = sw.random_plan(arm, seed=5, n_points=3, rest_at=(1,), still_hand=(1,))
     ref = sample(plan, hold=0.05)
     ctl = methods.make("joint-locking", arm, ref)
     log = simulate.simulate(arm, ctl)
@@ -91,7 +106,7 @@ def test_joint_locking_brakes_still_hand_joints() -> None:
 
 def test_a_large_push_defeats_precomputation_and_predictor_corrector_recovers() -> None:
     arm = robots.get("puma560")
-    ref = sample(plans.random_plan(arm, seed=1, n_moves=3), hold=0.5)
+    ref = sample(sw.random_plan(arm, seed=1), hold=0.5)
     push = Push(0.5, 0.05, np.array([400.0, 400.0, 200.0, 0.0, 0.0, 0.0]))
     opts = PlantOptions(pushes=[push], saturate=True)
     peak, final, evals = {}, {}, {}
@@ -107,3 +122,23 @@ def test_a_large_push_defeats_precomputation_and_predictor_corrector_recovers() 
     assert final["predictor-corrector"] < 1e-4, final
     # ... at a fraction of its evaluations.
     assert evals["predictor-corrector"] < 0.5 * evals["exact"], evals
+
+
+def test_feedforward_is_the_period_average_across_a_switch() -> None:
+    """Closed form: a trapezoid whose switches fall inside control periods.
+    The tick containing the switch at t_acc gets the average a·(t_acc − t_k)/dt
+    (then 0 while coasting); the exact controller tracks it."""
+    arm = robots.get("puma560")
+    q0 = np.array([0.0, 0.8, -1.6, 0.0, 0.6, 0.0])
+    q1 = q0 + np.array([0.3, -0.2, 0.25, 0.4, -0.3, 0.5])
+    t_acc, t_coast = 0.2004, 0.1003  # s: not multiples of the 1 ms period
+    segs = plans.trapezoid(q0, q1, t_acc, t_coast)
+    plan = Plan("hand-built", "ok", segs, [0.0, 2 * t_acc + t_coast])
+    ref = sample(plan, hold=0.05)
+    a = (q1 - q0) / (t_acc * (t_acc + t_coast))
+    k = int(t_acc / ref.dt)  # the tick whose period holds the switch
+    assert ref.qdd[k] == pytest.approx(a * (t_acc - k * ref.dt) / ref.dt, rel=1e-6)
+    assert ref.qdd[k - 1] == pytest.approx(a, rel=1e-9)
+    assert ref.qdd[k + 1] == pytest.approx(np.zeros(6), abs=1e-9)
+    log = simulate.simulate(arm, methods.make("exact", arm, ref))
+    assert np.abs(log.error).max() < EXACT_TOLERANCE

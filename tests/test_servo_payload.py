@@ -8,7 +8,7 @@ import pytest
 from dynamics import robots
 from dynamics.model import Body
 from servo import payload as sp
-from servo import plans
+from servo import switching_plans as sw
 from servo.reference import sample
 
 BLOCK = Body(2.0, np.array([0.0, 0.02, 0.1]), np.eye(3) * 2.0 * 0.1**2 / 6, name="block")
@@ -38,7 +38,8 @@ def test_identification_within_tolerance_under_noise(name: str) -> None:
 
 def test_error_grows_with_an_unknown_payload_and_recovers_after_update() -> None:
     arm = robots.get("puma560")
-    plan = plans.random_plan(arm, seed=2, n_moves=3, still_hand=False)
+    # A 5-waypoint switching plan that stops at waypoint 1, the pick point.
+    plan = sw.random_plan(arm, seed=2, rest_at=(1,))
     ref = sample(plan, hold=0.2)
     t_pick = plan.waypoint_times[1]
     light = Body(0.0027, np.array([0.0, 0.0, 0.05]), np.eye(3) * 1e-6, name="ball")
