@@ -16,27 +16,41 @@ duration T, aiming at the straight joint-space line between the waypoints:
 
 ``info["path_deviation"]`` measures the distance from the polyline.
 
-``synchronize`` builds the profiles with ``phase_scalar`` (plain floats,
-bit-identical) when there are at most ``phase_scalar.SCALAR_MAX``
-joint-segments, else with the array path.
-
 Free via velocities (and free via positions) are chosen by ``freevia.py``
 to minimise the total time; the plan is the union of all joints' switching
 points: contiguous segments of constant acceleration.
+
+Everything after the via choice is one compiled call
+(``segments.plan_arrays``: ``sync`` for the durations and profiles, then
+the segments and the path deviation); Python only wraps the arrays into
+``Segment`` s. ``follow_lead`` here is the numpy reference of
+``sync.follow_lead_row`` (tests compare the two).
 """
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 
-from planners import freevia, phase, phase_scalar
+from planners import freevia, jit, phase, segments, sync
 from planners.plan import Plan, Segment
 from planners.problem import Limits, Problem
 
 #: Switching times closer than this (relative to the segment duration) merge.
-MERGE_TOL = 1e-15
+MERGE_TOL = segments.MERGE_TOL
+#: Samples per waypoint segment for ``info["path_deviation"]``.
+DEVIATION_SAMPLES = 16
+
+
+def _limit_arrays(lim: Limits) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(vmin, vmax, amin, amax) (n,) as contiguous float64 (what the kernels
+    are compiled for; no copy when they already are)."""
+    return (np.ascontiguousarray(lim.min_velocity, dtype=np.float64),
+            np.ascontiguousarray(lim.max_velocity, dtype=np.float64),
+            np.ascontiguousarray(lim.min_acceleration, dtype=np.float64),
+            np.ascontiguousarray(lim.max_acceleration, dtype=np.float64))
 
 
 def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
@@ -55,38 +69,33 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     start = time.perf_counter()
     try:
         q, v, search = freevia.choose(problem, levels=levels)
-        durations, profiles = synchronize(q[:-1], v[:-1], q[1:], v[1:], problem.limits)
-        if not np.all(np.isfinite(durations)):
+        q = np.ascontiguousarray(q, dtype=np.float64)
+        v = np.ascontiguousarray(v, dtype=np.float64)
+        durations, _, t, d, x, xd, xdd, times, worst, rel = segments.plan_arrays(
+            q, v, *_limit_arrays(problem.limits), DEVIATION_SAMPLES)
+        if not all(math.isfinite(T) for T in durations.tolist()):
             raise FloatingPointError(f"non-finite segment durations {durations.tolist()}")
-        segments, times = _segments(q, v, durations, profiles)
-        deviation = path_deviation(profiles, q, v, durations)
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)
-    info: dict[str, object] = {"search": search, "path_deviation": deviation}
+    segs = [Segment(*row) for row in zip(t.tolist(), d.tolist(), x, xd, xdd, strict=True)]
+    if not segs:  # every waypoint equal and at rest: one empty segment
+        segs.append(Segment(0.0, 0.0, q[0].copy(), v[0].copy(), np.zeros(q.shape[1])))
+    info: dict[str, object] = {"search": search,
+                               "path_deviation": {"max": worst, "relative": rel}}
     if problem.torque_limits:
         info["note"] = "torque limits are not enforced by the switching planner"
-    return Plan("switching", "ok", segments, times, time.perf_counter() - start, "", info)
+    return Plan("switching", "ok", segs, times.tolist(), time.perf_counter() - start, "", info)
 
 
 def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
                 lim: Limits) -> tuple[np.ndarray, phase.Profile]:
-    """Common durations (K,) and every joint's profile (K, n) for K segments
-    between states (K, n)."""
-    args = (q0, v0, q1, v1, lim.min_velocity, lim.max_velocity, lim.min_acceleration,
-            lim.max_acceleration)
-    small = np.broadcast(q0, v0, q1, v1).size <= phase_scalar.SCALAR_MAX
-    if small:  # few joints x segments: plain floats (the same values)
-        t_min, gap_lo, gap_hi = phase_scalar.min_time_gap(*args)
-    else:
-        t_min, (gap_lo, gap_hi) = phase.min_time(*args), phase.infeasible_interval(*args)
-    T = phase.common_duration(t_min, gap_lo, gap_hi)
-    T_all = np.broadcast_to(T[..., None], t_min.shape)
-    if small:
-        prof = phase_scalar.profiles(T_all, *args)
-    else:
-        prof = phase.profile_from(phase.pieces(*args), T_all)
-    return T, follow_lead(prof, q0, v0, q1, v1, t_min, lim)
+    """Common durations (K,) s and every joint's profile (K, n) for K segments
+    between states (K, n) (compiled: ``sync.synchronize_arrays``)."""
+    a, b, c, d = (np.ascontiguousarray(x, dtype=np.float64)
+                  for x in np.broadcast_arrays(q0, v0, q1, v1))
+    T, prof = sync.synchronize_arrays(a, b, c, d, *_limit_arrays(lim))
+    return T, phase.Profile(*prof)
 
 
 def follow_lead(prof: phase.Profile, q0: np.ndarray, v0: np.ndarray, q1: np.ndarray,
@@ -126,60 +135,34 @@ def follow_lead(prof: phase.Profile, q0: np.ndarray, v0: np.ndarray, q1: np.ndar
                          scaled(prof.t2, of_lead(prof.t2)), scaled(prof.t3, of_lead(prof.t3)))
 
 
-def _states(prof: phase.Profile, k: int, x0: np.ndarray, v0: np.ndarray,
-            tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, qd, qdd on the next piece), (S, n) each, of waypoint segment k's
-    joints at local times tau (S,), integrating the profile exactly."""
-    tau = tau[:, None]
-    t1, t2, a1, a3, vc = prof.t1[k], prof.t2[k], prof.a1[k], prof.a3[k], prof.vc[k]
-    s1 = np.minimum(tau, t1)
-    s3 = np.maximum(tau - t1 - t2, 0.0)
-    x = (x0 + v0 * s1 + 0.5 * a1 * s1 * s1 + vc * np.clip(tau - t1, 0.0, t2)
-         + vc * s3 + 0.5 * a3 * s3 * s3)
-    v = np.where(tau <= t1, v0 + a1 * s1, vc + a3 * s3)
-    return x, v, np.where(tau < t1, a1, np.where(tau < t1 + t2, 0.0, a3))
-
-
-def _segments(q: np.ndarray, v: np.ndarray, durations: np.ndarray,
-              prof: phase.Profile) -> tuple[list[Segment], list[float]]:
-    """Constant-acceleration segments at the union of the joints' switches."""
-    segments: list[Segment] = []
-    times = [0.0]
-    t = 0.0
-    for k, T in enumerate(durations.tolist()):
-        switches = np.concatenate(([0.0], prof.t1[k], prof.t1[k] + prof.t2[k], [T]))
-        switches = np.unique(np.clip(switches, 0.0, T))
-        keep = np.diff(switches) > MERGE_TOL * max(T, 1e-300)  # drops rounding-level slivers
-        starts = switches[:-1][keep]
-        ends = np.append(starts[1:], T) if starts.size else starts
-        x, xd, _ = _states(prof, k, q[k], v[k], starts)
-        mid = (0.5 * (starts + ends))[:, None]
-        acc = np.where(mid < prof.t1[k], prof.a1[k],
-                       np.where(mid < prof.t1[k] + prof.t2[k], 0.0, prof.a3[k]))
-        if starts.size:
-            x[0], xd[0] = q[k], v[k]
-        for i, (a, b) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
-            segments.append(Segment(t + a, b - a, x[i], xd[i], acc[i]))
-        t += T
-        times.append(t)
-    if not segments:  # every waypoint equal and at rest: one empty segment
-        segments.append(Segment(0.0, 0.0, q[0].copy(), v[0].copy(), np.zeros(q.shape[1])))
-    return segments, times
-
-
 def path_deviation(prof: phase.Profile, q: np.ndarray, v: np.ndarray, durations: np.ndarray,
-                   samples: int = 16) -> dict[str, float]:
+                   samples: int = DEVIATION_SAMPLES) -> dict[str, float]:
     """Largest joint-space distance of the motion from the polyline through
     the waypoint positions q (W, n), sampled ``samples`` times per waypoint
     segment: ``max`` (rad or m) and ``relative`` (to the length of the
-    waypoint segment where it occurs)."""
-    worst, rel = 0.0, 0.0
-    for k, T in enumerate(durations.tolist()):
-        a, d = q[k], q[k + 1] - q[k]
-        pts, _, _ = _states(prof, k, q[k], v[k], np.linspace(0.0, T, samples))
-        length2 = float(d @ d)
-        s = np.clip((pts - a) @ d / length2, 0.0, 1.0) if length2 > 0 else np.zeros(samples)
-        dist = float(np.sqrt(np.max(np.sum((pts - a - s[:, None] * d) ** 2, axis=1))))
-        if dist > worst:
-            worst, rel = dist, dist / np.sqrt(length2) if length2 > 0 else 0.0
-    return {"max": worst, "relative": float(rel)}
+    waypoint segment where it occurs). Profiles (K, n), durations (K,) s."""
+    arr = np.ascontiguousarray(np.stack([prof.a1, prof.a3, prof.vc, prof.t1, prof.t2,
+                                         prof.t3]), dtype=np.float64)
+    worst, rel = segments.path_deviation_arrays(
+        np.ascontiguousarray(q, dtype=np.float64), np.ascontiguousarray(v, dtype=np.float64),
+        np.ascontiguousarray(durations, dtype=np.float64), arr, samples)
+    return {"max": worst, "relative": rel}
+
+
+@jit.on_warm_up
+def warm_up() -> None:
+    """Compile (or load) the kernels of the 2-point path: a tiny plan through
+    every public entry point."""
+    from dynamics import robots
+    from planners import problem as pb
+
+    arm = robots.get("puma560")
+    prob = pb.build(arm, [{"q": [0.0] * arm.dof, "qd": [0.1] * arm.dof},
+                          {"q": [0.5] * arm.dof, "qd": [-0.1] * arm.dof}])
+    p = plan(prob)
+    q = np.stack([w.q for w in prob.waypoints])
+    v = np.stack([w.qd for w in prob.waypoints])
+    T, prof = synchronize(q[:-1], v[:-1], q[1:], v[1:], prob.limits)
+    path_deviation(prof, q, v, T)
+    if not p.ok:
+        raise RuntimeError(f"switching warm-up plan failed: {p.reason}")
