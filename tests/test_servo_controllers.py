@@ -142,3 +142,23 @@ def test_feedforward_is_the_period_average_across_a_switch() -> None:
     assert ref.qdd[k + 1] == pytest.approx(np.zeros(6), abs=1e-9)
     log = simulate.simulate(arm, methods.make("exact", arm, ref))
     assert np.abs(log.error).max() < EXACT_TOLERANCE
+
+
+@pytest.mark.parametrize("name", robots.names())
+def test_switching_plans_carry_d_e_and_stay_within_effort(name: str) -> None:
+    """Against Pinocchio: every segment's D, E are M(q) and the nonlinear terms
+    at its start, and the torques 20 points per segment stay within effort."""
+    from dynamics import oracle
+
+    arm = robots.get(name)
+    pin = oracle.for_arm(arm)
+    plan = sw.random_plan(arm, seed=7)
+    for k, s in enumerate(plan.segments):
+        assert s.dynamics is not None
+        np.testing.assert_allclose(s.dynamics.D, pin.crba(s.q), atol=1e-9,
+                                   err_msg=f"{name} seed 7 segment {k}")
+        np.testing.assert_allclose(s.dynamics.E, pin.nle(s.q, s.qd), atol=1e-9,
+                                   err_msg=f"{name} seed 7 segment {k}")
+        for tau in np.linspace(0.0, s.duration, 20):
+            q, qd = s.state_at(tau)
+            assert np.all(np.abs(pin.rnea(q, qd, s.qdd)) <= arm.max_effort), (name, k, tau)
