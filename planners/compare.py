@@ -32,6 +32,7 @@ from scipy.spatial import cKDTree
 from dynamics import recurrence
 from dynamics.kinematics import hand_frame
 from dynamics.model import Arm
+from planners import compare_kernels, jit
 from planners.plan import Plan
 from planners.problem import Problem
 from planners.verify import VerifyReport, verify
@@ -125,17 +126,24 @@ def _sample_times(plan: Plan) -> np.ndarray:
 
 def deviations(plan: Plan, problem: Problem) -> dict[str, float]:
     """Joint (rad) and hand (m) deviation of an ok plan from its waypoint polyline."""
-    traj = plan.trajectory()
-    q = traj.at_time(_sample_times(plan))[0]
-    vertices = traj.at_time(np.asarray(plan.waypoint_times, float))[0]
+    times, when = _sample_times(plan), np.asarray(plan.waypoint_times, float)
+    if jit.ENABLED:
+        q, vertices = np.split(compare_kernels.positions(plan, np.concatenate([times, when])),
+                               [len(times)])
+    else:
+        traj = plan.trajectory()
+        q, vertices = traj.at_time(times)[0], traj.at_time(when)[0]
     s = np.linspace(0.0, 1.0, HAND_PATH_SAMPLES + 1)[:-1]
     dense = np.concatenate([a + s[:, None] * (b - a) for a, b in itertools.pairwise(vertices)]
                            + [vertices[-1:]])
-    # hand_state(...).position of both point sets in one batched call
-    both = hand_frame(problem.arm, np.concatenate([q, dense]))[..., :3, 3]
+    if jit.ENABLED:  # compiled: the same values (tests/test_compare.py)
+        both = compare_kernels.hand_points(problem.arm, np.concatenate([q, dense]))
+        far = compare_kernels.max_polyline_distance
+    else:  # hand_state(...).position of both point sets in one batched call
+        both = hand_frame(problem.arm, np.concatenate([q, dense]))[..., :3, 3]
+        far = max_polyline_distance
     hand, hand_path = both[:len(q)], both[len(q):]
-    return {"joint_deviation": max_polyline_distance(q, vertices),
-            "hand_deviation": max_polyline_distance(hand, hand_path)}
+    return {"joint_deviation": far(q, vertices), "hand_deviation": far(hand, hand_path)}
 
 
 def sampled_torques(arm: Arm, plan: Plan,

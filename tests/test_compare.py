@@ -175,3 +175,43 @@ def test_switching_deviations_match_a_dense_independent_grid() -> None:
     fine = float(np.max(_slow_polyline_distance(hand(dense), hand_line)))
     assert dev["hand_deviation"] <= fine + 1e-12
     assert dev["hand_deviation"] == pytest.approx(fine, rel=1e-3)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_compiled_max_distance_equals_every_segment(seed: int) -> None:
+    """The compiled early-break maximum (``compare_kernels``) is the all-segments
+    maximum: random walks with repeated vertices, points near and far."""
+    from planners import compare_kernels
+
+    rng = np.random.default_rng(100 + seed)
+    dim = (2, 3, 6)[seed % 3]
+    walk = np.cumsum(rng.normal(size=(200, dim)) * rng.choice([0.0, 0.01, 0.1], (200, 1)), 0)
+    walk[20:25] = walk[20]
+    for few in (walk[:2], walk[:5], walk):
+        points = few[rng.integers(0, len(few), 300)] + rng.normal(size=(300, dim)) * 0.05
+        ref = float(np.max(_slow_polyline_distance(points, few)))
+        got = compare_kernels.max_polyline_distance(points, few)
+        assert got == pytest.approx(ref, rel=1e-12, abs=1e-15), f"seed={seed} V={len(few)}"
+
+
+@pytest.mark.parametrize("name", ["puma560", "stanford", "ur5", "panda"])
+def test_compiled_hand_points_match_pinocchio(name: str) -> None:
+    """``compare_kernels.hand_points`` (tool-inwards products) against Pinocchio's hand
+    frame, on every built-in arm (the Stanford arm has a prismatic joint); and the
+    compiled positions against ``Trajectory.at_time``."""
+    from dynamics import oracle
+    from planners import compare_kernels
+
+    arm = robots.get(name)
+    rng = np.random.default_rng(7)
+    lo, hi = arm.min_position, arm.max_position
+    qs = lo + (hi - lo) * rng.random((20, arm.dof))
+    orc = oracle.for_arm(arm)
+    ref = np.array([np.asarray(orc.hand_transform(q))[:3, 3] for q in qs])
+    np.testing.assert_allclose(compare_kernels.hand_points(arm, qs), ref, atol=1e-12,
+                               err_msg=name)
+    prob = _problem()
+    plan = switching.plan(prob)
+    times = np.r_[compare._sample_times(plan), plan.waypoint_times, plan.duration + 1.0]
+    np.testing.assert_allclose(compare_kernels.positions(plan, times),
+                               plan.trajectory().at_time(times)[0], rtol=0, atol=1e-14)

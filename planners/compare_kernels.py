@@ -1,0 +1,238 @@
+"""Compiled kernels of the comparison (``planners.compare``): hand points and the
+largest distance of a point set from a polyline.
+
+Both are exact re-statements of the numpy reference in ``compare`` (the same
+formulas, evaluated point by point), compiled with ``planners.jit.njit``;
+``compare`` uses them when numba is enabled (``jit.ENABLED``) and the numpy
+path otherwise. tests/test_compare.py checks them against that path, against
+an all-segments reference and against Pinocchio's hand positions.
+
+- :func:`hand_points`: the hand point ``W_n · tool · (0, 0, 0, 1)`` for many
+  configurations, as matrix-vector products from the tool inwards
+  (``base · A_1(q_1) · … · A_n(q_n) · tool[:, 3]``; A_i = C0 + sin q Cs + cos q Cc
+  for a revolute joint, C0 + q Cs for a prismatic one: ``dynamics.model.Joint``).
+- :func:`max_polyline_distance`: ``max_p min_m dist(p, segment m)``, exact,
+  with the early break of Taha & Hanbury (2015) for directed Hausdorff
+  distances: points are visited from the largest upper bound down (the
+  distance to the segment a local walk along the polyline finds), a point's
+  scan of the segments stops as soon as it is nearer than the running maximum,
+  and the visit stops when no remaining upper bound exceeds it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import numpy as np
+
+from dynamics.model import Arm
+from planners import jit
+from planners.jit import njit, on_warm_up
+from planners.plan import Plan
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def _inline(fn: F) -> F:
+    """A helper compiled into its callers (numba ``inline="always"``): a call between
+    separately compiled functions costs ~50 ns here, more than the helper's work."""
+    if not jit.ENABLED:
+        return fn
+    import numba
+
+    return numba.njit(cache=True, nogil=True, inline="always")(fn)  # type: ignore[return-value]
+
+
+@njit
+def _hand_points(q: np.ndarray, c0: np.ndarray, cs: np.ndarray, cc: np.ndarray,
+                 revolute: np.ndarray, base: np.ndarray, tip: np.ndarray) -> np.ndarray:
+    """Hand points (P, 3) for configurations q (P, n); c0/cs/cc (n, 4, 4)."""
+    n_pts, n = q.shape
+    out = np.empty((n_pts, 3))
+    v = np.empty(3)
+    w = np.empty(3)
+    for p in range(n_pts):
+        v[0], v[1], v[2] = tip[0], tip[1], tip[2]
+        for i in range(n - 1, -1, -1):
+            x = q[p, i]
+            if revolute[i]:
+                s, c = math.sin(x), math.cos(x)
+                for r in range(3):
+                    acc = c0[i, r, 3] + s * cs[i, r, 3] + c * cc[i, r, 3]
+                    for k in range(3):
+                        acc += (c0[i, r, k] + s * cs[i, r, k] + c * cc[i, r, k]) * v[k]
+                    w[r] = acc
+            else:
+                for r in range(3):
+                    acc = c0[i, r, 3] + x * cs[i, r, 3]
+                    for k in range(3):
+                        acc += (c0[i, r, k] + x * cs[i, r, k]) * v[k]
+                    w[r] = acc
+            v[0], v[1], v[2] = w[0], w[1], w[2]
+        for r in range(3):
+            out[p, r] = base[r, 3] + base[r, 0] * v[0] + base[r, 1] * v[1] + base[r, 2] * v[2]
+    return out
+
+
+@njit
+def _positions(t0: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray,
+               qdd: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """q (T, n) at times (T,) s of the segments starting at t0 (S,), lasting
+    dur (S,), with states q, qd (S, n) and accelerations qdd (S, n):
+    ``Trajectory.at_time``'s positions (the end state from the end on)."""
+    n_seg, n = q.shape
+    last = n_seg - 1
+    end = t0[last] + dur[last]
+    out = np.empty((times.shape[0], n))
+    for i in range(times.shape[0]):
+        t = times[i]
+        lo, hi = 0, last  # the last k with t0[k] <= t (0 if none): searchsorted - 1
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            if t0[mid] <= t:
+                lo = mid
+            else:
+                hi = mid - 1
+        k = last if t >= end else lo
+        tau = dur[last] if t >= end else max(t - t0[k], 0.0)
+        for j in range(n):
+            out[i, j] = q[k, j] + qd[k, j] * tau + 0.5 * qdd[k, j] * tau * tau
+    return out
+
+
+def positions(plan: Plan, times: np.ndarray) -> np.ndarray:
+    """Positions (T, n) of an ok ``plan`` at ``times`` (T,) s >= 0:
+    ``plan.trajectory().at_time(times)[0]``."""
+    segs = plan.segments
+    return _positions(np.array([s.t for s in segs], dtype=float),
+                      np.array([s.duration for s in segs], dtype=float),
+                      np.array([s.q for s in segs], dtype=float),
+                      np.array([s.qd for s in segs], dtype=float),
+                      np.array([s.qdd for s in segs], dtype=float),
+                      np.ascontiguousarray(times, dtype=float))
+
+
+def _constants(arm: Arm) -> tuple[np.ndarray, ...]:
+    cached = getattr(arm, "_compare_constants", None)
+    if cached is None:
+        cached = (np.stack([j.C0 for j in arm.joints]), np.stack([j.Cs for j in arm.joints]),
+                  np.stack([j.Cc for j in arm.joints]),
+                  np.array([j.revolute for j in arm.joints]),
+                  np.ascontiguousarray(arm.base, dtype=float),
+                  np.ascontiguousarray(arm.tool[:, 3], dtype=float))
+        object.__setattr__(arm, "_compare_constants", cached)  # Arm is frozen; cache only
+    return cached
+
+
+def hand_points(arm: Arm, q: np.ndarray) -> np.ndarray:
+    """Hand points (P, 3) m of ``arm`` at configurations ``q`` (P, n): the
+    translation of ``dynamics.kinematics.hand_frame(arm, q)``."""
+    return _hand_points(np.ascontiguousarray(q, dtype=float), *_constants(arm))
+
+
+@_inline
+def _seg_dist2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
+               m: int) -> float:
+    """Squared distance of points[p] to segment a[m] + s d[m], s in [0, 1]."""
+    dim = points.shape[1]
+    dot = 0.0
+    for k in range(dim):
+        dot += (points[p, k] - a[m, k]) * d[m, k]
+    s = min(max(dot / dd[m], 0.0), 1.0)
+    r2 = 0.0
+    for k in range(dim):
+        r = points[p, k] - a[m, k] - s * d[m, k]
+        r2 += r * r
+    return r2
+
+
+@_inline
+def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
+              start: int, upper: float, floor: float) -> float:
+    """Squared distance of points[p] to its nearest segment, given the squared
+    distance ``upper`` to segment ``start``; stops early (returning a value
+    <= floor) once some segment is within ``floor``."""
+    n_seg = a.shape[0]
+    cmin = upper
+    for k in range(1, n_seg):
+        m = start + k
+        if m >= n_seg:
+            m -= n_seg
+        r2 = _seg_dist2(points, p, a, d, dd, m)
+        if r2 < cmin:
+            cmin = r2
+            if cmin <= floor:
+                break
+    return cmin
+
+
+@njit
+def _max_min_dist2(points: np.ndarray, a: np.ndarray, d: np.ndarray,
+                   dd: np.ndarray) -> float:
+    """max over points of the squared distance to the nearest segment (exact).
+
+    Pass 1, per point: walk from the previous point's segment to neighbouring
+    segments while they are nearer (left first, else right); that local
+    minimum is an upper bound. Pass 2: the exact distance of the point with the
+    largest bound (usually the answer), then of every point whose bound exceeds
+    the running maximum, each scan stopping once it is below that maximum.
+    (Written out in one function: inlined helpers that return tuples or write
+    arrays cost 3-4x here.)"""
+    n_pts, n_seg = points.shape[0], a.shape[0]
+    upper = np.empty(n_pts)
+    near = np.empty(n_pts, dtype=np.int64)
+    m, top = 0, 0
+    for p in range(n_pts):
+        best = _seg_dist2(points, p, a, d, dd, m)
+        start = m
+        while m > 0:
+            r2 = _seg_dist2(points, p, a, d, dd, m - 1)
+            if r2 >= best:
+                break
+            best = r2
+            m -= 1
+        if m == start:
+            while m + 1 < n_seg:
+                r2 = _seg_dist2(points, p, a, d, dd, m + 1)
+                if r2 >= best:
+                    break
+                best = r2
+                m += 1
+        upper[p] = best
+        near[p] = m
+        if best > upper[top]:
+            top = p
+    cmax = _nearest2(points, top, a, d, dd, near[top], upper[top], -1.0)
+    for p in range(n_pts):
+        if upper[p] > cmax and p != top:
+            cmin = _nearest2(points, p, a, d, dd, near[p], upper[p], cmax)
+            if cmin > cmax:
+                cmax = cmin
+    return cmax
+
+
+def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
+    """Largest distance of the points (P, d) from the polyline through vertices
+    (V >= 2, d); exact (``compare.max_polyline_distance``'s value)."""
+    v = np.asarray(vertices, dtype=float)
+    a = np.ascontiguousarray(v[:-1])
+    d = np.ascontiguousarray(v[1:] - v[:-1])
+    dd = np.maximum(np.einsum("md,md->m", d, d), 1e-300)
+    pts = np.ascontiguousarray(points, dtype=float)
+    if len(pts) == 0:
+        return 0.0
+    return math.sqrt(_max_min_dist2(pts, a, d, dd))
+
+
+@on_warm_up
+def _warm() -> None:
+    pts = np.array([[0.0, 1.0, 0.0], [1.0, 2.0, 0.5]])
+    max_polyline_distance(pts, np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 1.0, 0.0]]))
+    one = np.ones(1)
+    _positions(one * 0.0, one, np.zeros((1, 1)), np.zeros((1, 1)), np.ones((1, 1)),
+               np.array([0.0, 0.5, 1.0]))
+    eye = np.eye(4)[None]
+    _hand_points(np.zeros((2, 1)), eye, eye * 0.0, eye * 0.0, np.array([True]), np.eye(4),
+                 np.array([0.0, 0.0, 0.0, 1.0]))
