@@ -289,3 +289,22 @@ def test_scalar_min_time_and_gap_equal_the_array_path() -> None:
         bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))))
         assert bad.size == 0, (f"{name}: array {a[bad[0]]!r} scalar {b[bad[0]]!r} at "
                                f"{_fmt(case, int(bad[0]))}")
+
+
+def test_scalar_kernels_are_callable_from_compiled_code() -> None:
+    """profile1 and min_time_gap1 compile inside other njit code (the free-via
+    search calls them there) and agree with phase.py there too."""
+    from planners.jit import ENABLED, njit
+
+    @njit
+    def both(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
+             amin: float, amax: float) -> tuple[float, float, float, float]:
+        t, lo, hi = phase_scalar.min_time_gap1(x0, v0, x1, v1, vmin, vmax, amin, amax)
+        T = hi if lo < 1.3 * t < hi else 1.3 * t
+        return T, phase_scalar.profile1(T, x0, v0, x1, v1, vmin, vmax, amin, amax)[2], lo, hi
+
+    args = (0.0, 1.0, 0.2, 1.0, -2.0, 2.0, -1.0, 1.0)  # a case with a gap
+    T, vc, lo, hi = both(*args)
+    assert (lo, hi) == tuple(float(x) for x in phase.infeasible_interval(*args))
+    assert vc == float(phase.profile(T, *args).vc)
+    assert hasattr(phase_scalar.profile1, "py_func") == ENABLED  # compiled when numba is on

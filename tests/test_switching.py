@@ -221,3 +221,105 @@ def test_soak_regressions(seed: list[int]) -> None:
     req = random_request(np.random.default_rng(seed))
     ok, msg, _ = run_request(req)
     assert ok, msg
+
+
+def _random_segments(rng: np.random.Generator, K: int, n: int
+                     ) -> tuple[tuple[np.ndarray, ...], pb.Limits]:
+    """K random segments (K, n): nonzero and zero boundary velocities,
+    asymmetric limits, tiny and zero moves, velocities proportional to the
+    move (the follow-the-lead case), equal same-sign velocities (gaps)."""
+    vmax = rng.uniform(0.5, 3, n)
+    vmin = -vmax * rng.uniform(0.3, 1.5, n)
+    amax = rng.uniform(0.5, 10, n)
+    amin = -amax * rng.uniform(0.3, 1.5, n)
+    lim = pb.Limits(np.full(n, -10.0), np.full(n, 10.0), vmin, vmax, amin, amax, np.ones(n))
+    q0 = rng.uniform(-2, 2, (K, n))
+    D = rng.normal(0, 1, (K, n)) * rng.choice([0.0, 1e-9, 1e-3, 0.1, 1, 3], (K, 1))
+    v0 = 0.9 * rng.uniform(vmin, vmax, (K, n))
+    v1 = 0.9 * rng.uniform(vmin, vmax, (K, n))
+    kind = rng.integers(0, 6, K)[:, None]
+    v0 = np.where(kind == 1, 0.0, v0)  # rest to rest
+    v1 = np.where(kind == 1, 0.0, v1)
+    scale = 0.5 * np.min(np.minimum(vmax, -vmin)) / (np.abs(D).max(axis=1, keepdims=True)
+                                                    + 1e-300)
+    prop = (kind == 2) | (kind == 5)
+    v0 = np.where(prop, D * scale * rng.uniform(0, 1, (K, 1)), v0)  # proportional
+    v1 = np.where(prop, D * scale * rng.uniform(0, 1, (K, 1)), v1)
+    near = 1 + rng.normal(0, 1, (K, n)) * rng.choice([1e-15, 1e-12, 1e-10, 1e-8], (K, 1))
+    v0 = np.where(kind == 5, v0 * near, v0)  # nearly proportional: the tolerance decides
+    v1 = np.where(kind == 3, v0, v1)  # equal velocities: gaps for tiny moves
+    D = np.where(kind == 3, D * 1e-3, D)
+    return (q0, v0, q0 + D, v1), lim
+
+
+def _numpy_synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
+                       lim: pb.Limits) -> tuple[np.ndarray, phase.Profile]:
+    """The vectorised reference: phase.py's numpy closed forms and profiles,
+    then switching.follow_lead (numpy)."""
+    args = (q0, v0, q1, v1, lim.min_velocity, lim.max_velocity, lim.min_acceleration,
+            lim.max_acceleration)
+    t_min, (lo, hi) = phase.min_time(*args), phase.infeasible_interval(*args)
+    T = phase.common_duration(t_min, lo, hi)
+    prof = phase.profile_from(phase.pieces(*args), np.broadcast_to(T[:, None], t_min.shape))
+    return T, switching.follow_lead(prof, q0, v0, q1, v1, t_min, lim)
+
+
+@pytest.mark.parametrize("seed", [31, 32, 33])
+def test_compiled_synchronize_equals_numpy_reference(seed: int) -> None:
+    """switching.synchronize (compiled: sync.synchronize_arrays) gives the
+    numpy reference's durations and profiles bit for bit on 3000 random
+    6-joint segments per seed."""
+    rng = np.random.default_rng(seed)
+    (q0, v0, q1, v1), lim = _random_segments(rng, 3000, 6)
+    dur_ref, ref = _numpy_synchronize(q0, v0, q1, v1, lim)
+    dur, got = switching.synchronize(q0, v0, q1, v1, lim)
+
+    def where(k: int) -> str:
+        return (f"segment {k}: q0={q0[k].tolist()}, v0={v0[k].tolist()}, q1={q1[k].tolist()}, "
+                f"v1={v1[k].tolist()}, vmin={lim.min_velocity.tolist()}, "
+                f"vmax={lim.max_velocity.tolist()}, amin={lim.min_acceleration.tolist()}, "
+                f"amax={lim.max_acceleration.tolist()}")
+
+    bad = np.flatnonzero(dur != dur_ref)
+    assert bad.size == 0, f"T {dur[bad[0]]!r} vs {dur_ref[bad[0]]!r}, {where(int(bad[0]))}"
+    for name in ("a1", "a3", "vc", "t1", "t2", "t3"):
+        a, b = getattr(ref, name), getattr(got, name)
+        rows = np.flatnonzero(np.any(~((a == b) | (np.isnan(a) & np.isnan(b))), axis=1))
+        assert rows.size == 0, (f"{name}: numpy {a[rows[0]].tolist()} compiled "
+                                f"{b[rows[0]].tolist()}, {where(int(rows[0]))}")
+    lim_a = (lim.min_acceleration, lim.max_acceleration)
+    scaled = ~np.isin(got.a1, lim_a) & (got.t1 > 0)
+    assert scaled.sum() > 100  # follow_lead scaled many joints' profiles
+    assert np.any(dur > np.max(phase.min_time(q0, v0, q1, v1, lim.min_velocity, lim.max_velocity,
+                                            *lim_a), axis=1))  # some durations skip a gap
+
+
+def test_two_point_plans_verify_and_switch_where_the_profiles_do() -> None:
+    """2000 seeded 2-point problems (nonzero boundary velocities, random
+    limits, four arms): every plan verifies at 1e-9, its segments start at
+    the union of the joints' switching times (from the numpy reference) and
+    its duration is the reference's common duration."""
+    failures = []
+    for k in range(2000):
+        rng = np.random.default_rng([4242, k])
+        req = random_request(rng)
+        req["waypoints"] = [req["waypoints"][0], req["waypoints"][-1]]
+        arm = robots.get(req["robot"])
+        prob = pb.build(arm, req["waypoints"], req["limits"],
+                        velocity_scaling=req["velocity_scaling"],
+                        acceleration_scaling=req["acceleration_scaling"])
+        plan = switching.plan(prob)
+        rep = verify(plan, prob, 1e-9)
+        a, b = prob.waypoints
+        T, prof = _numpy_synchronize(a.q[None], a.qd[None], b.q[None], b.qd[None], prob.limits)
+        want = np.unique(np.clip(np.concatenate(([0.0], prof.t1[0], prof.t1[0] + prof.t2[0])),
+                                 0.0, T[0]))
+        want = want[np.diff(np.append(want, T[0])) > 1e-15 * T[0]] if T[0] > 0 else want[:1]
+        starts = np.array([s.t for s in plan.segments])
+        if not (rep.ok and plan.duration == pytest.approx(T[0], rel=1e-15, abs=1e-300)
+                and starts.shape == want.shape and np.allclose(starts, want, rtol=1e-15,
+                                                               atol=0)):
+            failures.append(f"[4242, {k}]: {rep.violations} duration {plan.duration!r} vs "
+                            f"{T[0]!r}, starts {starts.tolist()} vs {want.tolist()}\n"
+                            f"{json.dumps(req)}")
+    assert not failures, "\n".join(failures[:3])
