@@ -1,0 +1,150 @@
+"""Candidate states of the free-via search (compiled with numba).
+
+Every via w gets, per joint j, up to m candidate states (X[w, :, j],
+V[w, :, j]); ``count[w, j]`` says how many are used (1 at the start, the
+goal and a via whose components are all given). Candidate 0 is the current
+state where it is a candidate at all, so the current solution is always one
+chain of the grid and a level never gets worse.
+
+- free velocity: the current one, rest, then an even grid over the part of
+  the velocity window at that position (``problem.velocity_window``: within
+  the bounds and brakable inside the position limits) that lies within
+  +-width of the window around the current velocity;
+- free position (velocity given): the current one, the neighbours'
+  positions, then a grid over the position range (+-width around the
+  current), each clipped to where the given velocity can still brake;
+- both free: the current state, then the states the joint passes when it
+  ignores the via (:func:`passing`: its own profile from the previous to
+  the next waypoint) with the two segments' durations scaled by
+  (1 + width d0, 1 + width d1) for the steps (d0, d1) in ``splits``.
+
+Units: rad or m, rad/s or m/s, s. Arrays (W, m, n), W waypoints, n joints.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planners.jit import njit
+from planners.phase_scalar import min_time_gap1, profile1
+
+
+@njit
+def window(x: float, xlo: float, xhi: float, vmin: float, vmax: float, amin: float,
+           amax: float) -> tuple[float, float]:
+    """(lo, hi) velocity allowed at position x: ``problem.velocity_window`` for one joint."""
+    up = max(xhi - x, 0.0)
+    down = max(x - xlo, 0.0)
+    hi = min(min(vmax, math.sqrt(-2.0 * amin * up)), math.sqrt(2.0 * amax * down))
+    lo = max(max(vmin, -math.sqrt(2.0 * amax * down)), -math.sqrt(-2.0 * amin * up))
+    return lo, max(lo, hi)
+
+
+@njit
+def grid_value(i: int, count: int, center: float, lo: float, hi: float,
+               width: float) -> float:
+    """Point i of ``count`` evenly spaced over [lo, hi] narrowed to +-width*(hi - lo)
+    around center (the centre itself when count == 1)."""
+    half = width * (hi - lo)
+    a = max(lo, center - half)
+    b = min(hi, center + half)
+    if count <= 1:
+        return min(max(center, a), b)
+    return a + (b - a) * (i / (count - 1))
+
+
+@njit
+def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
+            vmin: float, vmax: float, amin: float, amax: float) -> tuple[float, float]:
+    """The state (x, v) a joint passes at the fraction t0 / (t0 + t1) of its
+    own profile from (x0, v0) to (x1, v1) of duration t0 + t1 (at least its
+    minimum time, pushed past its gap)."""
+    span = t0 + t1
+    t_min, lo, hi = min_time_gap1(x0, v0, x1, v1, vmin, vmax, amin, amax)
+    T = max(t_min, span)
+    if lo < T < hi:
+        T = hi
+    if not math.isfinite(T):
+        return x0, v0
+    tau = T * (t0 / span) if span > 0 else 0.0
+    a1, a3, vc, p1, p2, p3 = profile1(T, x0, v0, x1, v1, vmin, vmax, amin, amax)
+    s1 = min(tau, p1)
+    s2 = min(max(tau - p1, 0.0), p2)
+    s3 = min(max(tau - p1 - p2, 0.0), p3)
+    x = x0 + v0 * s1 + 0.5 * a1 * s1 * s1 + vc * (s2 + s3) + 0.5 * a3 * s3 * s3
+    v = v0 + a1 * s1 if tau <= p1 else vc + a3 * s3
+    return x, v
+
+
+@njit
+def _velocity_only(X: np.ndarray, V: np.ndarray, w: int, j: int, m: int, width: float,
+                   lim: np.ndarray) -> None:
+    x = X[w, 0, j]
+    lo, hi = window(x, lim[0, j], lim[1, j], lim[2, j], lim[3, j], lim[4, j], lim[5, j])
+    vk = min(max(V[w, 0, j], lo), hi)
+    V[w, 1, j] = min(max(0.0, lo), hi)
+    for i in range(2, m):
+        V[w, i, j] = grid_value(i - 2, m - 2, vk, lo, hi, width)
+        X[w, i, j] = x
+    X[w, 1, j] = x
+
+
+@njit
+def _position_only(q: np.ndarray, X: np.ndarray, V: np.ndarray, w: int, j: int, m: int,
+                   width: float, lim: np.ndarray) -> None:
+    vk = V[w, 0, j]
+    # where velocity vk can brake inside the position limits
+    lo = lim[0, j] + vk * vk / (2.0 * lim[5, j])
+    hi = max(lo, lim[1, j] + vk * vk / (2.0 * lim[4, j]))
+    xk = X[w, 0, j]
+    X[w, 1, j] = min(max(q[w - 1, j], lo), hi)
+    X[w, 2, j] = min(max(q[w + 1, j], lo), hi)
+    for i in range(3, m):
+        X[w, i, j] = grid_value(i - 3, m - 3, xk, lo, hi, width)
+    for i in range(1, m):
+        V[w, i, j] = vk
+
+
+@njit
+def _both(q: np.ndarray, v: np.ndarray, seg: np.ndarray, X: np.ndarray, V: np.ndarray,
+          w: int, j: int, m: int, width: float, lim: np.ndarray, splits: np.ndarray) -> None:
+    for i in range(1, m):
+        d = splits[(i - 1) % splits.shape[0]]
+        t0 = seg[w - 1] * max(1.0 + width * d[0], 0.05)
+        t1 = seg[w] * max(1.0 + width * d[1], 0.05)
+        x, vv = passing(q[w - 1, j], v[w - 1, j], q[w + 1, j], v[w + 1, j], t0, t1,
+                        lim[2, j], lim[3, j], lim[4, j], lim[5, j])
+        x = min(max(x, lim[0, j]), lim[1, j])
+        lo, hi = window(x, lim[0, j], lim[1, j], lim[2, j], lim[3, j], lim[4, j], lim[5, j])
+        X[w, i, j], V[w, i, j] = x, min(max(vv, lo), hi)
+
+
+@njit
+def candidates(q: np.ndarray, v: np.ndarray, seg: np.ndarray, free_q: np.ndarray,
+               free_v: np.ndarray, lim: np.ndarray, width: float, m: int,
+               splits: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(X, V, count): candidate positions and velocities (W, m, n) around the
+    current waypoint states q, v (W, n) with segment times seg (W - 1,); lim
+    (6, n) = position, velocity, acceleration bounds (min, max)."""
+    W, n = q.shape
+    X = np.empty((W, m, n))
+    V = np.empty((W, m, n))
+    count = np.ones((W, n), dtype=np.int64)
+    for w in range(W):
+        for j in range(n):
+            X[w, :, j] = q[w, j]
+            V[w, :, j] = v[w, j]
+    for w in range(1, W - 1):
+        for j in range(n):
+            if free_q[w, j] and free_v[w, j]:
+                _both(q, v, seg, X, V, w, j, m, width, lim, splits)
+            elif free_v[w, j]:
+                _velocity_only(X, V, w, j, m, width, lim)
+            elif free_q[w, j]:
+                _position_only(q, X, V, w, j, m, width, lim)
+            else:
+                continue
+            count[w, j] = m
+    return X, V, count
