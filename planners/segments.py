@@ -9,8 +9,8 @@ shorter than ``MERGE_TOL`` x T merged into the segment before), each with
 the exact state of the profile at its start (the waypoint's own state at
 k's start) and the acceleration in force at its middle.
 
-Arrays out: segment starts ``t`` and durations (S,) s, positions,
-velocities, accelerations (S, n), waypoint times (W,) s.
+Arrays out: segment starts and durations (2, S) s, positions, velocities,
+accelerations (3, S, n), waypoint times (W,) s.
 """
 
 from __future__ import annotations
@@ -64,14 +64,15 @@ def _switches(prof: np.ndarray, k: int, T: float) -> np.ndarray:
 
 @njit
 def segment_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                              np.ndarray]:
-    """(t (S,), duration (S,), q (S, n), qd (S, n), qdd (S, n), waypoint
-    times (W,)) of the plan's constant-acceleration segments."""
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(starts and durations (2, S) s, q, qd, qdd (3, S, n), waypoint times
+    (W,) s) of the plan's constant-acceleration segments."""
     K, n = T.shape[0], q.shape[1]
     cap = K * (2 * n + 1)
-    t_out, d_out = np.empty(cap), np.empty(cap)
-    x_out, v_out, a_out = np.empty((cap, n)), np.empty((cap, n)), np.empty((cap, n))
+    td = np.empty((2, cap))
+    states = np.empty((3, cap, n))
+    t_out, d_out = td[0], td[1]
+    x_out, v_out, a_out = states[0], states[1], states[2]
     times = np.empty(K + 1)
     times[0] = 0.0
     t, S = 0.0, 0
@@ -101,7 +102,7 @@ def segment_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.ndarray
             S += 1
         t += Tk
         times[k + 1] = t
-    return t_out[:S], d_out[:S], x_out[:S], v_out[:S], a_out[:S], times
+    return td[:, :S], states[:, :S], times
 
 
 @njit
@@ -140,12 +141,12 @@ def path_deviation_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.
 @njit
 def plan_arrays(q: np.ndarray, v: np.ndarray, vmin: np.ndarray, vmax: np.ndarray,
                 amin: np.ndarray, amax: np.ndarray, samples: int
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                           np.ndarray, np.ndarray, np.ndarray, float, float]:
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, float]:
     """Everything of ``switching.plan`` after the via choice in one call, through
-    waypoint states q, v (W, n): (durations (K,), profiles (6, K, n), the
-    :func:`segment_arrays`, path deviation max and relative)."""
+    waypoint states q, v (W, n): (durations (K,), segment starts and
+    durations (2, S), segment q, qd, qdd (3, S, n), waypoint times (W,), path
+    deviation max and relative). Few arrays: each one returned costs a box."""
     T, prof = synchronize_arrays(q[:-1], v[:-1], q[1:], v[1:], vmin, vmax, amin, amax)
-    t, d, x, xd, xdd, times = segment_arrays(q, v, T, prof)
+    td, states, times = segment_arrays(q, v, T, prof)
     worst, rel = path_deviation_arrays(q, v, T, prof, samples)
-    return T, prof, t, d, x, xd, xdd, times, worst, rel
+    return T, td, states, times, worst, rel

@@ -71,14 +71,15 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
         q, v, search = freevia.choose(problem, levels=levels)
         q = np.ascontiguousarray(q, dtype=np.float64)
         v = np.ascontiguousarray(v, dtype=np.float64)
-        durations, _, t, d, x, xd, xdd, times, worst, rel = segments.plan_arrays(
+        durations, td, states, times, worst, rel = segments.plan_arrays(
             q, v, *_limit_arrays(problem.limits), DEVIATION_SAMPLES)
         if not all(math.isfinite(T) for T in durations.tolist()):
             raise FloatingPointError(f"non-finite segment durations {durations.tolist()}")
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)
-    segs = [Segment(*row) for row in zip(t.tolist(), d.tolist(), x, xd, xdd, strict=True)]
+    t, d = td.tolist()
+    segs = [Segment(*row) for row in zip(t, d, *states, strict=True)]
     if not segs:  # every waypoint equal and at rest: one empty segment
         segs.append(Segment(0.0, 0.0, q[0].copy(), v[0].copy(), np.zeros(q.shape[1])))
     info: dict[str, object] = {"search": search,
