@@ -109,6 +109,13 @@ def velocity_window(x: np.ndarray, limits: Limits, forward: bool = True,
 
 def _vector(value: object, n: int, pointer: str, allow_none: bool) -> np.ndarray:
     """A length-n list of finite numbers (None -> NaN if allowed)."""
+    if (type(value) is list and len(value) == n
+            and all(type(x) is float or (x is None and allow_none) for x in value)):
+        out = np.array(value, dtype=float)  # the common case at once (None -> NaN)
+        finite = np.isfinite(out)
+        if finite.all() or all(f or x is None for f, x in zip(finite.tolist(), value,
+                                                            strict=True)):
+            return out  # else: the item by item checks below say what is wrong
     if not isinstance(value, list | tuple | np.ndarray):
         raise InvalidRequest(f"{pointer} must be a list of {n} numbers", pointer=pointer,
                              value=repr(value)[:80], expected=n)
@@ -239,27 +246,36 @@ def _waypoint(arm: Arm, raw: object, i: int, last: int,
     return Waypoint(q, qd)
 
 
+def _clip(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """``np.clip`` (NaN stays NaN) without its dispatch cost."""
+    return np.minimum(np.maximum(x, lo), hi)
+
+
 def _check_waypoint(wp: Waypoint, lim: Limits, i: int, last: int) -> None:
-    """Position limits, velocity limits, braking (InvalidRequest/InfeasibleProblem)."""
+    """Position limits, velocity limits, braking (InvalidRequest/InfeasibleProblem);
+    the first bad joint is reported (its position before its velocity)."""
     where = f"/waypoints/{i}"
     span = np.maximum(1.0, np.abs(lim.max_position) + np.abs(lim.min_position))
-    for j in range(lim.dof):
-        x, v = wp.q[j], wp.qd[j]
-        if not np.isnan(x) and not (lim.min_position[j] - INPUT_TOL * span[j] <= x
-                                    <= lim.max_position[j] + INPUT_TOL * span[j]):
+    q, qd = wp.q, wp.qd
+    pos_bad = ~np.isnan(q) & ~((lim.min_position - INPUT_TOL * span <= q)
+                               & (q <= lim.max_position + INPUT_TOL * span))
+    vel_bad = ~np.isnan(qd) & ~((lim.min_velocity * (1 + INPUT_TOL) <= qd)
+                                & (qd <= lim.max_velocity * (1 + INPUT_TOL)))
+    if pos_bad.any() or vel_bad.any():
+        j = int(np.argmax(pos_bad | vel_bad))
+        x, v = q[j], qd[j]
+        if pos_bad[j]:
             limit = lim.min_position[j] if x < lim.min_position[j] else lim.max_position[j]
             raise InvalidRequest(f"waypoint {i} joint {j}: position {x} is outside the limits "
                                  f"[{lim.min_position[j]}, {lim.max_position[j]}]",
                                  pointer=f"{where}/q/{j}", waypoint=i, joint=j, value=float(x),
                                  limit=float(limit))
-        if not np.isnan(v) and not (lim.min_velocity[j] * (1 + INPUT_TOL) <= v
-                                    <= lim.max_velocity[j] * (1 + INPUT_TOL)):
-            limit = lim.min_velocity[j] if v < 0 else lim.max_velocity[j]
-            raise InvalidRequest(f"waypoint {i} joint {j}: velocity {v} is outside the limits "
-                                 f"[{lim.min_velocity[j]}, {lim.max_velocity[j]}]",
-                                 pointer=f"{where}/qd/{j}", waypoint=i, joint=j, value=float(v),
-                                 limit=float(limit))
-    x = np.clip(wp.q, lim.min_position, lim.max_position)
+        limit = lim.min_velocity[j] if v < 0 else lim.max_velocity[j]
+        raise InvalidRequest(f"waypoint {i} joint {j}: velocity {v} is outside the limits "
+                             f"[{lim.min_velocity[j]}, {lim.max_velocity[j]}]",
+                             pointer=f"{where}/qd/{j}", waypoint=i, joint=j, value=float(v),
+                             limit=float(limit))
+    x = _clip(wp.q, lim.min_position, lim.max_position)
     if np.any(np.isnan(x)):  # free position, given velocity: the best position for braking
         b, a = -lim.min_acceleration, lim.max_acceleration
         best = (b * lim.max_position + a * lim.min_position) / (a + b)
@@ -297,10 +313,9 @@ def build(arm: Arm, waypoints: list[dict[str, Any]], limits: dict[str, Any] | No
     for i, raw in enumerate(waypoints):
         wp = _waypoint(arm, raw, i, last, near)
         _check_waypoint(wp, lim, i, last)
-        wp = Waypoint(np.where(np.isnan(wp.q), wp.q,
-                               np.clip(wp.q, lim.min_position, lim.max_position)),
-                      np.where(np.isnan(wp.qd), wp.qd,
-                               np.clip(wp.qd, lim.min_velocity, lim.max_velocity)))
+        # within the limits (the input tolerance allows rounding past them); NaN stays
+        wp = Waypoint(_clip(wp.q, lim.min_position, lim.max_position),
+                      _clip(wp.qd, lim.min_velocity, lim.max_velocity))
         out.append(wp)
         near = np.where(np.isnan(wp.q), near if near is not None else 0.5 * (
             lim.min_position + lim.max_position), wp.q)

@@ -65,21 +65,22 @@ def _floats(a: np.ndarray) -> list[Any]:
 
 def plan_to_dict(plan: Plan, verification: dict[str, Any] | None = None,
                  torque: dict[str, list[float]] | None = None) -> dict[str, Any]:
+    """One method's entry of the plan response: every field of
+    ``service.schemas.MethodPlan`` (and ``SegmentOut``) in the model's order, None
+    where absent, so the dict's JSON is the validated model's JSON."""
     segs = []
     for s in plan.segments:
-        d: dict[str, Any] = {"t": float(s.t), "duration": float(s.duration), "q": _floats(s.q),
-                             "qd": _floats(s.qd), "qdd": _floats(s.qdd)}
-        if s.dynamics is not None:
-            d["dynamics"] = {"D": _floats(s.dynamics.D), "E": _floats(s.dynamics.E)}
-        segs.append(d)
-    out: dict[str, Any] = {
+        dyn = None if s.dynamics is None else {"D": _floats(s.dynamics.D),
+                                               "E": _floats(s.dynamics.E)}
+        segs.append({"t": float(s.t), "duration": float(s.duration), "q": _floats(s.q),
+                     "qd": _floats(s.qd), "qdd": _floats(s.qdd), "dynamics": dyn})
+    solver_status = plan.info.get("solver_status")
+    return {
         "status": plan.status, "reason": plan.reason, "duration": plan.duration,
         "waypoint_times": [float(t) for t in plan.waypoint_times], "segments": segs,
-        "compute_time": float(plan.compute_time), "info": jsonable(plan.info),
-        "verification": verification, "torque": torque}
-    if "solver_status" in plan.info:
-        out["solver_status"] = str(plan.info["solver_status"])
-    return out
+        "compute_time": float(plan.compute_time),
+        "solver_status": None if solver_status is None else str(solver_status),
+        "verification": verification, "torque": torque, "info": jsonable(plan.info)}
 
 
 def build_problem(arm: Arm, request: dict[str, Any]) -> problem.Problem:

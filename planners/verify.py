@@ -39,11 +39,12 @@ class VerifyReport:
 
 
 def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
-    t = np.array([s.t for s in plan.segments], dtype=float)
-    dur = np.array([s.duration for s in plan.segments], dtype=float)
-    q = np.array([np.asarray(s.q, dtype=float) for s in plan.segments])
-    qd = np.array([np.asarray(s.qd, dtype=float) for s in plan.segments])
-    qdd = np.array([np.asarray(s.qdd, dtype=float) for s in plan.segments])
+    segs = plan.segments
+    t = np.array([s.t for s in segs], dtype=float)
+    dur = np.array([s.duration for s in segs], dtype=float)
+    q = np.array([s.q for s in segs], dtype=float)
+    qd = np.array([s.qd for s in segs], dtype=float)
+    qdd = np.array([s.qdd for s in segs], dtype=float)
     return t, dur, q, qd, qdd
 
 
@@ -54,11 +55,12 @@ def _excess(values: np.ndarray, lo: np.ndarray, hi: np.ndarray,
                       np.maximum(lo - values, 0.0) / scale_lo)
 
 
-def _state(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
-           when: float) -> tuple[np.ndarray, np.ndarray]:
-    """(q, qd) at time ``when`` by exact integration of the segment holding it."""
-    k = int(np.clip(np.searchsorted(t, when, side="right") - 1, 0, len(t) - 1))
-    tau = min(max(when - t[k], 0.0), dur[k])
+def _states(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+            when: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(q, qd), (W, n) each, at times ``when`` (W,) by exact integration of the
+    segment holding each time (the first or last segment outside the plan)."""
+    k = np.clip(np.searchsorted(t, when, side="right") - 1, 0, len(t) - 1)
+    tau = np.minimum(np.maximum(when - t[k], 0.0), dur[k])[:, None]
     return q[k] + qd[k] * tau + 0.5 * qdd[k] * tau * tau, qd[k] + qdd[k] * tau
 
 
@@ -137,15 +139,15 @@ def _waypoints(plan: Plan, problem: Problem, arrays: tuple[np.ndarray, ...],
             np.diff(times) < 0):
         msgs.append("waypoint times do not run from 0 to the plan's end in order")
         return np.inf
-    worst = 0.0
-    for i, (wp, when) in enumerate(zip(wps, times, strict=True)):
-        x, v = _state(t, dur, q, qd, qdd, float(when))
-        ex = np.where(np.isnan(wp.q), 0.0, np.abs(x - wp.q) / pos_scale)
-        ev = np.where(np.isnan(wp.qd), 0.0, np.abs(v - wp.qd) / vel_scale)
-        err = float(max(ex.max(), ev.max()))
-        if err > tol:
-            j = int(np.argmax(np.maximum(ex, ev)))
-            msgs.append(f"waypoint {i} missed at t = {when:.9g}: joint {j} at "
-                        f"({x[j]:.12g}, {v[j]:.12g}), wanted ({wp.q[j]:.12g}, {wp.qd[j]:.12g})")
-        worst = max(worst, err)
-    return worst
+    x, v = _states(t, dur, q, qd, qdd, np.asarray(times, dtype=float))
+    want_q = np.array([wp.q for wp in wps])
+    want_qd = np.array([wp.qd for wp in wps])
+    ex = np.where(np.isnan(want_q), 0.0, np.abs(x - want_q) / pos_scale)
+    ev = np.where(np.isnan(want_qd), 0.0, np.abs(v - want_qd) / vel_scale)
+    err = np.maximum(ex.max(axis=1), ev.max(axis=1))
+    for i in np.flatnonzero(err > tol):
+        j = int(np.argmax(np.maximum(ex[i], ev[i])))
+        msgs.append(f"waypoint {i} missed at t = {times[i]:.9g}: joint {j} at "
+                    f"({x[i, j]:.12g}, {v[i, j]:.12g}), wanted ({want_q[i, j]:.12g}, "
+                    f"{want_qd[i, j]:.12g})")
+    return float(err.max())

@@ -85,10 +85,12 @@ class Store:
 
     # plans ---------------------------------------------------------------------------------
     def save_plan(self, plan_id: str, robot: str, request: dict[str, Any],
-                  response: dict[str, Any]) -> None:
+                  response: dict[str, Any] | bytes) -> None:
+        """Store a plan response (a dict, or its JSON bytes when already serialised)."""
+        text = response.decode() if isinstance(response, bytes) else _dumps(response)
         with self._db() as db:
             db.execute("INSERT OR REPLACE INTO plans VALUES (?, ?, ?, ?, ?)",
-                       (plan_id, time.time(), robot, _dumps(request), _dumps(response)))
+                       (plan_id, time.time(), robot, _dumps(request), text))
 
     def get_plan(self, plan_id: str) -> dict[str, Any] | None:
         with self._db() as db:

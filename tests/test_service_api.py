@@ -115,6 +115,26 @@ def test_switching_plan_is_synchronous_and_consistent(api: TestClient) -> None:
     assert api.get(f"/plans/{body['id']}").json() == body
 
 
+@pytest.mark.parametrize("case", ["switching", "dynamics", "five", "torque", "limits"])
+def test_sync_answer_is_the_validated_model_bytes(api: TestClient, case: str) -> None:
+    """POST /plans sends the plan dict's JSON without validating it again: the bytes
+    must be exactly what ``response_model=PlanResponse`` would send (validate the
+    answer, dump it again), and GET /plans/{id} (validated) must agree."""
+    from pydantic import TypeAdapter
+
+    from service.schemas import PlanResponse
+
+    req = {"switching": cases.switching(), "dynamics": cases.switching(dynamics=True),
+           "five": cases.five_waypoints(),
+           "torque": cases.switching(torque_limits=True, dynamics=True),
+           "limits": {**cases.switching(), "limits": {"max_position": [0.9] * 6}}}[case]
+    r = api.post("/plans", json=req)
+    assert r.status_code == 201, r.text
+    model = TypeAdapter(PlanResponse)
+    assert r.content == model.dump_json(model.validate_json(r.content)), case
+    assert api.get(f"/plans/{r.json()['id']}").content == r.content, case
+
+
 def test_trajectory_samples_match_segments(api: TestClient) -> None:
     body = api.post("/plans", json=cases.switching()).json()
     r = api.get(f"/plans/{body['id']}/trajectory", params={"dt": 0.05})

@@ -17,12 +17,12 @@ from typing import Any, Literal
 
 from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
-from pydantic import TypeAdapter
+from pydantic_core import to_json
 
 from dynamics.errors import InvalidRequest
 from planners.solve import build_problem, plan_from_dict
-from service import userarms
 from service.errors import ServiceError
+from service.routes.common import arm as arm_named
 from service.routes.common import not_found, problems, state
 from service.schemas import JobOut, PlanRequest, PlanResponse, TrajectoryResponse
 from service.worker import run_request
@@ -30,7 +30,6 @@ from service.worker import run_request
 router = APIRouter(tags=["plans"])
 MAX_POINTS = 100_000
 BINARY = {"type": "string", "format": "binary"}
-_PLAN_RESPONSE = TypeAdapter(PlanResponse)
 PlanErrors = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
                       "infeasible_problem", "busy", "body_too_large", "malformed_json")
 
@@ -47,15 +46,14 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
     """Plan a motion through the waypoints with each method asked for."""
     st = state(request)
     req = _request_dict(body)
-    robot_def = st.robot_defs(body.robot)
-    arm = userarms.resolve(body.robot, robot_def)
-    prob = build_problem(arm, req)  # validates (IK included) before anything is queued
+    # built-in or registered here first: a stored user robot costs a query only once
+    prob = build_problem(arm_named(request, body.robot), req)  # validates (IK included)
     if set(body.methods) == {"switching"}:
         if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
             raise ServiceError("busy", "too many plans are being solved",
                                headers={"Retry-After": str(st.settings.retry_after)})
         try:
-            outcome = run_request(req, robot_def, problem=prob)
+            outcome = run_request(req, None, problem=prob)
         finally:
             st.sync_slots.release()
         return _finish(st, req, outcome)
@@ -71,17 +69,19 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
 
 
 def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any]) -> Response:
-    """The 201 answer, serialised here (in the request thread) exactly as FastAPI
-    would for ``response_model=PlanResponse`` (validate, then pydantic's JSON), which
-    spares FastAPI's second thread-pool hop for the validation."""
+    """The 201 answer, serialised once (in the request thread) and stored as the
+    same bytes. ``plan_to_dict`` writes every PlanResponse field in the model's
+    order, so pydantic's JSON of the dict is what ``response_model=PlanResponse``
+    would send (tests/test_service_api.py checks the bytes against a validation
+    round trip); the validation itself is skipped."""
     if outcome["status"] != "ok":
         err = outcome["error"]
         return JSONResponse(err, status_code=err["status"], media_type="application/problem+json")
     resp = outcome["response"]
-    st.store.save_plan(resp["id"], req["robot"], req, resp)
+    body = to_json(resp)
+    st.store.save_plan(resp["id"], req["robot"], req, body)
     for method, status, seconds in outcome["solves"]:
         st.metrics.observe_solve(method, status, seconds)
-    body = _PLAN_RESPONSE.dump_json(_PLAN_RESPONSE.validate_python(resp), by_alias=True)
     return Response(body, status_code=201, media_type="application/json",
                     headers={"Location": f"/plans/{resp['id']}"})
 
