@@ -1,11 +1,15 @@
-"""``phase.profile`` for one joint in plain Python floats.
+"""``phase.profile``, ``phase.min_time`` and ``phase.infeasible_interval``
+for one joint on floats, compiled with numba (``planners.jit``).
 
-The same operations in the same order as ``phase.pieces`` and
-``phase.profile_from`` (IEEE double arithmetic and a correctly rounded
-square root in both), so the results are the same bit for bit (up to the
-sign of a zero); ``tests/test_phase.py`` compares the two on random cases.
-It exists for speed: a float operation costs ~50 ns, a numpy call on a tiny
-array ~1 µs, and a 2-point 6-joint plan needs about 24 piece evaluations.
+The same operations in the same order as ``phase.pieces``,
+``phase.profile_from`` and ``phase_bounds`` (IEEE double arithmetic, no
+fastmath, a correctly rounded square root), so the results are the same bit
+for bit (up to the sign of a zero); ``tests/test_phase.py`` compares them on
+random cases. :func:`profile1` and :func:`min_time_gap1` are the scalar
+kernels that ``sync`` and the free-via search call from compiled code
+(~0.3-0.5 µs each from Python, far less inside a kernel; a numpy call on a
+tiny array costs ~1 µs). :func:`profiles` and :func:`min_time_gap` apply
+them to broadcast arrays.
 
 Units as in ``phase``: x in rad or m, v in /s, a in /s², T in s.
 """
@@ -21,9 +25,6 @@ from planners.phase import DURATION_TOL, EPS, ROUND_TOL, Profile
 
 INF = math.inf
 EPS8 = 8.0 * float(np.finfo(float).eps)
-#: Element count up to which ``profiles`` loops over floats (measured crossover
-#: with the array path: ~9 elements, 128 vs 197 µs at 6).
-SCALAR_MAX = 8
 
 
 @njit

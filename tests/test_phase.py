@@ -246,7 +246,7 @@ def test_profile_at_a_piece_boundary_is_exact() -> None:
 
 @pytest.mark.parametrize("seed", [21, 22])
 def test_scalar_profiles_equal_the_array_path(seed: int) -> None:
-    """phase_scalar (plain floats, used by switching for small problems) gives
+    """phase_scalar (compiled floats, what sync and freevia call) gives
     the array path's profiles bit for bit: durations at t_min, just above it,
     at the end of a gap, and well above; nonzero start positions; near-equal
     states."""
