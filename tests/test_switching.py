@@ -323,3 +323,11 @@ def test_two_point_plans_verify_and_switch_where_the_profiles_do() -> None:
                             f"{T[0]!r}, starts {starts.tolist()} vs {want.tolist()}\n"
                             f"{json.dumps(req)}")
     assert not failures, "\n".join(failures[:3])
+
+
+def test_warm_up_is_registered_and_plans() -> None:
+    """jit.warm_up() (called by the service at start) runs the 2-point path."""
+    from planners import jit
+
+    assert switching.warm_up in jit._WARM
+    switching.warm_up()  # raises if its tiny plan fails
