@@ -1,12 +1,18 @@
 """The servo measurements: every controller on the Puma 560.
 
-Plans: a fixed seeded set of hand-built constant-acceleration plans
-(``servo.plans.random_plan``, seeds 0..2, three rest-to-rest moves each, the
-hand still on every other move). Plant: Pinocchio ABA, RK4 at 2 kHz under a
-1 kHz servo, torques held (ZOH). Conditions: the exact model; the true arm
-10 % heavier than the controller believes (every link's mass and inertia
-×1.1); an unknown 2 kg payload picked up at the end of the first move; and
-a push (400/400/200 N·m on joints 1–3 for 50 ms, actuators saturated).
+Plans: the product's own switching plans (``planners.problem.build`` then
+``planners.switching.plan``, D/E per segment from
+``planners.solve.attach_dynamics``, as the service returns them with
+``options.dynamics``), built by ``servo.switching_plans.random_plan``: seeds
+0..2, five waypoints rest to rest, the arm stopping at waypoint 1 (where the
+payload is picked up) and waypoint 3 (the last move keeps the hand still, for
+joint locking), via 2's velocity free; velocity and acceleration scaling the
+largest of 1, 0.8, ... whose sampled torques are within the effort limits.
+Plant: Pinocchio ABA, RK4 at 2 kHz under a 1 kHz servo, torques held (ZOH).
+Conditions: the exact model; the true arm 10 % heavier than the controller
+believes (every link's mass and inertia ×1.1); an unknown 2 kg payload picked
+up at waypoint 1; and a push (400/400/200 N·m on joints 1–3 for 50 ms at
+t = 0.5 s, actuators saturated).
 
 Each table cell is the median over the plans. The anchor is the exact
 controller measured in the same run. Then: the real-time figure for 10 s of
@@ -22,12 +28,17 @@ import numpy as np
 
 from dynamics import robots
 from dynamics.model import Arm, Body
-from servo import methods, plans, report, simulate
+from planners.plan import Plan
+from servo import methods, report, simulate
 from servo import payload as servo_payload
+from servo import switching_plans as sw
 from servo.plant import PlantOptions, Push
 from servo.reference import Reference, sample
 
 SEEDS = (0, 1, 2)
+REPEATS = 5  # timed runs per real-time row (the machine is shared: medians)
+REST_AT = (1, 3)  # stop at the pick point and before the hand-still move
+STILL_HAND = (3,)  # the last move keeps the wrist joints still
 BLOCK = Body(2.0, np.array([0.0, 0.02, 0.1]), np.eye(3) * 2.0 * 0.1**2 / 6, name="block")
 PUSH = Push(0.5, 0.05, np.array([400.0, 400.0, 200.0, 0.0, 0.0, 0.0]))
 
@@ -58,11 +69,27 @@ def _row(name: str, rows: list[dict[str, Any]]) -> dict[str, Any]:
     return med
 
 
-def controller_tables(arm: Arm) -> tuple[str, dict[str, dict[str, dict[str, Any]]]]:
-    refs: list[Reference] = []
-    for seed in SEEDS:
-        plan = plans.random_plan(arm, seed=seed, n_moves=3)
-        refs.append(sample(plan, hold=0.3))
+def bench_plan(arm: Arm, seed: int) -> Plan:
+    """The seeded 5-waypoint switching plan of every servo figure."""
+    return sw.random_plan(arm, seed=seed, rest_at=REST_AT, still_hand=STILL_HAND)
+
+
+def plan_table(plans: list[Plan]) -> str:
+    """What the controllers follow: one row per seeded plan."""
+    lines = ["| seed | duration (s) | segments | shortest segment (s) | waypoint times (s) "
+             "| scaling | peak |τ| / effort per joint |", "|---|---|---|---|---|---|---|"]
+    for seed, p in zip(SEEDS, plans, strict=True):
+        ratio = ", ".join(f"{r:.2f}" for r in p.info["torque"]["ratio"])
+        times = ", ".join(f"{t:.3f}" for t in p.waypoint_times)
+        lines.append(f"| {seed} | {p.duration:.3f} | {len(p.segments)} "
+                     f"| {min(x.duration for x in p.segments):.2g} | {times} "
+                     f"| {p.info['scaling']} | {ratio} |")
+    return "\n".join(lines)
+
+
+def controller_tables(arm: Arm, plans: list[Plan]
+                      ) -> tuple[str, dict[str, dict[str, dict[str, Any]]]]:
+    refs: list[Reference] = [sample(plan, hold=0.3) for plan in plans]
     names = [n for n in methods.names() if methods.available(n)]
     out: list[str] = []
     results: dict[str, dict[str, dict[str, Any]]] = {}
@@ -91,12 +118,13 @@ def controller_tables(arm: Arm) -> tuple[str, dict[str, dict[str, dict[str, Any]
 
 
 def real_time(arm: Arm) -> str:
-    """10 s of motion at 1 kHz: wall time of the whole loop per controller and
-    plant rate (median of 3)."""
+    """10 s at 1 kHz (a 9-waypoint switching plan back and forth at scaling
+    0.35, then held): wall time of the whole loop per controller and plant
+    rate (median of REPEATS)."""
     points = [np.array(p) for p in ([0.0, 0.8, -1.6, 0.0, 0.6, 0.0],
                                     [0.6, 0.4, -1.0, 0.8, -0.4, 1.0])]
     route = [points[i % 2] for i in range(9)]
-    plan = plans.moves(arm, route, scale=0.35)
+    plan = sw.plan(arm, route, scaling=0.35)  # a switching plan, free via velocities
     ref = sample(plan, hold=max(0.0, 10.0 - plan.duration))
     lines = ["| controller | plant | motion (s) | wall (s) | RTF | µs/step (controller) |",
              "|---|---|---|---|---|---|"]
@@ -105,7 +133,7 @@ def real_time(arm: Arm) -> str:
             continue
         for sub in (2, 10):
             walls, steps = [], []
-            for _ in range(3):
+            for _ in range(REPEATS):
                 t0 = time.perf_counter()
                 log = simulate.simulate(arm, methods.make(name, arm, ref),
                                         PlantOptions(substeps=sub))
@@ -122,7 +150,7 @@ def real_time(arm: Arm) -> str:
 def pc_sweep(arm: Arm) -> str:
     """Predictor-corrector's threshold and cooldown under the push and under
     the 10 % mass error (seed 1)."""
-    ref = sample(plans.random_plan(arm, seed=1, n_moves=3), hold=0.3)
+    ref = sample(bench_plan(arm, 1), hold=0.3)
     cases = {"push": (arm, PlantOptions(pushes=[PUSH], saturate=True)),
              "10% mass error": (heavier(arm, 1.1), PlantOptions())}
     lines = ["| condition | threshold (rad) | cooldown (ticks) | max err | final | evals/s |",
@@ -144,7 +172,7 @@ def pc_sweep(arm: Arm) -> str:
 
 
 def payload_section(arm: Arm) -> str:
-    plan = plans.random_plan(arm, seed=2, n_moves=3, still_hand=False)
+    plan = sw.random_plan(arm, seed=2, rest_at=(1,))  # stops at the pick point
     ref = sample(plan, hold=0.2)
     t_pick = plan.waypoint_times[1]
     light = Body(0.0027, np.array([0.0, 0.0, 0.05]), np.eye(3) * 1e-6, name="ball")
@@ -170,7 +198,8 @@ def payload_section(arm: Arm) -> str:
 
 def main() -> str:
     arm = robots.get("puma560")
-    tables, results = controller_tables(arm)
+    plans = [bench_plan(arm, seed) for seed in SEEDS]
+    tables, results = controller_tables(arm, plans)
     perfect = results["exact model"]
     push = results["push"]
     paul, exact = perfect["paul-interval"], perfect["exact"]
@@ -189,7 +218,8 @@ def main() -> str:
         f"error PC {push['predictor-corrector']['final']:.3g}, Paul {push['paul']['final']:.3g}.",
     ]
     return "\n".join(["## Servo: controllers on the Puma 560", "", __doc__ or "", *goals, "",
-                      tables, "### Predictor–corrector: threshold and cooldown", "",
+                      "### The plans", "", plan_table(plans), "", tables,
+                      "### Predictor–corrector: threshold and cooldown", "",
                       pc_sweep(arm), "", "### 10 s of motion at 1 kHz", "", real_time(arm), "",
                       "### Payload", "", payload_section(arm), ""])
 
