@@ -16,8 +16,14 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
+# WORKERS: uvicorn processes (default: PHASEPLAN_WORKERS, else one per core).
+# PREBUILD: torque-limited IPOPT solvers every job worker builds before its first job
+# (docs/service.md, PHASEPLAN_PREBUILD); PREBUILD= for none.
+WORKERS ?=
+PREBUILD ?= $(if $(PHASEPLAN_PREBUILD),$(PHASEPLAN_PREBUILD),puma560:5)
 serve: $(STAMP)
-	$(BIN)/phaseplan serve --host $(HOST) --port $(PORT)
+	PHASEPLAN_PREBUILD='$(PREBUILD)' $(BIN)/phaseplan serve --host $(HOST) --port $(PORT) \
+		$(if $(WORKERS),--workers $(WORKERS))
 
 test: $(STAMP)
 	bash tests/run.sh

@@ -125,6 +125,20 @@ class MetricsMiddleware:
                                          time.perf_counter() - start)
 
 
+def _warm_up(done: threading.Event) -> None:
+    """``planners.jit.warm_up`` (no request pays numba's compile or load time)."""
+    try:
+        from planners import jit, solve  # noqa: F401  (solve imports every kernel module)
+
+        start = time.perf_counter()
+        backend = jit.warm_up()
+        log.info("planner kernels ready (%s) in %.2f s", backend, time.perf_counter() - start)
+    except Exception:
+        log.exception("planner warm-up failed (requests compile on first use)")
+    finally:
+        done.set()
+
+
 def _meta_routes(app: FastAPI) -> None:
     @app.get("/health", response_model=Health, tags=["service"])
     async def health() -> Health:
@@ -136,12 +150,13 @@ def _meta_routes(app: FastAPI) -> None:
     @app.get("/ready", response_model=Ready, tags=["service"],
              responses={503: {"model": Ready, "description": "not ready"}})
     def ready(request: Request) -> Any:
-        """Readiness: the database answers and the job workers are alive."""
+        """Readiness: the database answers, the job workers are alive and the
+        planner's compiled kernels are loaded."""
         st = request.app.state
         db = st.store.ping()
         workers = st.jobs.workers_alive
         want = st.settings.job_workers if st.settings.start_workers else 0
-        ok = db and workers >= want
+        ok = db and workers >= want and st.warm.is_set()
         body = Ready(status="ok" if ok else "starting", database=db, workers=workers,
                      queued=st.jobs.queue.qsize())
         return body if ok else JSONResponse(body.model_dump(), status_code=503,
@@ -207,6 +222,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     runner = JobRunner(settings, store, on_solves, robot_def)
 
+    warm = threading.Event()
+
     @asynccontextmanager
     async def lifespan(_: FastAPI) -> AsyncIterator[None]:
         for name, definition in store.robots().items():
@@ -214,6 +231,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 userarms.register(definition)
             except Exception:
                 log.exception("stored robot %s no longer loads", name)
+        # the planner's compiled kernels load (or compile, in a fresh checkout) in the
+        # background: the service answers at once, /ready says "starting" until done
+        threading.Thread(target=_warm_up, args=(warm,), daemon=True,
+                         name="phaseplan-warm-up").start()
         runner.start()
         yield
         runner.stop()
@@ -225,7 +246,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                       "(after R. C. Waters, Mechanical Arm Control, 1973). SI units. "
                       "Errors are RFC 9457 application/problem+json with a stable `code`."))
     app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
-    app.state.jobs, app.state.robot_defs = runner, robot_def
+    app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, warm
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]

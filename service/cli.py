@@ -110,8 +110,9 @@ def cmd_serve(args: argparse.Namespace) -> int:
                        f"{var}={e.get('input')!r}: {e['msg']}".replace("\n", " ")) from None
     host = args.host or settings.host
     port = settings.port if args.port is None else args.port
-    uvicorn.run("service.app:app", host=host, port=port, workers=args.workers,
-                log_level="info")
+    workers = args.workers or settings.workers or os.cpu_count() or 1
+    # uvicorn's "auto" picks httptools and uvloop (dependencies): its fastest parser/loop
+    uvicorn.run("service.app:app", host=host, port=port, workers=workers, log_level="info")
     return 0
 
 
@@ -146,7 +147,8 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("serve", help="run the HTTP service")
     s.add_argument("--host", default=None)
     s.add_argument("--port", type=int, default=None)
-    s.add_argument("--workers", type=int, default=1)
+    s.add_argument("--workers", type=int, default=None,
+                   help="uvicorn processes (default: PHASEPLAN_WORKERS, else one per core)")
     s.set_defaults(func=cmd_serve)
     s = sub.add_parser("plan", help="plan one request, JSON to stdout")
     s.add_argument("request", help="REQUEST.json, or - for stdin")

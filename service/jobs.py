@@ -42,7 +42,7 @@ class JobRunner:
         self.robot_defs = robot_defs or (lambda _: None)
         self.queue: queue.Queue[str | None] = queue.Queue(maxsize=settings.job_queue_size)
         ctx = mp.get_context("spawn")
-        self.slots = [Slot(ctx) for _ in range(settings.job_workers)]
+        self.slots = [Slot(ctx, settings.prebuild_shapes()) for _ in range(settings.job_workers)]
         self.threads: list[threading.Thread] = []
         self.cancel_events: dict[str, threading.Event] = {}
         self.done_events: dict[str, threading.Event] = {}

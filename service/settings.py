@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pydantic import Field, SecretStr
+from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 
@@ -38,6 +38,13 @@ class Settings(BaseSettings):
                                          "CPU-bound Python + small numpy calls, so threads only "
                                          "contend for the GIL (4 at once cost 2-3x CPU per "
                                          "plan); use uvicorn --workers for more cores.")
+    inline_waypoints: int = Field(
+        default=16, ge=0, le=200,
+        description="Switching-only requests in joint coordinates with at most this many "
+                    "waypoints are solved on the event loop (a few ms each; no thread "
+                    "hand-off, which costs more than the rest of the HTTP layer); larger "
+                    "ones, hand waypoints and unseen user robots go to the thread pool. "
+                    "0: always the thread pool.")
     sync_wait: float = Field(default=5.0, ge=0, le=60,
                              description="How long a switching plan waits for one of the "
                                          "sync_solves slots before 503.")
@@ -46,6 +53,39 @@ class Settings(BaseSettings):
     max_body_bytes: int = Field(default=1_048_576, ge=1024,
                                 description="Largest request body; larger answers 413.")
     retry_after: int = Field(default=1, ge=1, description="Retry-After (s) on 202 and 503 answers.")
+    prebuild: str = Field(
+        default="",
+        description="Torque-limited IPOPT solvers each job worker builds when it starts, "
+                    "before it takes a job, as 'robot:waypoints' pairs separated by commas "
+                    "(e.g. 'puma560:5'; built-in robots; for the default "
+                    "allowed_planning_time). Such a build takes ~10 s on this machine, "
+                    "beyond a job's default time limit if it happens in the job. Empty: "
+                    "none (solvers are built by the first job that needs them).")
+    workers: int | None = Field(
+        default=None, ge=1, le=64,
+        description="uvicorn worker processes of 'phaseplan serve' (and 'make serve') "
+                    "when --workers is not given; unset: one per CPU core. Each process "
+                    "has its own job workers.")
     start_workers: bool = Field(
         default=True,
         description="Start the job worker processes at startup (otherwise on the first job).")
+
+    @field_validator("prebuild")
+    @classmethod
+    def _shapes(cls, value: str) -> str:
+        cls._parse(value)
+        return value
+
+    @staticmethod
+    def _parse(value: str) -> tuple[tuple[str, int], ...]:
+        out = []
+        for item in filter(None, (p.strip() for p in value.split(","))):
+            name, sep, count = item.rpartition(":")
+            if not sep or not name or not count.isdigit() or int(count) < 2:
+                raise ValueError(f"{item!r} is not 'robot:waypoints' (waypoints >= 2)")
+            out.append((name, int(count)))
+        return tuple(out)
+
+    def prebuild_shapes(self) -> tuple[tuple[str, int], ...]:
+        """``prebuild`` as (robot name, number of waypoints) pairs."""
+        return self._parse(self.prebuild)

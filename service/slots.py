@@ -1,18 +1,21 @@
 """One job worker process and the pipe to it (used by ``service.jobs``).
 
-The worker imports the planning stack once, says "ready", then solves one
+The worker imports the planning stack once, loads the compiled planner kernels
+(and builds the solvers of ``settings.prebuild``), says "ready", then solves one
 ``(request, robot_def, plan_id)`` after another. It exits by itself when the
 service process dies. Killing it is how a job is cancelled or timed out.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import threading
 import time
 from multiprocessing.connection import Connection
 from typing import Any
 
+log = logging.getLogger("phaseplan.worker")
 Payload = tuple[dict[str, Any], dict[str, Any] | None, str]
 
 
@@ -23,11 +26,33 @@ def _orphan_watch(parent: int) -> None:
     os._exit(0)
 
 
-def _worker_main(conn: Connection, parent: int) -> None:
+def _warm(prebuild: tuple[tuple[str, int], ...]) -> None:
+    """Load the planner's compiled kernels, then build the torque-limited IPOPT
+    solvers named in ``settings.prebuild`` ((robot, waypoints) pairs): before "ready",
+    so that no job's time limit pays for them. Failures are logged, never fatal."""
+    from dynamics import robots
+    from planners import jit, optimal
+
+    try:
+        jit.warm_up()
+    except Exception:
+        log.exception("planner warm-up failed in a job worker")
+    for name, n_waypoints in prebuild:
+        try:
+            seconds = optimal.prebuild(robots.get(name), n_waypoints)
+            log.info("prebuilt the torque-limited solver for %s, %d waypoints (%.1f s)",
+                     name, n_waypoints, seconds)
+        except Exception:
+            log.exception("prebuild of %s:%d failed", name, n_waypoints)
+
+
+def _worker_main(conn: Connection, parent: int,
+                 prebuild: tuple[tuple[str, int], ...] = ()) -> None:
     """Worker process: receive (request, robot_def, plan_id), send the outcome."""
     from service.worker import run_request
 
     threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
+    _warm(prebuild)
     conn.send("ready")
     while True:
         try:
@@ -52,8 +77,8 @@ def alive(pid: int) -> bool:
 class Slot:
     """One worker process and the pipe to it."""
 
-    def __init__(self, ctx: Any) -> None:
-        self.ctx = ctx
+    def __init__(self, ctx: Any, prebuild: tuple[tuple[str, int], ...] = ()) -> None:
+        self.ctx, self.prebuild = ctx, prebuild
         self.proc: Any = None
         self.conn: Connection | None = None
         self._ready = False
@@ -63,8 +88,8 @@ class Slot:
         if self.proc is not None and self.proc.is_alive():
             return
         parent, child = self.ctx.Pipe()
-        self.proc = self.ctx.Process(target=_worker_main, args=(child, os.getpid()),
-                                     daemon=True)
+        self.proc = self.ctx.Process(target=_worker_main,
+                                     args=(child, os.getpid(), self.prebuild), daemon=True)
         self.proc.start()
         child.close()
         self.conn = parent

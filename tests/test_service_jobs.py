@@ -68,3 +68,45 @@ def test_hard_limit_queue_full_and_cancel(api: TestClient) -> None:
         time.sleep(0.02)  # the runner thread forgets a job just after recording it
     assert not runner.done_events and not runner.cancel_events, (
         list(runner.done_events), list(runner.cancel_events))
+
+
+def test_prebuild_setting_and_worker_initializer() -> None:
+    """PHASEPLAN_PREBUILD parses to (robot, waypoints) pairs (bad items are a settings
+    error); the job worker initializer builds exactly that torque-limited solver, so the
+    first job of that shape finds it cached, and loads the planner kernels."""
+    import numpy as np
+    from pydantic import ValidationError
+
+    from dynamics import robots
+    from planners import jit, optimal_solver
+    from planners.optimal_nlp import TORQUE_SEGMENTS
+    from planners.problem import Limits, Problem, Waypoint
+    from service import slots
+
+    assert Settings(prebuild=" puma560:2, ur5:5 ").prebuild_shapes() == (
+        ("puma560", 2), ("ur5", 5))
+    assert Settings().prebuild_shapes() == ()
+    for bad in ("puma560", "puma560:1", ":3", "puma560:x"):
+        with pytest.raises(ValidationError):
+            Settings(prebuild=bad)
+    slots._warm((("puma560", 2),))
+    arm = robots.get("puma560")
+    wp = Waypoint(np.full(6, 0.1), np.zeros(6))
+    prob = Problem(arm, (wp, wp), Limits.from_arm(arm), torque_limits=True)
+    _, fresh = optimal_solver.solver(prob, TORQUE_SEGMENTS, 10.0)
+    assert not fresh  # built by the initializer, not by this call
+    assert jit.warm_up() == jit.BACKEND
+
+
+def test_ready_waits_for_the_planner_warm_up(tmp_path: Path) -> None:
+    """/ready is 503 "starting" until the lifespan's warm-up thread has loaded the
+    planner kernels, then 200 (no job workers asked for here)."""
+    app = create_app(Settings(db_path=tmp_path / "db.sqlite3", start_workers=False))
+    with TestClient(app) as c:
+        assert app.state.warm.wait(120)
+        r = c.get("/ready")
+        assert r.status_code == 200 and r.json()["status"] == "ok", r.text
+        app.state.warm.clear()
+        r = c.get("/ready")
+        assert r.status_code == 503 and r.json()["status"] == "starting"
+        assert r.headers["retry-after"] == "1"

@@ -18,8 +18,11 @@ from typing import Any, Literal
 from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic_core import to_json
+from starlette.concurrency import run_in_threadpool
 
-from dynamics.errors import InvalidRequest
+from dynamics import robots
+from dynamics.errors import InvalidRequest, UnknownRobot
+from planners.problem import Problem
 from planners.solve import build_problem, plan_from_dict
 from service.errors import ServiceError
 from service.routes.common import arm as arm_named
@@ -38,32 +41,69 @@ def _request_dict(body: PlanRequest) -> dict[str, Any]:
     return body.model_dump(mode="json", exclude_none=True)
 
 
+def _inline(st: Any, body: PlanRequest) -> bool:
+    """Solve on the event loop: a switching-only request in joint coordinates with at
+    most ``settings.inline_waypoints`` waypoints on an arm this process already has
+    (no IK, no database, a few ms at most)."""
+    if len(body.waypoints) > st.settings.inline_waypoints:
+        return False
+    if any(w.hand is not None for w in body.waypoints):
+        return False
+    try:
+        robots.get(body.robot)
+    except UnknownRobot:
+        return False
+    return True
+
+
+def _build(request: Request, body: PlanRequest, req: dict[str, Any]) -> Problem:
+    """The validated problem (IK included); a stored user robot costs a query once."""
+    return build_problem(arm_named(request, body.robot), req)
+
+
+def _solve_in_thread(st: Any, request: Request, body: PlanRequest,
+                     req: dict[str, Any]) -> Response:
+    """A switching plan in a thread-pool thread: wait up to ``sync_wait`` s for a slot."""
+    prob = _build(request, body, req)
+    if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
+        raise ServiceError("busy", "too many plans are being solved",
+                           headers={"Retry-After": str(st.settings.retry_after)})
+    try:
+        outcome = run_request(req, None, problem=prob)
+    finally:
+        st.sync_slots.release()
+    return _finish(st, req, outcome)
+
+
 @router.post("/plans", status_code=201, response_model=PlanResponse,
              responses={**PlanErrors, 202: {"model": JobOut, "description": "queued as a job"}})
-def create_plan(body: PlanRequest, request: Request, response: Response,
-                wait: float = Query(0.0, ge=0, le=600,
-                                    description="s to wait for an optimal/topp job")) -> Any:
+async def create_plan(body: PlanRequest, request: Request, response: Response,
+                      wait: float = Query(0.0, ge=0, le=600,
+                                          description="s to wait for an optimal/topp job")
+                      ) -> Any:
     """Plan a motion through the waypoints with each method asked for."""
     st = state(request)
     req = _request_dict(body)
-    # built-in or registered here first: a stored user robot costs a query only once
-    prob = build_problem(arm_named(request, body.robot), req)  # validates (IK included)
+    small = _inline(st, body)
     if set(body.methods) == {"switching"}:
-        if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
-            raise ServiceError("busy", "too many plans are being solved",
-                               headers={"Retry-After": str(st.settings.retry_after)})
-        try:
-            outcome = run_request(req, None, problem=prob)
-        finally:
-            st.sync_slots.release()
-        return _finish(st, req, outcome)
+        if small and st.sync_slots.acquire(blocking=False):
+            try:  # on the event loop: no thread hand-off (~0.2 ms CPU less, no wake-up lag)
+                outcome = run_request(req, None, problem=_build(request, body, req))
+            finally:
+                st.sync_slots.release()
+            return _finish(st, req, outcome)
+        return await run_in_threadpool(_solve_in_thread, st, request, body, req)
+    if small:  # validated (and so a 4xx at once) before anything is queued
+        _build(request, body, req)
+    else:
+        await run_in_threadpool(_build, request, body, req)
     job = st.jobs.submit(req)
     waited = min(wait, st.settings.max_wait)
     if waited > 0:
-        job = st.jobs.wait(job["id"], waited)
+        job = await run_in_threadpool(st.jobs.wait, job["id"], waited)
         if job["status"] == "succeeded":
             response.headers["Location"] = f"/plans/{job['plan_id']}"
-            return st.store.get_plan(job["plan_id"])
+            return await run_in_threadpool(st.store.get_plan, job["plan_id"])
     headers = {"Location": f"/jobs/{job['id']}", "Retry-After": str(st.settings.retry_after)}
     return JSONResponse(JobOut(**job).model_dump(), status_code=202, headers=headers)
 

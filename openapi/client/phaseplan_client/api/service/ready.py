@@ -56,7 +56,8 @@ def sync_detailed(
 ) -> Response[Problem | Ready]:
     """Ready
 
-     Readiness: the database answers and the job workers are alive.
+     Readiness: the database answers, the job workers are alive and the
+    planner's compiled kernels are loaded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -81,7 +82,8 @@ def sync(
 ) -> Problem | Ready | None:
     """Ready
 
-     Readiness: the database answers and the job workers are alive.
+     Readiness: the database answers, the job workers are alive and the
+    planner's compiled kernels are loaded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -102,7 +104,8 @@ async def asyncio_detailed(
 ) -> Response[Problem | Ready]:
     """Ready
 
-     Readiness: the database answers and the job workers are alive.
+     Readiness: the database answers, the job workers are alive and the
+    planner's compiled kernels are loaded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -125,7 +128,8 @@ async def asyncio(
 ) -> Problem | Ready | None:
     """Ready
 
-     Readiness: the database answers and the job workers are alive.
+     Readiness: the database answers, the job workers are alive and the
+    planner's compiled kernels are loaded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
