@@ -2,10 +2,12 @@
 time of the switching planner.
 
 Every via gets, per joint, up to m candidate states (``freevia_grid``: the
-current one, rest, the neighbours' positions, the states the joint passes
-when it ignores the via, grids over the allowed velocity window and position
-range). Every segment gets tables of each joint's minimum time and
-infeasible gap from candidate a to candidate b (``freevia_search.tables``).
+current one, rest, the neighbours' positions, grids over the allowed
+velocity window and position range); a joint whose position and velocity
+are both free at a via ignores it (its edge runs to its next waypoint; its
+state there is the one its own profile passes at the via's time). Every
+edge gets tables of the joint's minimum time and infeasible gap from
+candidate a to candidate b (``freevia_search.tables``).
 In the epigraph form
 
     min sum_k tau_k   s.t. for every joint a chain of candidates such that
@@ -18,20 +20,21 @@ exact (``freevia_search.least``). The search (``freevia_descend``):
 1. start from the stop-at-every-via solution (free velocities 0, free
    positions interpolated between given ones), so the result is never worse
    than stopping;
-2. Gauss–Seidel sweeps over the tau_k, each exact over all candidate
-   combinations, then pair exchanges both ways (raise tau_k by the
+2. Gauss–Seidel sweeps (at most ``SWEEPS``) over the tau_k, each exact
+   over all candidate combinations, then pair exchanges both ways (raise tau_k by the
    ``EXCHANGE`` factors and re-minimise tau_{k+1}, and the reverse), then
-   (``RAISE_ONE``) raise one tau_k by those factors and re-minimise all the
-   others;
+   raise one tau_k by the ``RAISE`` factors and re-minimise all the others
+   (on the first level also from every joint's own fastest chain,
+   ``SECOND_START``);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations, keep the result only if it is better,
    re-centre a finer grid (half-widths ``WIDTHS`` of the window, cycling),
    repeat ``levels`` times.
 
 Everything after step 1 is compiled with numba (``planners.jit``). Cost per
-level: ~K n m² closed forms for the tables (~40 us for 6 joints, 5
-waypoints, m = 11) and the descent (~100 us); measured against IPOPT in
-``benchmarks/bench_baselines.py``.
+level for 6 joints, 5 waypoints, m = 11: ~40 us of tables (K n m² closed
+forms), ~100-150 us of descent. Quality against IPOPT:
+``benchmarks/bench_baselines.py`` and ``tests/test_freevia.py``.
 """
 
 from __future__ import annotations
@@ -45,18 +48,13 @@ from planners.problem import Limits, Problem
 
 LEVELS = 3
 CANDIDATES = 11
-#: Candidates of a via joint with free position and velocity: the states it
-#: passes on its own profile from the previous to the next waypoint when the
-#: two segments take (1 + w d0) and (1 + w d1) times their current durations,
-#: w the level's width, (d0, d1) these steps.
-SPLITS = ((0.0, 0.0), (-0.1, 0.0), (0.0, -0.1), (-0.1, -0.1), (-0.2, 0.0), (0.0, -0.2),
-          (0.1, 0.0), (0.0, 0.1), (-0.2, -0.2), (-0.3, 0.0), (0.0, -0.3), (0.1, 0.1),
-          (-0.4, -0.4), (-0.05, 0.0), (0.0, -0.05))
 #: Grid half-widths per level, as fractions of the allowed window.
 WIDTHS = (1.0, 0.25, 0.0625)
 SWEEPS = 4
-#: Also try raising one tau_k and re-minimising all the others.
-RAISE_ONE = True
+#: Factors for raising one tau_k and re-minimising all the others (the last move).
+RAISE = (1.02, 1.05, 1.1, 1.25, 1.5)
+#: Also descend from every joint's own fastest chain (``shortest_start``), keep the better.
+SECOND_START = True
 #: Trial factors for tau_k in the pair exchange.
 EXCHANGE = (1.02, 1.05, 1.1)
 
@@ -81,8 +79,8 @@ def choose(problem: Problem, levels: int = LEVELS,
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
     q, v, seg, sweeps, stop = freevia_descend.run_levels(
-        q, v, free_q, free_v, bounds, levels, m, np.array(WIDTHS), np.array(SPLITS),
-        np.array(EXCHANGE), SWEEPS, RAISE_ONE)
+        q, v, free_q, free_v, bounds, levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
+        np.array(RAISE), SECOND_START)
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
                 duration=float(seg.sum()))
     return q, v, info

@@ -6,6 +6,7 @@ from the current ones (so never worse), one chain per joint read back, the
 exact synchronized durations of that chain, kept if shorter. Each level's
 grid is re-centred on the result, with half-width ``widths[level % len]``.
 
+The graph G = (M, gapped, count, span) is as in ``freevia_search``.
 Units: s; arrays (W, n) for states, (K,) for durations.
 """
 
@@ -13,11 +14,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.freevia_grid import candidates
+from planners.freevia_grid import candidates, spans, states
 from planners.freevia_search import (
     backward,
+    edge_duration,
     forward,
     least,
+    ok,
     segment_times,
     step_backward,
     step_forward,
@@ -25,69 +28,65 @@ from planners.freevia_search import (
 )
 from planners.jit import njit
 
+Graph = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
 
 @njit
-def _exchange_up(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, tau: np.ndarray,
-                 k: int, Rf: np.ndarray, Rb: np.ndarray, factors: np.ndarray,
-                 buf: np.ndarray) -> None:
-    """Raise tau_k by each factor and re-minimise tau_{k+1}; keep the best pair
-    if it is shorter. Rf (n, m) reaches waypoint k, Rb (n, m) leaves k + 2."""
-    best, best_k, best_k1 = tau[k] + tau[k + 1], tau[k], tau[k + 1]
+def _least(G: Graph, k: int, ra: np.ndarray, rb: np.ndarray, tau: np.ndarray) -> float:
+    return least(G[0], G[1], G[2], G[3], k, ra, rb, tau)
+
+
+@njit
+def _exchange(G: Graph, tau: np.ndarray, k: int, up: bool, Rf: np.ndarray, Rb: np.ndarray,
+              factors: np.ndarray, buf: np.ndarray) -> None:
+    """up: raise tau_k by each factor and re-minimise tau_{k+1}; else raise
+    tau_{k+1} and re-minimise tau_k. Rf (n, m): reachability at waypoint k,
+    Rb (n, m): of the goal from waypoint k + 2. Keeps the best pair if shorter."""
+    M, _, count, span = G
+    old_k, old_k1 = tau[k], tau[k + 1]
+    best, best_k, best_k1 = old_k + old_k1, old_k, old_k1
     for f in factors:
-        t = tau[k] * f
-        step_forward(M, count, k, Rf, t, buf)
-        nxt = least(M, gapped, count, k + 1, buf, Rb)
-        if t + nxt < best:
-            best, best_k, best_k1 = t + nxt, t, nxt
+        if up:
+            tau[k] = old_k * f
+            step_forward(M, count, span, k, Rf, tau, buf)
+            tau[k + 1] = _least(G, k + 1, buf, Rb, tau)
+        else:
+            tau[k + 1] = old_k1 * f
+            step_backward(M, count, span, k + 1, Rb, tau, buf)
+            tau[k] = _least(G, k, Rf, buf, tau)
+        if tau[k] + tau[k + 1] < best:
+            best, best_k, best_k1 = tau[k] + tau[k + 1], tau[k], tau[k + 1]
+        tau[k], tau[k + 1] = old_k, old_k1
     tau[k], tau[k + 1] = best_k, best_k1
 
 
 @njit
-def _exchange_down(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, tau: np.ndarray,
-                   k: int, Rf: np.ndarray, Rb: np.ndarray, factors: np.ndarray,
-                   buf: np.ndarray) -> None:
-    """Raise tau_{k+1} by each factor and re-minimise tau_k (as _exchange_up)."""
-    best, best_k, best_k1 = tau[k] + tau[k + 1], tau[k], tau[k + 1]
-    for f in factors:
-        t = tau[k + 1] * f
-        step_backward(M, count, k + 1, Rb, t, buf)
-        prev = least(M, gapped, count, k, Rf, buf)
-        if t + prev < best:
-            best, best_k, best_k1 = t + prev, prev, t
-    tau[k], tau[k + 1] = best_k, best_k1
-
-
-@njit
-def _gauss_seidel(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, tau: np.ndarray,
-                  skip: int) -> None:
+def _gauss_seidel(G: Graph, tau: np.ndarray, skip: int) -> None:
     """One forward pass of exact least tau_k (k != skip) given the others."""
-    K = tau.shape[0]
-    n, m = count.shape[1], M.shape[3]
-    Rb = backward(M, count, tau)
-    Rf = np.zeros((n, m), dtype=np.bool_)
-    nxt = np.zeros((n, m), dtype=np.bool_)
+    M, _, count, span = G
+    Rb = backward(M, count, span, tau)
+    Rf = np.zeros((count.shape[1], M.shape[3]), dtype=np.bool_)
+    nxt = np.zeros_like(Rf)
     Rf[:, 0] = True
-    for k in range(K):
+    for k in range(tau.shape[0]):
         if k != skip:
-            tau[k] = min(tau[k], least(M, gapped, count, k, Rf, Rb[k + 1]))
-        step_forward(M, count, k, Rf, tau[k], nxt)
+            tau[k] = min(tau[k], _least(G, k, Rf, Rb[k + 1], tau))
+        step_forward(M, count, span, k, Rf, tau, nxt)
         Rf[:, :] = nxt
 
 
 @njit
-def _raise_one(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, tau: np.ndarray,
-               factors: np.ndarray) -> None:
-    """For each k and factor: tau_k times the factor, every other tau re-minimised
-    (two passes); the best total is kept if shorter."""
-    K = tau.shape[0]
+def _raise_one(G: Graph, tau: np.ndarray, factors: np.ndarray) -> None:
+    """For each k and factor: tau_k times the factor, every other tau
+    re-minimised (then all, once more); the best total is kept if shorter."""
     best = tau.sum()
     keep = tau.copy()
-    for k in range(K):
+    for k in range(tau.shape[0]):
         for f in factors:
             trial = keep.copy()
             trial[k] *= f
-            _gauss_seidel(M, gapped, count, trial, k)
-            _gauss_seidel(M, gapped, count, trial, -1)
+            _gauss_seidel(G, trial, k)
+            _gauss_seidel(G, trial, -1)
             if trial.sum() < best:
                 best = trial.sum()
                 tau[:] = trial
@@ -95,63 +94,102 @@ def _raise_one(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, tau: np.nda
 
 
 @njit
-def descend(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, tau: np.ndarray,
-            factors: np.ndarray, sweeps: int, raise_one: bool) -> int:
+def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
+            raise_by: np.ndarray) -> int:
     """Improve the feasible durations tau (K,) in place: per sweep, exact
-    least tau_k forward, then pair exchanges backward and forward; stops when
-    a sweep gains less than 1e-12 relative. Returns the sweeps run."""
+    least tau_k forward, then pair exchanges backward and forward (stops when
+    a sweep gains less than 1e-12 relative); then :func:`_raise_one`.
+    Returns the sweeps run."""
+    M, _, count, span = G
     K = tau.shape[0]
-    n, m = count.shape[1], M.shape[3]
-    Rf = np.zeros((n, m), dtype=np.bool_)
-    nxt = np.zeros((n, m), dtype=np.bool_)
-    buf = np.zeros((n, m), dtype=np.bool_)
+    Rf = np.zeros((count.shape[1], M.shape[3]), dtype=np.bool_)
+    nxt, buf = np.zeros_like(Rf), np.zeros_like(Rf)
     done = 0
     for _ in range(sweeps):
         before = tau.sum()
-        Rb = backward(M, count, tau)
-        Rf[:, :] = False
-        Rf[:, 0] = True
-        for k in range(K):  # exact least tau_k given the others
-            tau[k] = min(tau[k], least(M, gapped, count, k, Rf, Rb[k + 1]))
-            step_forward(M, count, k, Rf, tau[k], nxt)
-            Rf[:, :] = nxt
-        Rf_all = forward(M, count, tau)  # valid below k while k decreases
-        Rb = backward(M, count, tau)  # kept valid above k + 1
+        _gauss_seidel(G, tau, -1)
+        Rf_all = forward(M, count, span, tau)  # valid below k while k decreases
+        Rb = backward(M, count, span, tau)  # kept valid above k + 1
         for k in range(K - 2, -1, -1):
-            _exchange_up(M, gapped, count, tau, k, Rf_all[k], Rb[k + 2], factors, buf)
-            step_backward(M, count, k + 1, Rb[k + 2], tau[k + 1], Rb[k + 1])
+            _exchange(G, tau, k, True, Rf_all[k], Rb[k + 2], factors, buf)
+            step_backward(M, count, span, k + 1, Rb[k + 2], tau, Rb[k + 1])
         Rf[:, :] = False
         Rf[:, 0] = True
         for k in range(K - 1):
-            _exchange_down(M, gapped, count, tau, k, Rf, Rb[k + 2], factors, buf)
-            step_forward(M, count, k, Rf, tau[k], nxt)
+            _exchange(G, tau, k, False, Rf, Rb[k + 2], factors, buf)
+            step_forward(M, count, span, k, Rf, tau, nxt)
             Rf[:, :] = nxt
         done += 1
         if before - tau.sum() <= 1e-12 * before:
             break
-    if raise_one:
-        _raise_one(M, gapped, count, tau, factors)
+    if raise_by.shape[0]:
+        _raise_one(G, tau, raise_by)
     return done
 
 
 @njit
-def read_back(M: np.ndarray, count: np.ndarray, tau: np.ndarray, q: np.ndarray,
-              V: np.ndarray) -> np.ndarray:
-    """One chain per joint meeting tau, candidate indices (W, n): backward from
-    the goal, at each via the admissible candidate (reachable from the start,
-    feasible to the next pick) whose velocity is nearest the straight line
-    through the neighbours' positions q (W, n); the lowest index on ties."""
+def shortest_start(G: Graph, tau_ref: np.ndarray) -> np.ndarray:
+    """Durations (K,) from every joint's own fastest chain of the grid (a
+    shortest path with edge weights t_min; an edge over several segments is
+    split in proportion to tau_ref): per segment the largest over the joints.
+    Feasible unless a gap intervenes (check with ``forward``)."""
+    M, _, count, span = G
     W, n = count.shape
-    Rf = forward(M, count, tau)
+    m = M.shape[3]
+    out = np.zeros(W - 1)
+    dist = np.empty((W, m))
+    parent = np.zeros((W, m), dtype=np.int64)
+    for j in range(n):
+        dist[:, :] = np.inf
+        dist[0, 0] = 0.0
+        for s in range(W - 1):
+            if count[s, j] == 0:
+                continue
+            e = span[1, s + 1, j]
+            for a in range(count[s, j]):
+                if np.isfinite(dist[s, a]):
+                    for b in range(count[e, j]):
+                        d = dist[s, a] + M[0, s, j, a, b]
+                        if d < dist[e, b]:
+                            dist[e, b], parent[e, b] = d, a
+        e, b = W - 1, 0
+        while e > 0:
+            s = span[0, e - 1, j]
+            a = parent[e, b]
+            t = M[0, s, j, a, b]
+            ref = edge_duration(tau_ref, s, e)
+            for i in range(s, e):
+                out[i] = max(out[i], t * (tau_ref[i] / ref if ref > 0 else 1.0 / (e - s)))
+            e, b = s, a
+    return out
+
+
+@njit
+def _feasible(G: Graph, tau: np.ndarray) -> bool:
+    R = forward(G[0], G[2], G[3], tau)
+    return bool(np.all(R[-1, :, 0])) and bool(np.all(np.isfinite(tau)))
+
+
+@njit
+def read_back(G: Graph, tau: np.ndarray, q: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """One chain per joint meeting tau, candidate indices (W, n): backward from
+    the goal, at each via the joint does not ignore the admissible candidate
+    (reachable from the start, feasible to the next pick) whose velocity is
+    nearest the straight line through the neighbours' positions q (W, n);
+    the lowest index on ties."""
+    M, _, count, span = G
+    W, n = count.shape
+    Rf = forward(M, count, span, tau)
     pick = np.zeros((W, n), dtype=np.int64)
     for k in range(W - 2, 0, -1):
-        span = max(tau[k - 1] + tau[k], 1e-300)
+        time = max(tau[k - 1] + tau[k], 1e-300)
         for j in range(n):
-            target = (q[k + 1, j] - q[k - 1, j]) / span
+            e = span[1, k + 1, j]
+            D = edge_duration(tau, k, e)
+            target = (q[k + 1, j] - q[k - 1, j]) / time
             best = np.inf
             for a in range(count[k, j]):
-                if Rf[k, j, a] and M[0, k, j, a, pick[k + 1, j]] <= tau[k] and not (
-                        M[1, k, j, a, pick[k + 1, j]] < tau[k] < M[2, k, j, a, pick[k + 1, j]]):
+                if Rf[k, j, a] and ok(M, k, j, a, pick[e, j], D):
                     score = abs(V[k, a, j] - target)
                     if score < best:
                         best, pick[k, j] = score, a
@@ -160,28 +198,29 @@ def read_back(M: np.ndarray, count: np.ndarray, tau: np.ndarray, q: np.ndarray,
 
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
-               lim: np.ndarray, levels: int, m: int, widths: np.ndarray,
-               splits: np.ndarray, factors: np.ndarray, sweeps: int,
-               raise_one: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
-    """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after ``levels``
-    levels from the given ones (free components already at a start value),
-    and their exact segment durations (K,)."""
+               lim: np.ndarray, levels: int, m: int, widths: np.ndarray, factors: np.ndarray,
+               sweeps: int, raise_by: np.ndarray, second_start: bool
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
+    """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after
+    ``levels`` levels from the given ones (free components already at a
+    start value), and their exact segment durations (K,) (s)."""
     q, v = q.copy(), v.copy()
     seg = segment_times(q, v, lim)
     stop = seg.sum()
     total = 0
-    W, n = q.shape
     for level in range(levels):
-        X, V, count = candidates(q, v, seg, free_q, free_v, lim, widths[level % len(widths)],
-                                 m, splits)
-        M, gapped = tables(X, V, count, lim)
+        X, V, count = candidates(q, v, free_q, free_v, lim, widths[level % len(widths)], m)
+        span = spans(count)
+        M, gapped = tables(X, V, count, span, lim)
+        G = (M, gapped, count, span)
         tau = seg.copy()
-        total += descend(M, gapped, count, tau, factors, sweeps, raise_one)
-        pick = read_back(M, count, tau, q, V)
-        q_new, v_new = np.empty_like(q), np.empty_like(v)
-        for w in range(W):
-            for j in range(n):
-                q_new[w, j], v_new[w, j] = X[w, pick[w, j], j], V[w, pick[w, j], j]
+        total += descend(G, tau, factors, sweeps, raise_by)
+        alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
+        if second_start and level == 0 and _feasible(G, alt):
+            total += descend(G, alt, factors, sweeps, raise_by)
+            if alt.sum() < tau.sum():
+                tau = alt
+        q_new, v_new = states(count, span, tau, X, V, read_back(G, tau, q, V), lim)
         seg_new = segment_times(q_new, v_new, lim)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new

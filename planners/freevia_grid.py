@@ -13,10 +13,9 @@ chain of the grid and a level never gets worse.
 - free position (velocity given): the current one, the neighbours'
   positions, then a grid over the position range (+-width around the
   current), each clipped to where the given velocity can still brake;
-- both free: the current state, then the states the joint passes when it
-  ignores the via (:func:`passing`: its own profile from the previous to
-  the next waypoint) with the two segments' durations scaled by
-  (1 + width d0, 1 + width d1) for the steps (d0, d1) in ``splits``.
+- both free: none (count 0): the joint ignores the via; its state there is
+  the one its profile between its neighbouring waypoints passes at the
+  via's time (:func:`passing`, ``freevia_descend.states``).
 
 Units: rad or m, rad/s or m/s, s. Arrays (W, m, n), W waypoints, n joints.
 """
@@ -27,8 +26,12 @@ import math
 
 import numpy as np
 
+from planners.freevia_search import edge_duration
 from planners.jit import njit
 from planners.phase_scalar import min_time_gap1, profile1
+
+#: Acceleration scale of the profiles through ignored vias, where their duration allows.
+SOFT = 1.0 - 1e-6
 
 
 @njit
@@ -60,16 +63,22 @@ def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
             vmin: float, vmax: float, amin: float, amax: float) -> tuple[float, float]:
     """The state (x, v) a joint passes at the fraction t0 / (t0 + t1) of its
     own profile from (x0, v0) to (x1, v1) of duration t0 + t1 (at least its
-    minimum time, pushed past its gap)."""
+    minimum time, pushed past its gap). With accelerations SOFT times the
+    limits when that duration allows: a piece of a full-acceleration ramp
+    admits only its own duration (a gap right above it), so a via placed on
+    one could not be met when another joint needs a hair longer."""
     span = t0 + t1
-    t_min, lo, hi = min_time_gap1(x0, v0, x1, v1, vmin, vmax, amin, amax)
-    T = max(t_min, span)
-    if lo < T < hi:
-        T = hi
+    for r in (SOFT, 1.0):
+        t_min, lo, hi = min_time_gap1(x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
+        T = max(t_min, span)
+        if lo < T < hi:
+            T = hi
+        if r == 1.0 or span >= T:
+            break
     if not math.isfinite(T):
         return x0, v0
     tau = T * (t0 / span) if span > 0 else 0.0
-    a1, a3, vc, p1, p2, p3 = profile1(T, x0, v0, x1, v1, vmin, vmax, amin, amax)
+    a1, a3, vc, p1, p2, p3 = profile1(T, x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
     s1 = min(tau, p1)
     s2 = min(max(tau - p1, 0.0), p2)
     s3 = min(max(tau - p1 - p2, 0.0), p3)
@@ -108,26 +117,12 @@ def _position_only(q: np.ndarray, X: np.ndarray, V: np.ndarray, w: int, j: int, 
 
 
 @njit
-def _both(q: np.ndarray, v: np.ndarray, seg: np.ndarray, X: np.ndarray, V: np.ndarray,
-          w: int, j: int, m: int, width: float, lim: np.ndarray, splits: np.ndarray) -> None:
-    for i in range(1, m):
-        d = splits[(i - 1) % splits.shape[0]]
-        t0 = seg[w - 1] * max(1.0 + width * d[0], 0.05)
-        t1 = seg[w] * max(1.0 + width * d[1], 0.05)
-        x, vv = passing(q[w - 1, j], v[w - 1, j], q[w + 1, j], v[w + 1, j], t0, t1,
-                        lim[2, j], lim[3, j], lim[4, j], lim[5, j])
-        x = min(max(x, lim[0, j]), lim[1, j])
-        lo, hi = window(x, lim[0, j], lim[1, j], lim[2, j], lim[3, j], lim[4, j], lim[5, j])
-        X[w, i, j], V[w, i, j] = x, min(max(vv, lo), hi)
-
-
-@njit
-def candidates(q: np.ndarray, v: np.ndarray, seg: np.ndarray, free_q: np.ndarray,
-               free_v: np.ndarray, lim: np.ndarray, width: float, m: int,
-               splits: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def candidates(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
+               lim: np.ndarray, width: float,
+               m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(X, V, count): candidate positions and velocities (W, m, n) around the
-    current waypoint states q, v (W, n) with segment times seg (W - 1,); lim
-    (6, n) = position, velocity, acceleration bounds (min, max)."""
+    current waypoint states q, v (W, n); lim (6, n) = position, velocity,
+    acceleration bounds (min, max)."""
     W, n = q.shape
     X = np.empty((W, m, n))
     V = np.empty((W, m, n))
@@ -139,8 +134,9 @@ def candidates(q: np.ndarray, v: np.ndarray, seg: np.ndarray, free_q: np.ndarray
     for w in range(1, W - 1):
         for j in range(n):
             if free_q[w, j] and free_v[w, j]:
-                _both(q, v, seg, X, V, w, j, m, width, lim, splits)
-            elif free_v[w, j]:
+                count[w, j] = 0  # the joint ignores the via
+                continue
+            if free_v[w, j]:
                 _velocity_only(X, V, w, j, m, width, lim)
             elif free_q[w, j]:
                 _position_only(q, X, V, w, j, m, width, lim)
@@ -148,3 +144,46 @@ def candidates(q: np.ndarray, v: np.ndarray, seg: np.ndarray, free_q: np.ndarray
                 continue
             count[w, j] = m
     return X, V, count
+
+
+@njit
+def states(count: np.ndarray, span: np.ndarray, tau: np.ndarray, X: np.ndarray,
+           V: np.ndarray, pick: np.ndarray, lim: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Waypoint states (W, n) of the chain of candidates pick (W, n) with
+    segment durations tau (K,); at a via a joint ignores (count 0, span as
+    in ``freevia_search``), the state its edge's profile passes there
+    (:func:`passing`)."""
+    W, n = count.shape
+    q, v = np.empty((W, n)), np.empty((W, n))
+    for w in range(W):
+        for j in range(n):
+            q[w, j], v[w, j] = X[w, pick[w, j], j], V[w, pick[w, j], j]
+    for w in range(1, W - 1):
+        for j in range(n):
+            if count[w, j] == 0:
+                s, e = span[0, w, j], span[1, w, j]
+                x, vv = passing(q[s, j], v[s, j], q[e, j], v[e, j], edge_duration(tau, s, w),
+                                edge_duration(tau, w, e), lim[2, j], lim[3, j], lim[4, j],
+                                lim[5, j])
+                q[w, j] = min(max(x, lim[0, j]), lim[1, j])
+                lo, hi = window(q[w, j], lim[0, j], lim[1, j], lim[2, j], lim[3, j],
+                                lim[4, j], lim[5, j])
+                v[w, j] = min(max(vv, lo), hi)
+    return q, v
+
+
+@njit
+def spans(count: np.ndarray) -> np.ndarray:
+    """span (2, W, n): the last waypoint <= w and the first >= w with candidates."""
+    W, n = count.shape
+    span = np.empty((2, W, n), dtype=np.int64)
+    for j in range(n):
+        last = 0
+        for w in range(W):
+            last = w if count[w, j] > 0 else last
+            span[0, w, j] = last
+        first = W - 1
+        for w in range(W - 1, -1, -1):
+            first = w if count[w, j] > 0 else first
+            span[1, w, j] = first
+    return span

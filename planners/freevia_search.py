@@ -1,14 +1,23 @@
 """The free-via search on candidate tables (compiled with numba).
 
-For candidate states X, V (W, m, n) (``freevia_grid``) the tables
-M[:, k, j, a, b] (3, K, n, m, m) hold joint j's minimum time and infeasible
-gap (t_min, gap_lo, gap_hi) from candidate a of waypoint k to candidate b of
-waypoint k + 1 (``phase_scalar.min_time_gap1``). Duration tau is feasible
-on that edge iff t_min <= tau and not gap_lo < tau < gap_hi. For fixed
-segment durations tau (K,) the joints decouple: R[k, j, a] says whether
-candidate a of waypoint k is reachable from the start (forward) or reaches
-the goal (backward) through feasible edges, and the least tau_k with every
-other tau fixed is exact (:func:`least`). :func:`descend` runs Gauss–Seidel
+For candidate states X, V (W, m, n) (``freevia_grid``; ``count[w, j]``
+of them, 0 where joint j ignores via w because both its components are
+free) joint j's edges run from each waypoint s it does not ignore to the
+next one e = span[1, s + 1, j]; the tables M[:, s, j, a, b] (3, K, n, m, m)
+hold the edge's minimum time and infeasible gap (t_min, gap_lo, gap_hi)
+from candidate a of s to candidate b of e (``phase_scalar.min_time_gap1``).
+The edge's duration is tau_s + ... + tau_{e-1}, feasible iff t_min <= it
+and not gap_lo < it < gap_hi (with a 1e-14 relative slack: the durations
+are sums). An ignored via costs nothing: any trajectory of that duration
+passes some state there, and every feasible duration has a profile.
+
+For fixed segment durations tau (K,) the joints decouple: R[w, j, a] says
+whether candidate a of waypoint w is reachable from the start (forward) or
+reaches the goal (backward) through feasible edges (at an ignored via: the
+value at the waypoint before (forward) or after (backward)), and the least
+tau_k with every other tau fixed is exact (:func:`least`).
+``span[0, w, j]`` is the last waypoint <= w that joint j does not ignore,
+``span[1, w, j]`` the first one >= w. :func:`descend` runs Gauss–Seidel
 sweeps over the tau_k and pair exchanges (raise one tau by a factor,
 re-minimise its neighbour); :func:`read_back` takes one chain per joint.
 
@@ -21,6 +30,9 @@ import numpy as np
 
 from planners.jit import njit
 from planners.phase_scalar import min_time_gap1
+
+#: The least duration of a segment every joint's edge spans beyond, relative to the mean.
+FLOOR = 0.1
 
 
 @njit
@@ -51,20 +63,21 @@ def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray) -> np.ndarray:
 
 
 @njit
-def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray,
+def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
            lim: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(M, gapped): M (3, K, n, m, m) t_min, gap_lo, gap_hi of every candidate
     edge (entries beyond ``count`` are not filled), gapped (K, n) whether
-    segment k has an edge with a gap for joint j."""
+    joint j's edge from waypoint s has a gap for some pair."""
     W, m, n = X.shape
     M = np.empty((3, W - 1, n, m, m))
     gapped = np.zeros((W - 1, n), dtype=np.bool_)
     for k in range(W - 1):
         for j in range(n):
+            e = span[1, k + 1, j]
             for a in range(count[k, j]):
-                for b in range(count[k + 1, j]):
-                    t, lo, hi = min_time_gap1(X[k, a, j], V[k, a, j], X[k + 1, b, j],
-                                              V[k + 1, b, j], lim[2, j], lim[3, j],
+                for b in range(count[e, j]):
+                    t, lo, hi = min_time_gap1(X[k, a, j], V[k, a, j], X[e, b, j],
+                                              V[e, b, j], lim[2, j], lim[3, j],
                                               lim[4, j], lim[5, j])
                     M[0, k, j, a, b], M[1, k, j, a, b], M[2, k, j, a, b] = t, lo, hi
                     gapped[k, j] |= hi > lo
@@ -72,94 +85,133 @@ def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray,
 
 
 @njit
-def _ok(M: np.ndarray, k: int, j: int, a: int, b: int, tau: float) -> bool:
-    return M[0, k, j, a, b] <= tau and not (M[1, k, j, a, b] < tau < M[2, k, j, a, b])
+def edge_duration(tau: np.ndarray, s: int, e: int) -> float:
+    """tau_s + ... + tau_{e-1} (s)."""
+    total = 0.0
+    for i in range(s, e):
+        total += tau[i]
+    return total
 
 
 @njit
-def step_forward(M: np.ndarray, count: np.ndarray, k: int, ra: np.ndarray,
-                 tau: float, out: np.ndarray) -> None:
-    """out (n, m): candidates of waypoint k + 1 reachable from ra (n, m) in tau."""
+def ok(M: np.ndarray, s: int, j: int, a: int, b: int, D: float) -> bool:
+    """Whether duration D is feasible on joint j's edge (s; a -> b)."""
+    slack = 1e-14 * D
+    return M[0, s, j, a, b] <= D + slack and not (
+        M[1, s, j, a, b] + slack < D < M[2, s, j, a, b] - slack)
+
+
+@njit
+def step_forward(M: np.ndarray, count: np.ndarray, span: np.ndarray, k: int,
+                 ra: np.ndarray, tau: np.ndarray, out: np.ndarray) -> None:
+    """out (n, m): reachability at waypoint k + 1 from ra (n, m) at waypoint k
+    (for each joint: at its last waypoint <= k it does not ignore)."""
     for j in range(count.shape[1]):
+        if span[1, k + 1, j] != k + 1:  # k + 1 ignored: carry
+            out[j, :] = ra[j, :]
+            continue
+        s = span[0, k, j]
+        D = edge_duration(tau, s, k + 1)
         for b in range(count[k + 1, j]):
             hit = False
-            for a in range(count[k, j]):
-                if ra[j, a] and _ok(M, k, j, a, b, tau):
+            for a in range(count[s, j]):
+                if ra[j, a] and ok(M, s, j, a, b, D):
                     hit = True
                     break
             out[j, b] = hit
 
 
 @njit
-def step_backward(M: np.ndarray, count: np.ndarray, k: int, rb: np.ndarray,
-                  tau: float, out: np.ndarray) -> None:
-    """out (n, m): candidates of waypoint k that reach rb (n, m) of k + 1 in tau."""
+def step_backward(M: np.ndarray, count: np.ndarray, span: np.ndarray, k: int,
+                  rb: np.ndarray, tau: np.ndarray, out: np.ndarray) -> None:
+    """out (n, m): candidates of waypoint k that reach rb (n, m) of waypoint
+    k + 1 (for each joint: of its first waypoint >= k + 1 it does not ignore)."""
     for j in range(count.shape[1]):
+        if span[0, k, j] != k:  # k ignored: carry
+            out[j, :] = rb[j, :]
+            continue
+        e = span[1, k + 1, j]
+        D = edge_duration(tau, k, e)
         for a in range(count[k, j]):
             hit = False
-            for b in range(count[k + 1, j]):
-                if rb[j, b] and _ok(M, k, j, a, b, tau):
+            for b in range(count[e, j]):
+                if rb[j, b] and ok(M, k, j, a, b, D):
                     hit = True
                     break
             out[j, a] = hit
 
 
 @njit
-def forward(M: np.ndarray, count: np.ndarray, tau: np.ndarray) -> np.ndarray:
+def forward(M: np.ndarray, count: np.ndarray, span: np.ndarray,
+            tau: np.ndarray) -> np.ndarray:
     """R (W, n, m): candidates reachable from the start with durations tau."""
     W, n = count.shape
     R = np.zeros((W, n, M.shape[3]), dtype=np.bool_)
     R[0, :, 0] = True
     for k in range(W - 1):
-        step_forward(M, count, k, R[k], tau[k], R[k + 1])
+        step_forward(M, count, span, k, R[k], tau, R[k + 1])
     return R
 
 
 @njit
-def backward(M: np.ndarray, count: np.ndarray, tau: np.ndarray) -> np.ndarray:
+def backward(M: np.ndarray, count: np.ndarray, span: np.ndarray,
+             tau: np.ndarray) -> np.ndarray:
     """R (W, n, m): candidates from which the goal is reachable with durations tau."""
     W, n = count.shape
     R = np.zeros((W, n, M.shape[3]), dtype=np.bool_)
     R[W - 1, :, 0] = True
     for k in range(W - 2, -1, -1):
-        step_backward(M, count, k, R[k + 1], tau[k], R[k])
+        step_backward(M, count, span, k, R[k + 1], tau, R[k])
     return R
 
 
 @njit
-def least(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, k: int, ra: np.ndarray,
-          rb: np.ndarray) -> float:
-    """The least duration of segment k feasible for every joint from some
-    candidate in ra (n, m) to some candidate in rb (n, m): the largest of the
+def least(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, span: np.ndarray, k: int,
+          ra: np.ndarray, rb: np.ndarray, tau: np.ndarray) -> float:
+    """The least duration of segment k, the others as in tau, feasible
+    for every joint from some candidate in ra (n, m) to some candidate in rb
+    (n, m) (at the ends of the joint's edge over k): the largest of the
     joints' minima, pushed past gaps until every joint has a feasible pair
-    (inf if a joint has no pair); gapped (K, n): whether joint j has a gap
-    on some edge of segment k."""
+    (inf if a joint has no pair). Where every joint's edge over segment k
+    spans more segments (each joint ignores a via next to it) the duration
+    could reach 0, and a segment of (nearly) zero duration between states
+    with a velocity is lost to rounding (a gap from ~1e-17 s, or a rigid
+    bang sub-segment): there it is at least ``FLOOR`` times the mean of tau."""
     n = count.shape[1]
-    tau = -np.inf
+    t = FLOOR * tau.sum() / tau.shape[0]
     for j in range(n):
+        if span[0, k, j] == k and span[1, k + 1, j] == k + 1:
+            t = 0.0  # a joint with an edge over segment k alone
+            break
+    for j in range(n):
+        s, e = span[0, k, j], span[1, k + 1, j]
+        c = edge_duration(tau, s, e) - tau[k]  # the rest of the edge
         best = np.inf
-        for a in range(count[k, j]):
+        for a in range(count[s, j]):
             if ra[j, a]:
-                for b in range(count[k + 1, j]):
-                    if rb[j, b] and M[0, k, j, a, b] < best:
-                        best = M[0, k, j, a, b]
-        tau = max(tau, best)
-    while np.isfinite(tau):  # each pass raises tau to a table value: finitely many
-        new = tau
+                for b in range(count[e, j]):
+                    if rb[j, b] and M[0, s, j, a, b] - c < best:
+                        best = M[0, s, j, a, b] - c
+        t = max(t, best)
+    while np.isfinite(t):  # each pass raises t to a table value: finitely many
+        new = t
         for j in range(n):
-            if not gapped[k, j]:  # feasible for every tau above its minimum
+            s, e = span[0, k, j], span[1, k + 1, j]
+            if not gapped[s, j]:  # feasible for every duration above its minimum
                 continue
+            c = edge_duration(tau, s, e) - tau[k]
             best = np.inf
-            for a in range(count[k, j]):
+            for a in range(count[s, j]):
                 if not ra[j, a]:
                     continue
-                for b in range(count[k + 1, j]):
+                for b in range(count[e, j]):
                     if rb[j, b]:
-                        t0, lo, hi = M[0, k, j, a, b], M[1, k, j, a, b], M[2, k, j, a, b]
-                        nxt = t0 if t0 > tau else (hi if lo < tau < hi else tau)
+                        t0, lo, hi = M[0, s, j, a, b] - c, M[1, s, j, a, b] - c, \
+                            M[2, s, j, a, b] - c
+                        nxt = t0 if t0 > t else (hi if lo < t < hi else t)
                         best = min(best, nxt)
             new = max(new, best)
-        if new <= tau:
+        if new <= t:
             break
-        tau = new
-    return tau
+        t = new
+    return t
