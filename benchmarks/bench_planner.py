@@ -111,8 +111,9 @@ def _measure(problems: list[pb.Problem], methods: dict[str, Callable[..., Plan]]
     return out
 
 
-def _split(problems: list[pb.Problem]) -> str:
-    """Where a 2-point switching plan's time goes (medians over the problems, µs)."""
+def _split(problems: list[pb.Problem], total_s: float) -> str:
+    """Where a 2-point switching plan's time goes (medians over the problems, µs);
+    the rest is the plan's median less the two parts."""
     parts: dict[str, list[float]] = {"freevia.choose": [], "segments.plan_arrays": []}
     for prob in problems:
         q, v, _ = freevia.choose(prob)
@@ -121,7 +122,10 @@ def _split(problems: list[pb.Problem]) -> str:
         parts["segments.plan_arrays"].append(_timed_us(partial(
             segments.plan_arrays, q, v, vmin, vmax, amin, amax,
             switching.DEVIATION_SAMPLES)))
-    return ", ".join(f"{k} {np.median(v):.1f} µs" for k, v in parts.items())
+    med = {k: float(np.median(v)) for k, v in parts.items()}
+    rest = total_s * 1e6 - sum(med.values())
+    return (", ".join(f"{k} {v:.1f} µs" for k, v in med.items())
+            + f", the rest {rest:.1f} µs (Python: Segment objects, the Plan)")
 
 
 def _timed_us(fn: Callable[[], object], repeat: int = 300) -> float:
@@ -177,8 +181,7 @@ def main() -> str:
                 f"{np.median([d['max'] for d in dev]):.3f} rad (relative "
                 f"{np.median([d['relative'] for d in dev]):.1%} of the segment length)")
         if case == 0:
-            note += (f". Switching time split: {_split(problems)}, the rest Python "
-                     f"(Segment objects, the Plan)")
+            note += f". Switching time split: {_split(problems, anchor)}"
         if _failures(res):
             note += f". Not planned: {_failures(res)}"
         tables.append(f"**{title}** ({CASES} seeded problems, puma560 limits)\n\n"
