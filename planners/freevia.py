@@ -24,8 +24,8 @@ exact (``freevia_search.least``). The search (``freevia_descend``):
    over all candidate combinations, then pair exchanges both ways (raise tau_k by the
    ``EXCHANGE`` factors and re-minimise tau_{k+1}, and the reverse), then
    raise one tau_k by the ``RAISE`` factors and re-minimise all the others
-   (on the first level also from every joint's own fastest chain,
-   ``SECOND_START``);
+   (from the level ``RAISE_FROM`` on; on the first level also from every
+   joint's own fastest chain, ``SECOND_START``);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations, keep the result only if it is better,
    re-centre a finer grid (half-widths ``WIDTHS`` of the window, cycling),
@@ -52,9 +52,14 @@ CANDIDATES = 11
 WIDTHS = (1.0, 0.25, 0.0625)
 SWEEPS = 4
 #: Factors for raising one tau_k and re-minimising all the others (the last move).
-RAISE = (1.02, 1.05, 1.1, 1.25, 1.5)
-#: Also descend from every joint's own fastest chain (``shortest_start``), keep the better.
-SECOND_START = True
+RAISE = (1.05, 1.2, 1.5)
+#: The first level (0-based) that makes the RAISE move.
+RAISE_FROM = 1
+#: Also descend from every joint's own fastest chain (``shortest_start``) on the
+#: first level, keep the better; None: only when a via has a free position under
+#: a given velocity (where it matters most: measured on tiny problems, worst
+#: +25 % -> +6 % against the grid optimum; ~+0.25 ms for 6 joints, 5 waypoints).
+SECOND_START: bool | None = None
 #: Trial factors for tau_k in the pair exchange.
 EXCHANGE = (1.02, 1.05, 1.1)
 
@@ -76,11 +81,12 @@ def choose(problem: Problem, levels: int = LEVELS,
     if not np.any(free_v | free_q):
         return q, v, info
     m = max(int(m), 3)  # current, rest / neighbours, one grid point at least
+    second = bool(np.any(free_q & ~free_v)) if SECOND_START is None else SECOND_START
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
     q, v, seg, sweeps, stop = freevia_descend.run_levels(
         q, v, free_q, free_v, bounds, levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
-        np.array(RAISE), SECOND_START)
+        np.array(RAISE), RAISE_FROM, second)
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
                 duration=float(seg.sum()))
     return q, v, info

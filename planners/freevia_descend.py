@@ -199,7 +199,7 @@ def read_back(G: Graph, tau: np.ndarray, q: np.ndarray, V: np.ndarray) -> np.nda
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
                lim: np.ndarray, levels: int, m: int, widths: np.ndarray, factors: np.ndarray,
-               sweeps: int, raise_by: np.ndarray, second_start: bool
+               sweeps: int, raise_by: np.ndarray, raise_from: int, second_start: bool
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
     """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after
     ``levels`` levels from the given ones (free components already at a
@@ -214,7 +214,7 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         M, gapped = tables(X, V, count, span, lim)
         G = (M, gapped, count, span)
         tau = seg.copy()
-        total += descend(G, tau, factors, sweeps, raise_by)
+        total += descend(G, tau, factors, sweeps, raise_by if level >= raise_from else raise_by[:0])
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if second_start and level == 0 and _feasible(G, alt):
             total += descend(G, alt, factors, sweeps, raise_by)

@@ -149,22 +149,25 @@ def _tiny_problem(rng: np.random.Generator, free_positions: bool) -> pb.Problem:
     return pb.build(arm, wps, limits)
 
 
-#: One level against the exhaustive optimum of its grid, tiny problems (measured
-#: on the seeded sets below): (least fraction equal to 1e-12, worst excess).
+#: Against the exhaustive optimum of the first level's grid, tiny problems
+#: (seeded sets below): (least fraction equal to 1e-12 for one level with every
+#: move, worst excess of that and of the default search).
 GRID_TOL = {False: (0.95, 0.005), True: (0.8, 0.15)}
 
 
 @pytest.mark.parametrize("free_positions", [False, True])
 def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
     """Tiny problems (1-2 joints, 3-4 waypoints; free via velocities, or also
-    free via positions under given velocities): one level of the search
-    returns a chain of its own candidate grid (so never below the grid's
-    optimum), equal to the exhaustive optimum of that grid (phase.py numpy)
-    on most problems and within GRID_TOL on all. The descent is local: free
-    velocities are measured exact on 60/60, free positions under given
-    velocities on 52/60 (worst +13.4 %: a grid optimum far from the start in
-    tau)."""
-    exact, rows = 0, []
+    free via positions under given velocities): one level of the search with
+    every move (RAISE from the first level, the second start) returns a chain
+    of its own candidate grid (so never below the grid's optimum), equal to
+    the exhaustive optimum of that grid (phase.py numpy) on most problems and
+    within GRID_TOL on all; so is the default search (3 levels, fewer moves).
+    The descent is local. Measured: free velocities one level exact on
+    59/60 (worst +0.15 %), default worst +0.003 %; free positions under given
+    velocities one level exact on 52/60 (worst +13.4 %: a grid optimum far
+    from the start in tau), default worst +6.3 %."""
+    exact, rows, rows_default = 0, [], []
     for k in range(60):
         prob = _tiny_problem(np.random.default_rng([4444, k]), free_positions)
         lim = prob.limits
@@ -178,8 +181,10 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
         best = _exhaustive(X, V, count, lim)
         q1, v1, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), 1, freevia.CANDIDATES,
                                      widths, np.array(freevia.EXCHANGE), freevia.SWEEPS,
-                                     np.array(freevia.RAISE), freevia.SECOND_START)
+                                     np.array(freevia.RAISE), 0, True)
         got = float(_durations(q1, v1, lim).sum())
+        full = freevia.choose(prob)[2]["duration"]  # the default: levels, fewer moves
+        rows_default.append(full / best - 1)
         wps = [{"q": w.q.tolist(), "qd": w.qd.tolist()} for w in prob.waypoints]
         rows.append((got / best - 1, k, wps))
         assert got >= best * (1 - 1e-12), (k, got, best, wps)
@@ -187,6 +192,7 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
     share, tol = GRID_TOL[free_positions]
     worst = max(rows, key=lambda r: r[0])
     assert worst[0] <= tol, worst
+    assert max(rows_default) <= tol, max(rows_default)
     assert exact >= share * len(rows), (exact, sorted(r[0] for r in rows)[-5:])
 
 
