@@ -2,9 +2,9 @@
 
 Every via w gets, per joint j, up to m candidate states (X[w, :, j],
 V[w, :, j]); ``count[w, j]`` says how many are used (1 at the start, the
-goal and a via whose components are all given). Candidate 0 is the current
-state where it is a candidate at all, so the current solution is always one
-chain of the grid and a level never gets worse.
+goal and a via whose components are all given, 0 where both are free).
+Candidate 0 is the current state, so the descent starts from a chain of the
+grid (and ``freevia_descend`` keeps a level only if it is shorter).
 
 - free velocity: the current one, rest, then an even grid over the part of
   the velocity window at that position (``problem.velocity_window``: within
@@ -15,7 +15,7 @@ chain of the grid and a level never gets worse.
   current), each clipped to where the given velocity can still brake;
 - both free: none (count 0): the joint ignores the via; its state there is
   the one its profile between its neighbouring waypoints passes at the
-  via's time (:func:`passing`, ``freevia_descend.states``).
+  via's time (:func:`passing`, :func:`states`).
 
 Units: rad or m, rad/s or m/s, s. Arrays (W, m, n), W waypoints, n joints.
 """

@@ -7,6 +7,9 @@ from __future__ import annotations
 
 import itertools
 import json
+import os
+import subprocess
+import sys
 from typing import Any
 
 import numpy as np
@@ -257,3 +260,27 @@ def test_free_positions_against_ipopt() -> None:
 def test_warm_up_is_registered_and_runs() -> None:
     assert freevia.warm_up in jit._WARM
     assert jit.warm_up() == jit.BACKEND
+
+
+_TINY_PLAN = """
+import json
+from dynamics import robots
+from planners import freevia, jit, problem as pb
+p = pb.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
+             {"q": [0.5, 0.2, -0.3, 0.1, 0.0, 0.4], "qd": [0.1, 0, 0, 0, 0, 0]}])
+q, v, info = freevia.choose(p)
+print(json.dumps({"backend": jit.BACKEND, "q": q.tolist(), "v": v.tolist()}))
+"""
+
+
+def test_interpreted_search_is_the_compiled_one() -> None:
+    """PHASEPLAN_NO_JIT=1 runs the same search interpreted: the same states,
+    bit for bit (IEEE arithmetic in the written order, no fastmath)."""
+    runs = []
+    for flag in ("1", "0"):
+        env = dict(os.environ, PHASEPLAN_NO_JIT=flag)
+        out = subprocess.run([sys.executable, "-c", _TINY_PLAN], env=env, check=True,
+                             capture_output=True, text=True, timeout=300).stdout
+        runs.append(json.loads(out.strip().splitlines()[-1]))
+    assert runs[0]["backend"].startswith("python") and runs[1]["backend"].startswith("numba")
+    assert runs[0]["q"] == runs[1]["q"] and runs[0]["v"] == runs[1]["v"]
