@@ -1,6 +1,9 @@
 """Service load test on loopback: switching plans (PUMA 560, 6-DOF, 5
-waypoints) through HTTP with an httpx asyncio driver at 1 and several plans
-in flight, and /health latency while IPOPT jobs run.
+waypoints) through HTTP at 1 and several plans in flight, and /health latency
+while IPOPT jobs run. The load generator is ``benchmarks.http_client`` (raw
+HTTP/1.1 keep-alive on asyncio streams, uvloop): it shares the 2 cores with the
+server, and httpx's client costs ~1.3 ms CPU per request here, this one ~0.1 ms;
+its CPU per request is reported next to the server's.
 
 Bounded in count and time: ``ROUNDS`` rounds of ``PER_ROUND`` requests per
 level, each round capped at ``ROUND_CAP`` s. The server is a uvicorn
@@ -16,6 +19,7 @@ idle server.
 from __future__ import annotations
 
 import asyncio
+import json
 import os
 import signal
 import socket
@@ -30,10 +34,12 @@ from typing import Any
 import httpx
 import numpy as np
 
+from benchmarks.http_client import Connection
+
 ROOT = Path(__file__).resolve().parents[1]
 LEVELS = (1, 4, 8)  # plans in flight
 ROUNDS = 5
-PER_ROUND = 60  # plan requests per round
+PER_ROUND = 200  # plan requests per round (>= ~1 s of server CPU: /proc ticks are 10 ms)
 ROUND_CAP = 20.0  # s per round, whatever the count
 SERVERS = (1, 2)  # uvicorn --workers
 HEALTH_PROBES = 40
@@ -110,70 +116,83 @@ def _stop(proc: subprocess.Popen[bytes]) -> None:
         proc.wait(10)
 
 
-async def _round(client: httpx.AsyncClient, inflight: int) -> tuple[list[float], float, int]:
-    """PER_ROUND plan requests, ``inflight`` at a time: (latencies s, wall s, non-201)."""
-    body = _request()
+async def _round(conns: list[Connection], inflight: int) -> tuple[list[float], float, int]:
+    """PER_ROUND plan requests, ``inflight`` at a time, each on its own keep-alive
+    connection (``conns[:inflight]``): (latencies s, wall s, non-201)."""
+    body = json.dumps(_request()).encode()
     lat: list[float] = []
     errors = 0
     stop = time.monotonic() + ROUND_CAP
     todo = iter(range(PER_ROUND))
 
-    async def worker() -> None:
+    async def worker(conn: Connection) -> None:
         nonlocal errors
         for _ in todo:
             if time.monotonic() > stop:
                 return
             t0 = time.perf_counter()
-            r = await client.post("/plans", json=body)
-            if r.status_code == 201:
+            status, _ = await conn.request("POST", "/plans", body)
+            if status == 201:
                 lat.append(time.perf_counter() - t0)
             else:
                 errors += 1
 
     t0 = time.perf_counter()
-    await asyncio.gather(*(worker() for _ in range(inflight)))
+    await asyncio.gather(*(worker(c) for c in conns[:inflight]))
     return lat, time.perf_counter() - t0, errors
 
 
 async def _probe(url: str, until: asyncio.Event, out: list[float]) -> None:
     """GET /health every 20 ms on its own connection until ``until`` is set."""
-    async with httpx.AsyncClient(base_url=url, timeout=30) as client:
-        while not until.is_set():
-            t0 = time.perf_counter()
-            await client.get("/health")
-            out.append(time.perf_counter() - t0)
-            await asyncio.sleep(0.02)
+    conn = Connection(url)
+    while not until.is_set():
+        t0 = time.perf_counter()
+        await conn.request("GET", "/health")
+        out.append(time.perf_counter() - t0)
+        await asyncio.sleep(0.02)
+    await conn.close()
 
 
 async def _load(url: str, pid: int) -> tuple[dict[int, dict[str, float]], list[float]]:
-    """Per in-flight level: medians over rounds of p50, p99 (s), plans/s and server
-    CPU s per plan; and /health latencies (s) probed during the busiest level."""
+    """Per in-flight level: medians over rounds of p50, p99 (s), plans/s, server and
+    client CPU s per plan; and /health latencies (s) probed during the busiest level."""
     out: dict[int, dict[str, float]] = {}
     health: list[float] = []
-    limits = httpx.Limits(max_connections=max(LEVELS), max_keepalive_connections=max(LEVELS))
-    async with httpx.AsyncClient(base_url=url, timeout=30, limits=limits) as client:
-        await _round(client, max(LEVELS))  # warm every connection and worker
-        for level in LEVELS:
-            p50, p99, rate, cpu, errs = [], [], [], [], 0
-            for _ in range(ROUNDS):
-                c0 = _tree_cpu(pid)
-                lat, wall, errors = await _round(client, level)
-                errs += errors
-                if lat:
-                    cpu.append((_tree_cpu(pid) - c0) / (len(lat) + errors))
-                    p50.append(float(np.percentile(lat, 50)))
-                    p99.append(float(np.percentile(lat, 99)))
-                    rate.append(len(lat) / wall)
-            out[level] = {"p50": statistics.median(p50), "p99": statistics.median(p99),
-                          "rate": statistics.median(rate), "cpu": statistics.median(cpu),
-                          "errors": errs}
-        done = asyncio.Event()  # extra rounds, not in the figures above: /health probed
-        probe = asyncio.create_task(_probe(url, done, health))
-        for _ in range(PROBED_ROUNDS):
-            await _round(client, max(LEVELS))
-        done.set()
-        await probe
+    conns = [Connection(url) for _ in range(max(LEVELS))]
+    await _round(conns, max(LEVELS))  # warm every connection and worker
+    for level in LEVELS:
+        p50, p99, rate, cpu, own, errs = [], [], [], [], [], 0
+        for _ in range(ROUNDS):
+            c0, o0 = _tree_cpu(pid), time.process_time()
+            lat, wall, errors = await _round(conns, level)
+            errs += errors
+            if lat:
+                cpu.append((_tree_cpu(pid) - c0) / (len(lat) + errors))
+                own.append((time.process_time() - o0) / (len(lat) + errors))
+                p50.append(float(np.percentile(lat, 50)))
+                p99.append(float(np.percentile(lat, 99)))
+                rate.append(len(lat) / wall)
+        out[level] = {"p50": statistics.median(p50), "p99": statistics.median(p99),
+                      "rate": statistics.median(rate), "cpu": statistics.median(cpu),
+                      "client": statistics.median(own), "errors": errs}
+    done = asyncio.Event()  # extra rounds, not in the figures above: /health probed
+    probe = asyncio.create_task(_probe(url, done, health))
+    for _ in range(PROBED_ROUNDS):
+        await _round(conns, max(LEVELS))
+    done.set()
+    await probe
+    for c in conns:
+        await c.close()
     return out, health
+
+
+def _run(coro: Any) -> Any:
+    """``asyncio.run`` on uvloop when installed (the client's CPU is on these cores too)."""
+    try:
+        import uvloop
+    except ImportError:
+        return asyncio.run(coro)
+    return uvloop.run(coro)
 
 
 def _health(url: str, n: int) -> list[float]:
@@ -227,7 +246,7 @@ def _server_rows(workers: int, d50: float) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
         proc, url = _start(Path(tmp) / "bench.sqlite3", workers)
         try:
-            load, loaded = asyncio.run(_load(url, proc.pid))
+            load, loaded = _run(_load(url, proc.pid))
             idle, busy, running = _health_under_jobs(url) if workers == 1 else ([], [], 0)
         finally:
             _stop(proc)
@@ -235,18 +254,18 @@ def _server_rows(workers: int, d50: float) -> list[str]:
     for level, m in load.items():
         rows.append(f"| {workers} | {level} | {_ms(m['p50'])} | {_ms(m['p99'])} | "
                     f"{m['rate']:.0f} | {m['p50'] / d50:.2f}x | {_ms(m['cpu'])} | "
-                    f"{m['errors']:.0f} |")
+                    f"{_ms(m['client'])} | {m['errors']:.0f} |")
     if loaded:
         rows.append(f"| {workers} | GET /health while {max(LEVELS)} plans in flight | "
                     f"{_ms(statistics.median(loaded))} | {_ms(float(np.percentile(loaded, 99)))}"
-                    f" (max {_ms(max(loaded))}) | | | | |")
+                    f" (max {_ms(max(loaded))}) | | | | | |")
     if idle:
         rows.append(f"| {workers} | GET /health idle | {_ms(statistics.median(idle))} | "
-                    f"{_ms(float(np.percentile(idle, 99)))} (max {_ms(max(idle))}) | | | | |")
+                    f"{_ms(float(np.percentile(idle, 99)))} (max {_ms(max(idle))}) | | | | | |")
         rows.append(f"| {workers} | GET /health, {running} IPOPT job(s) running | "
                     f"{_ms(statistics.median(busy))} | {_ms(float(np.percentile(busy, 99)))} "
                     f"(max {_ms(max(busy))}) | | "
-                    f"{statistics.median(busy) / statistics.median(idle):.1f}x idle | | |")
+                    f"{statistics.median(busy) / statistics.median(idle):.1f}x idle | | | |")
     return rows
 
 
@@ -254,18 +273,20 @@ def main() -> str:
     load0 = os.getloadavg()[0]
     d50, c50 = _direct()
     rows = ["| uvicorn processes | plans in flight | p50 ms | p99 ms | plans/s | "
-            "p50 / in-process | server CPU ms per plan | non-201 |",
-            "|---|---|---|---|---|---|---|---|"]
+            "p50 / in-process | server CPU ms per plan | client CPU ms per plan | non-201 |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for workers in SERVERS:
         rows += _server_rows(workers, d50)
     load1 = os.getloadavg()[0]
     return ("## service\n\nPOST /plans, switching only, PUMA 560 (6-DOF), 5 joint waypoints, "
-            f"rest to rest, over loopback (httpx asyncio). Per level {ROUNDS} rounds of "
+            "rest to rest, over loopback (`benchmarks.http_client`: keep-alive, one "
+            f"connection per request in flight). Per level {ROUNDS} rounds of "
             f"{PER_ROUND} requests; medians over rounds. Anchor: the same request solved "
             f"in-process (`service.worker.run_request`), median of {DIRECT}: "
             f"**{_ms(d50)} ms** wall, {_ms(c50)} ms CPU ({1 / d50:.0f} plans/s on one core). "
             "Server CPU per plan is the uvicorn process tree's user + system time over a "
-            "round / requests (robust to other load; the client's CPU is not in it). "
+            "round / requests (robust to other load; the client's CPU is not in it: it is "
+            "the next column, this benchmark process's CPU per request, on the same 2 cores). "
             f"{JOB_WORKERS} job worker processes. Load average (1 min) {load0:.1f} before, "
             f"{load1:.1f} after, on {os.cpu_count()} cores.\n\n" + "\n".join(rows))
 

@@ -10,6 +10,7 @@ bad request is a 4xx at once, never a failed job.
 
 from __future__ import annotations
 
+import asyncio
 import threading
 from collections import OrderedDict
 from collections.abc import Callable
@@ -56,6 +57,20 @@ def _inline(st: Any, body: PlanRequest) -> bool:
     return True
 
 
+_FEWEST_TASKS = [1 << 30]  # the fewest asyncio tasks seen while a plan request runs
+
+
+def _alone() -> bool:
+    """True when this is the only request the process is handling: no other request's
+    task exists, ready or waiting. The task count includes the server's own tasks; its
+    smallest value seen here is that baseline plus this request's task. Solving on the
+    event loop with others queued would hold each of them (and /health) behind it."""
+    n = len(asyncio.all_tasks())
+    if n < _FEWEST_TASKS[0]:
+        _FEWEST_TASKS[0] = n
+    return n <= _FEWEST_TASKS[0]
+
+
 def _build(request: Request, body: PlanRequest, req: dict[str, Any]) -> Problem:
     """The validated problem (IK included); a stored user robot costs a query once."""
     return build_problem(arm_named(request, body.robot), req)
@@ -86,8 +101,8 @@ async def create_plan(body: PlanRequest, request: Request, response: Response,
     req = _request_dict(body)
     small = _inline(st, body)
     if set(body.methods) == {"switching"}:
-        if small and st.sync_slots.acquire(blocking=False):
-            try:  # on the event loop: no thread hand-off (~0.2 ms CPU less, no wake-up lag)
+        if small and _alone() and st.sync_slots.acquire(blocking=False):
+            try:  # on the event loop: no thread hand-off (~0.1 ms CPU less, no wake-up lag)
                 outcome = run_request(req, None, problem=_build(request, body, req))
             finally:
                 st.sync_slots.release()
