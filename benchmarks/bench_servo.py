@@ -32,6 +32,7 @@ from planners.plan import Plan
 from servo import methods, report, simulate
 from servo import payload as servo_payload
 from servo import switching_plans as sw
+from servo.controllers import Controller
 from servo.plant import PlantOptions, Push
 from servo.reference import Reference, sample
 
@@ -117,33 +118,52 @@ def controller_tables(arm: Arm, plans: list[Plan]
     return "\n".join(out), results
 
 
+class PlantOnly(Controller):
+    """The timing anchor: zero torque, no work (the arm falls; the plant's cost
+    does not depend on its state)."""
+
+    name = "plant alone"
+
+    def torque(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        return np.zeros_like(q)
+
+
+def _controller(name: str, arm: Arm, ref: Reference) -> Controller:
+    return PlantOnly(arm, ref) if name == PlantOnly.name else methods.make(name, arm, ref)
+
+
 def real_time(arm: Arm) -> str:
     """10 s at 1 kHz (a 9-waypoint switching plan back and forth at scaling
     0.35, then held): wall time of the whole loop per controller and plant
-    rate (median of REPEATS)."""
+    rate. The rows are run interleaved, REPEATS rounds, medians, so a load
+    change on the shared machine hits every row alike; the anchor is the plant
+    alone (:class:`PlantOnly`) in the same rounds."""
     points = [np.array(p) for p in ([0.0, 0.8, -1.6, 0.0, 0.6, 0.0],
                                     [0.6, 0.4, -1.0, 0.8, -0.4, 1.0])]
     route = [points[i % 2] for i in range(9)]
     plan = sw.plan(arm, route, scaling=0.35)  # a switching plan, free via velocities
     ref = sample(plan, hold=max(0.0, 10.0 - plan.duration))
-    lines = ["| controller | plant | motion (s) | wall (s) | RTF | µs/step (controller) |",
-             "|---|---|---|---|---|---|"]
-    for name in ("exact", "exact-fast", "paul", "predictor-corrector"):
-        if not methods.available(name):
-            continue
-        for sub in (2, 10):
-            walls, steps = [], []
-            for _ in range(REPEATS):
-                t0 = time.perf_counter()
-                log = simulate.simulate(arm, methods.make(name, arm, ref),
-                                        PlantOptions(substeps=sub))
-                walls.append(time.perf_counter() - t0)
-                steps.append(report.summarize(log)["mean_step_us"])
-            wall = float(np.median(walls))
-            lines.append(f"| {name} | RK4 {sub} kHz | {log.motion_seconds:.3g} | {wall:.3g} "
-                         f"| {log.motion_seconds / wall:.3g} | {np.median(steps):.3g} |")
-            if name == "exact":
-                break  # the numpy recurrence is far from real time either way
+    rows = [(n, sub) for n in ("exact", "exact-fast", "paul", "predictor-corrector",
+                               PlantOnly.name) if n == PlantOnly.name or methods.available(n)
+            for sub in ((2,) if n == "exact" else (2, 10))]  # numpy: far from real time
+    walls: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
+    steps: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
+    motion = 0.0
+    for _ in range(REPEATS):
+        for name, sub in rows:
+            t0 = time.perf_counter()
+            log = simulate.simulate(arm, _controller(name, arm, ref), PlantOptions(substeps=sub))
+            walls[name, sub].append(time.perf_counter() - t0)
+            steps[name, sub].append(report.summarize(log)["mean_step_us"])
+            motion = log.motion_seconds
+    lines = ["| controller | plant | motion (s) | wall (s) | RTF | wall ÷ plant alone "
+             "| µs/step (controller) |", "|---|---|---|---|---|---|---|"]
+    for name, sub in rows:
+        wall = float(np.median(walls[name, sub]))
+        alone = float(np.median(walls[PlantOnly.name, sub]))
+        lines.append(f"| {name} | RK4 {sub} kHz | {motion:.3g} | {wall:.3g} "
+                     f"| {motion / wall:.3g} | {wall / alone:.3g} "
+                     f"| {np.median(steps[name, sub]):.3g} |")
     return "\n".join(lines)
 
 
