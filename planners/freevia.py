@@ -56,9 +56,10 @@ RAISE = (1.05, 1.2, 1.5)
 #: The first level (0-based) that makes the RAISE move.
 RAISE_FROM = 1
 #: Also descend from every joint's own fastest chain (``shortest_start``) on the
-#: first level, keep the better; None: only when a via has a free position under
-#: a given velocity (where it matters most: measured on tiny problems, worst
-#: +25 % -> +6 % against the grid optimum; ~+0.25 ms for 6 joints, 5 waypoints).
+#: first level, keep the better; None: only when a via position is free (where
+#: it matters: tiny problems, worst +25 % -> +6 % against the grid optimum;
+#: bench_baselines free-position seed 5, +3.3 % -> +0.07 % against IPOPT;
+#: ~+0.25 ms for 6 joints, 5 waypoints).
 SECOND_START: bool | None = None
 #: Trial factors for tau_k in the pair exchange.
 EXCHANGE = (1.02, 1.05, 1.1)
@@ -81,7 +82,7 @@ def choose(problem: Problem, levels: int = LEVELS,
     if not np.any(free_v | free_q):
         return q, v, info
     m = max(int(m), 3)  # current, rest / neighbours, one grid point at least
-    second = bool(np.any(free_q & ~free_v)) if SECOND_START is None else SECOND_START
+    second = bool(np.any(free_q)) if SECOND_START is None else SECOND_START
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
     q, v, seg, sweeps, stop = freevia_descend.run_levels(
