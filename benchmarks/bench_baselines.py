@@ -39,11 +39,17 @@ SHAPES = (2, 5)
 METHODS = ("optimal", "topp_linear", "topp_spline")
 
 
-def _problem(arm: Any, lim: Limits, seed: int, points: int) -> Problem:
+def _problem(arm: Any, lim: Limits, seed: int, points: int,
+             free_positions: bool = False) -> Problem:
+    """Seeded waypoints, rest at both ends, free via velocities; with
+    free_positions about half the via positions free too (their own seed)."""
     rng = np.random.default_rng(1000 + seed)
     lo, hi = lim.min_position, lim.max_position
     qs = [lo + (hi - lo) * (0.15 + 0.7 * rng.random(arm.dof)) for _ in range(points)]
     free = np.full(arm.dof, np.nan)
+    if free_positions:
+        pick = np.random.default_rng(2000 + seed)
+        qs[1:-1] = [np.where(pick.random(arm.dof) < 0.5, np.nan, q) for q in qs[1:-1]]
     vias = tuple(Waypoint(q, free.copy()) for q in qs[1:-1])
     zero = np.zeros(arm.dof)
     return Problem(arm, (Waypoint(qs[0], zero), *vias, Waypoint(qs[-1], zero)), lim)
@@ -94,10 +100,11 @@ def _run(prob: Problem, sw: Plan) -> dict[str, Plan]:
             "topp_spline": topp.plan(prob, reference=sw, path="spline")}
 
 
-def _category(arm: Any, lim: Limits, points: int, torque: bool) -> dict[str, Any]:
+def _category(arm: Any, lim: Limits, points: int, torque: bool,
+              free_positions: bool = False) -> dict[str, Any]:
     rows = []
     for seed in SEEDS:
-        prob = _problem(arm, lim, seed, points)
+        prob = _problem(arm, lim, seed, points, free_positions)
         sw = switching.plan(prob)
         if torque:
             prob = _tight(prob, sw)
@@ -114,7 +121,7 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool) -> dict[str, Any
             row["dense_torque"] = {k: dense_torque_excess(p, prob)
                                    for k, p in plans.items() if p.ok}
         rows.append(row)
-    return {"points": points, "torque": torque, "rows": rows}
+    return {"points": points, "torque": torque, "free_positions": free_positions, "rows": rows}
 
 
 def _med(values: list[float]) -> float:
@@ -125,7 +132,7 @@ def _summary(cat: dict[str, Any]) -> list[str]:
     rows = cat["rows"]
     sw_d = [r["plans"]["switching"].duration for r in rows]
     sw_t = [r["plans"]["switching"].compute_time for r in rows]
-    cells = [f"{cat['points']}-point" + (", torque" if cat["torque"] else ""), str(len(rows))]
+    cells = [_label(cat), str(len(rows))]
     for m in METHODS:
         ok = [i for i, r in enumerate(rows) if r["plans"][m].ok]
         dr = [rows[i]["plans"][m].duration / sw_d[i] for i in ok]
@@ -140,6 +147,11 @@ def _summary(cat: dict[str, Any]) -> list[str]:
     return cells
 
 
+def _label(cat: dict[str, Any]) -> str:
+    return (f"{cat['points']}-point" + (", torque" if cat["torque"] else "")
+            + (", free positions" if cat.get("free_positions") else ""))
+
+
 def _details(cats: list[dict[str, Any]]) -> list[str]:
     out = []
     for cat in cats:
@@ -150,7 +162,7 @@ def _details(cats: list[dict[str, Any]]) -> list[str]:
         iters = [p.info.get("iterations", 0) for p in op]
         viol = {m: max(r["violation"][m] for r in rows) for m in ("switching", *METHODS)}
         ver = {m: sum(r["verified"][m] for r in rows) for m in ("switching", *METHODS)}
-        line = (f"- {cat['points']}-point{', torque' if cat['torque'] else ''}: IPOPT build "
+        line = (f"- {_label(cat)}: IPOPT build "
                 f"{_med(builds) * 1e3:.0f} ms (fresh shapes), solve {_med(solves) * 1e3:.0f} ms "
                 f"median (all starts), {_med(iters):.0f} iterations; verifier ok "
                 + ", ".join(f"{m} {ver[m]}/{len(rows)}" for m in ver)
@@ -176,13 +188,15 @@ def main() -> str:
     lim = Limits.from_arm(arm)
     t0 = time.perf_counter()
     cats = [_category(arm, lim, points, torque) for torque in (False, True) for points in SHAPES]
+    cats.insert(2, _category(arm, lim, 5, False, free_positions=True))
     head = ["problems", "n"]
     for m in METHODS:
         head += [f"{m} duration / switching", f"{m} compute / switching"]
     head += ["switching compute ms", "IPOPT better than switching"]
     lines = ["## Baselines: switching vs exact time-optimal (IPOPT) vs TOPP (toppra)", "",
              "PUMA 560, seeded random waypoints (15-85% of each joint range), rest at start "
-             "and goal, free via velocities. Medians over the set; ratios against the "
+             "and goal, free via velocities (free positions: about half the via positions "
+             "free as well). Medians over the set; ratios against the "
              "switching plan measured in the same run. IPOPT is warm-started from the "
              "switching plan plus one extra start (three-phase profile; torque-limited: the "
              "switching plan slowed until its node torques fit, no extra start); TOPP uses 100 "
