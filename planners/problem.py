@@ -308,15 +308,47 @@ def build(arm: Arm, waypoints: list[dict[str, Any]], limits: dict[str, Any] | No
                              pointer="/waypoints", got=len(waypoints)
                              if isinstance(waypoints, list | tuple) else 0)
     last = len(waypoints) - 1
+    raw_wps: list[Waypoint] = []
     out: list[Waypoint] = []
     near: np.ndarray | None = None
+    failure: PhaseplanError | None = None
     for i, raw in enumerate(waypoints):
-        wp = _waypoint(arm, raw, i, last, near)
-        _check_waypoint(wp, lim, i, last)
+        try:
+            wp = _waypoint(arm, raw, i, last, near)
+        except PhaseplanError as exc:  # raised after the checks of the waypoints before it
+            failure = exc
+            break
+        raw_wps.append(wp)
         # within the limits (the input tolerance allows rounding past them); NaN stays
         wp = Waypoint(_clip(wp.q, lim.min_position, lim.max_position),
                       _clip(wp.qd, lim.min_velocity, lim.max_velocity))
         out.append(wp)
         near = np.where(np.isnan(wp.q), near if near is not None else 0.5 * (
             lim.min_position + lim.max_position), wp.q)
+    bad = _first_bad(raw_wps, lim) if raw_wps else -1
+    if bad >= 0:
+        _check_waypoint(raw_wps[bad], lim, bad, last)  # raises that waypoint's error
+    if failure is not None:
+        raise failure
     return Problem(arm, tuple(out), lim, torque_limits)
+
+
+def _first_bad(wps: list[Waypoint], lim: Limits) -> int:
+    """Index of the first waypoint that :func:`_check_waypoint` rejects (-1: none), by
+    the same tests on all waypoints at once; the caller re-checks that one waypoint
+    for its error. (One pass of array operations instead of ~30 per waypoint.)"""
+    q = np.array([w.q for w in wps])
+    qd = np.array([w.qd for w in wps])
+    span = np.maximum(1.0, np.abs(lim.max_position) + np.abs(lim.min_position))
+    bad = ~np.isnan(q) & ~((lim.min_position - INPUT_TOL * span <= q)
+                           & (q <= lim.max_position + INPUT_TOL * span))
+    bad |= ~np.isnan(qd) & ~((lim.min_velocity * (1 + INPUT_TOL) <= qd)
+                             & (qd <= lim.max_velocity * (1 + INPUT_TOL)))
+    x = _clip(q, lim.min_position, lim.max_position)
+    b, a = -lim.min_acceleration, lim.max_acceleration
+    x = np.where(np.isnan(x), (b * lim.max_position + a * lim.min_position) / (a + b), x)
+    lo, hi = velocity_window(x, lim, forward=True, backward=True)
+    lo[0], hi[0] = velocity_window(x[0], lim, forward=True, backward=False)
+    bad |= (qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))
+    rows = np.flatnonzero(bad.any(axis=1))
+    return int(rows[0]) if rows.size else -1

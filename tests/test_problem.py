@@ -120,6 +120,35 @@ def test_braking_impossible_is_infeasible() -> None:
         pb.build(ARM, _wps({"q": q.tolist(), "qd": qd}))
 
 
+def test_the_first_bad_waypoint_is_reported() -> None:
+    """build checks all waypoints at once but reports what a waypoint-by-waypoint pass
+    would: the first waypoint with a problem, a limit check before a malformed later
+    waypoint, a position before a velocity of the same joint, the lowest joint first."""
+    far = MID.copy()
+    far[3] = ARM.max_position[3] + 0.5
+    fast = [0.0] * N
+    fast[1] = 2.0 * ARM.max_velocity[1]
+    cases = [
+        (_wps({"q": far.tolist()}, {"q": [1.0]}), InvalidRequest, "/waypoints/1/q/3"),
+        (_wps({"q": MID.tolist()}, {"q": [1.0]}), InvalidRequest, "/waypoints/2/q"),
+        (_wps({"q": MID.tolist(), "qd": fast}, {"q": far.tolist()}), InvalidRequest,
+         "/waypoints/1/qd/1"),
+        (_wps({"q": far.tolist(), "qd": fast}), InvalidRequest, "/waypoints/1/qd/1"),
+        ([{"q": MID.tolist()}, {"q": far.tolist(), "qd": [0.0] * N}], InvalidRequest,
+         "/waypoints/1/q/3"),
+    ]
+    edge = MID.copy()
+    edge[0] = ARM.max_position[0] - 0.01
+    toward = [0.0] * N
+    toward[0] = 0.9 * ARM.max_velocity[0]
+    cases.append((_wps({"q": edge.tolist(), "qd": toward}, {"q": far.tolist()}),
+                  InfeasibleProblem, "/waypoints/1/qd/0"))
+    for k, (wps, kind, pointer) in enumerate(cases):
+        with pytest.raises(kind) as exc:
+            pb.build(ARM, wps)
+        assert exc.value.pointer == pointer, f"case {k}: {exc.value.pointer}"
+
+
 def test_velocity_window_is_the_braking_bound() -> None:
     lim = pb.Limits.from_arm(ARM)
     x = ARM.max_position - 0.02
