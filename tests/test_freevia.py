@@ -61,6 +61,12 @@ def _limits(rng: np.random.Generator, arm: Any) -> dict[str, list[float]]:
             "min_acceleration": (-rng.uniform(1.0, 8.0, n)).tolist()}
 
 
+def _inside(rng: np.random.Generator, lim: pb.Limits, margin: float) -> np.ndarray:
+    """Uniform positions (n,) in the position range less margin x its width each side."""
+    width = lim.max_position - lim.min_position
+    return rng.uniform(lim.min_position + margin * width, lim.max_position - margin * width)
+
+
 def _random_problem(rng: np.random.Generator) -> tuple[pb.Problem, dict[str, Any]]:
     """Free velocities and positions, asymmetric limits, near-duplicate
     waypoints, given via velocities; returns the problem and its request."""
@@ -70,7 +76,7 @@ def _random_problem(rng: np.random.Generator) -> tuple[pb.Problem, dict[str, Any
     n, W = arm.dof, int(rng.integers(3, 7))
     wps: list[dict[str, Any]] = []
     for w in range(W):
-        q = rng.uniform(lim.min_position * 0.9, lim.max_position * 0.9)
+        q = _inside(rng, lim, 0.05)
         if wps and rng.random() < 0.2:  # near-duplicate of the previous waypoint
             q = np.clip(np.array(wps[-1]["q_full"]) + rng.normal(0, 1e-7, n),
                         lim.min_position, lim.max_position)
@@ -144,7 +150,7 @@ def _tiny_problem(rng: np.random.Generator, free_positions: bool) -> pb.Problem:
     W = int(rng.integers(3, 4 if n == 2 else 5))
     wps: list[dict[str, Any]] = []
     for w in range(W):
-        q = rng.uniform(lim.min_position * 0.8, lim.max_position * 0.8).tolist()
+        q = _inside(rng, lim, 0.1).tolist()
         wp: dict[str, Any] = {"q": q}
         if 0 < w < W - 1 and free_positions and rng.random() < 0.5:  # under a given velocity
             wp = {"q": [None] * n, "qd": rng.uniform(-0.3, 0.3, n).tolist()}
