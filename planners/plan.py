@@ -17,6 +17,7 @@ accelerations (the exact constant-acceleration integration).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -190,6 +191,11 @@ def jsonable(value: Any) -> Any:
     """``value`` made safe for strict JSON: mappings (keys as str), lists/tuples,
     numpy arrays and scalars become plain Python; NaN/±inf become the strings
     "nan"/"inf"/"-inf"; anything else unknown becomes its ``str``."""
+    kind = type(value)
+    if kind is str or kind is int or kind is bool or value is None:
+        return value  # the common leaves first: isinstance(_, Mapping) is slow
+    if kind is float:
+        return value if math.isfinite(value) else str(value)
     if isinstance(value, Mapping):
         return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

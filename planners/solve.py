@@ -60,6 +60,8 @@ class PlanResult:
 
 
 def _floats(a: np.ndarray) -> list[Any]:
+    if type(a) is np.ndarray and a.dtype == np.float64:
+        return a.tolist()  # the usual case: asarray would double the cost (141 per plan)
     return np.asarray(a, dtype=float).tolist()
 
 
