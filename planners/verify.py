@@ -77,7 +77,7 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
     if q.shape[1:] != (n,):
         return VerifyReport(False, np.inf, np.inf, np.inf, [f"segments are not {n}-joint"])
     times = np.asarray(plan.waypoint_times, dtype=float)
-    if not all(np.all(np.isfinite(a)) for a in (t, dur, q, qd, qdd, times)):
+    if not all(np.isfinite(a).all() for a in (t, dur, q, qd, qdd, times)):
         # NaN compares False with every bound, so it would pass the checks below
         return VerifyReport(False, np.inf, np.inf, np.inf,
                             ["a segment or waypoint time holds a non-finite number"])
@@ -102,20 +102,21 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
     worst = 0.0
     for name, (vals, lo, hi, slo, shi) in checks.items():
         exc = _excess(vals, lo, hi, slo, shi)
-        worst = max(worst, float(exc.max(initial=0.0)))
-        if exc.max(initial=0.0) > tol:
+        top = float(exc.max(initial=0.0))
+        worst = max(worst, top)
+        if top > tol:
             r, j = np.unravel_index(int(np.argmax(exc)), exc.shape)
             msgs.append(f"{name} of joint {j} is {vals[r, j]:.12g}, outside "
                         f"[{lo[j]:.12g}, {hi[j]:.12g}] (relative {exc[r, j]:.3g})")
-    if np.any(dur < 0) or np.any(~np.isfinite(dur)):
+    if (dur < 0).any():  # (non-finite numbers were rejected above)
         worst = max(worst, np.inf)
         msgs.append("a segment has a negative or non-finite duration")
     # continuity: times, positions, velocities
     cont = [abs(float(t[0])) / time_scale]
     if len(t) > 1:
-        cont.append(float(np.max(np.abs(t[1:] - (t[:-1] + dur[:-1])))) / time_scale)
-        cont.append(float(np.max(np.abs(q[1:] - q_end[:-1]) / pos_scale)))
-        cont.append(float(np.max(np.abs(qd[1:] - qd_end[:-1]) / vel_scale)))
+        cont.append(float(np.abs(t[1:] - (t[:-1] + dur[:-1])).max()) / time_scale)
+        cont.append(float((np.abs(q[1:] - q_end[:-1]) / pos_scale).max()))
+        cont.append(float((np.abs(qd[1:] - qd_end[:-1]) / vel_scale).max()))
     continuity = max(cont)
     if continuity > tol:
         msgs.append(f"segments are not continuous (relative jump {continuity:.3g})")
