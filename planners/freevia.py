@@ -52,7 +52,7 @@ CANDIDATES = 11
 WIDTHS = (1.0, 0.25, 0.0625)
 SWEEPS = 4
 #: Factors for raising one tau_k and re-minimising all the others (the last move).
-RAISE = (1.05, 1.2, 1.5)
+RAISE = (1.02, 1.05, 1.1, 1.25, 1.5)
 #: The first level (0-based) that makes the RAISE move.
 RAISE_FROM = 1
 #: Also descend from every joint's own fastest chain (``shortest_start``) on the

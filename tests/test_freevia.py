@@ -173,7 +173,7 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
     the exhaustive optimum of that grid (phase.py numpy) on most problems and
     within GRID_TOL on all; so is the default search (3 levels, fewer moves).
     The descent is local. Measured: free velocities one level exact on
-    59/60 (worst +0.15 %), default worst +0.003 %; free positions under given
+    60/60, default worst +0.003 %; free positions under given
     velocities one level exact on 52/60 (worst +13.4 %: a grid optimum far
     from the start in tau), default worst +6.3 %."""
     exact, rows, rows_default = 0, [], []
