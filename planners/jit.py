@@ -7,23 +7,47 @@ IEEE double arithmetic in the written order, so compiled and interpreted
 results agree bit for bit). ``PHASEPLAN_NO_JIT=1`` (or numba missing) runs
 the same functions interpreted: the reference, and a debugging aid.
 
-Compiled code is cached on disk (numba ``cache=True``) under
-``$PHASEPLAN_CACHE/numba`` when that is set (else numba's default: the
-package's ``__pycache__``, or a user-wide cache when that is read-only); the
-first import in a fresh checkout compiles (seconds), later processes load.
+Compiled code is cached on disk (numba ``cache=True``) in
+``<cache>/numba-<key>``, ``<cache>`` being ``dynamics.fast.cache_dir()``
+(``$PHASEPLAN_CACHE``, else ``$XDG_CACHE_HOME/phaseplan``, else
+``~/.cache/phaseplan``) and ``<key>`` a hash of every compiled planner
+module's source and the numba version. numba's own check looks only at the
+calling function's file, so without the key an edit to a kernel in one
+module left stale inlined copies in its callers' caches. An explicit
+``NUMBA_CACHE_DIR`` is respected as it is. The first use in a fresh cache
+compiles (~20-30 s for all kernels), later processes load (~0.4 s);
 :func:`warm_up` is called by the service at start so no request pays for it.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.metadata
+import importlib.util
 import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TypeVar
+
+from dynamics.fast import cache_dir
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-if os.environ.get("PHASEPLAN_CACHE") and "NUMBA_CACHE_DIR" not in os.environ:
-    os.environ["NUMBA_CACHE_DIR"] = os.path.join(os.environ["PHASEPLAN_CACHE"], "numba")
+
+def source_key(folder: Path = Path(__file__).parent) -> str:
+    """A hash of the numba version and the source of every module in
+    ``folder`` (``planners/``) that compiles kernels (24 hex digits)."""
+    h = hashlib.sha256(importlib.metadata.version("numba").encode()
+                       if importlib.util.find_spec("numba") else b"none")
+    for path in sorted(folder.glob("*.py")):
+        text = path.read_bytes()
+        if b"njit" in text:
+            h.update(path.name.encode() + b"\0" + text)
+    return h.hexdigest()[:24]
+
+
+if "NUMBA_CACHE_DIR" not in os.environ:
+    os.environ["NUMBA_CACHE_DIR"] = str(cache_dir() / f"numba-{source_key()}")
 
 ENABLED = os.environ.get("PHASEPLAN_NO_JIT", "") in ("", "0")
 try:
