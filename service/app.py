@@ -150,11 +150,11 @@ def _meta_routes(app: FastAPI) -> None:
     @app.get("/ready", response_model=Ready, tags=["service"],
              responses={503: {"model": Ready, "description": "not ready"}})
     def ready(request: Request) -> Any:
-        """Readiness: the database answers, the job workers are alive and the
-        planner's compiled kernels are loaded."""
+        """Readiness: the database answers, the job workers have started (kernels
+        loaded, solvers prebuilt) and so have the planner's compiled kernels here."""
         st = request.app.state
         db = st.store.ping()
-        workers = st.jobs.workers_alive
+        workers = st.jobs.workers_ready
         want = st.settings.job_workers if st.settings.start_workers else 0
         ok = db and workers >= want and st.warm.is_set()
         body = Ready(status="ok" if ok else "starting", database=db, workers=workers,

@@ -42,7 +42,8 @@ class JobRunner:
         self.robot_defs = robot_defs or (lambda _: None)
         self.queue: queue.Queue[str | None] = queue.Queue(maxsize=settings.job_queue_size)
         ctx = mp.get_context("spawn")
-        self.slots = [Slot(ctx, settings.prebuild_shapes()) for _ in range(settings.job_workers)]
+        self.slots = [Slot(ctx, settings.prebuild_shapes(), settings.job_nice)
+                      for _ in range(settings.job_workers)]
         self.threads: list[threading.Thread] = []
         self.cancel_events: dict[str, threading.Event] = {}
         self.done_events: dict[str, threading.Event] = {}
@@ -87,6 +88,11 @@ class JobRunner:
     @property
     def workers_alive(self) -> int:
         return sum(s.alive for s in self.slots)
+
+    @property
+    def workers_ready(self) -> int:
+        """Worker processes done starting (they take a job at once)."""
+        return sum(s.ready for s in self.slots)
 
     # API -----------------------------------------------------------------------------------
     def _enqueue(self, job_id: str, block: bool = False) -> None:

@@ -27,6 +27,11 @@ class Settings(BaseSettings):
         description="If set, every route but /health needs 'Authorization: Bearer KEY'.")
     job_workers: int = Field(default=1, ge=1, le=32,
                              description="Worker processes solving optimal/topp jobs.")
+    job_nice: int = Field(
+        default=10, ge=0, le=19,
+        description="Niceness added to the job worker processes: when the cores are busy "
+                    "the service's own requests (/health, switching plans) run before IPOPT "
+                    "and toppra jobs, which only then take longer. 0: same priority.")
     job_queue_size: int = Field(default=16, ge=1, le=10_000,
                                 description="Jobs waiting beyond this answer 503 + Retry-After.")
     solve_time_limit: float = Field(

@@ -47,8 +47,14 @@ def _warm(prebuild: tuple[tuple[str, int], ...]) -> None:
 
 
 def _worker_main(conn: Connection, parent: int,
-                 prebuild: tuple[tuple[str, int], ...] = ()) -> None:
-    """Worker process: receive (request, robot_def, plan_id), send the outcome."""
+                 prebuild: tuple[tuple[str, int], ...] = (), nice: int = 0) -> None:
+    """Worker process: receive (request, robot_def, plan_id), send the outcome.
+    ``nice``: added to the process's niceness first (``settings.job_nice``)."""
+    if nice:
+        try:
+            os.nice(nice)
+        except OSError:
+            log.warning("could not renice the job worker by %d", nice)
     from service.worker import run_request
 
     threading.Thread(target=_orphan_watch, args=(parent,), daemon=True).start()
@@ -77,48 +83,65 @@ def alive(pid: int) -> bool:
 class Slot:
     """One worker process and the pipe to it."""
 
-    def __init__(self, ctx: Any, prebuild: tuple[tuple[str, int], ...] = ()) -> None:
-        self.ctx, self.prebuild = ctx, prebuild
+    def __init__(self, ctx: Any, prebuild: tuple[tuple[str, int], ...] = (),
+                 nice: int = 0) -> None:
+        self.ctx, self.prebuild, self.nice = ctx, prebuild, nice
         self.proc: Any = None
         self.conn: Connection | None = None
         self._ready = False
+        self._lock = threading.Lock()  # the pipe's "ready" is read by two threads
         self.stopping = False
 
     def start(self) -> None:
         if self.proc is not None and self.proc.is_alive():
             return
         parent, child = self.ctx.Pipe()
-        self.proc = self.ctx.Process(target=_worker_main,
-                                     args=(child, os.getpid(), self.prebuild), daemon=True)
-        self.proc.start()
+        proc = self.ctx.Process(target=_worker_main,
+                                args=(child, os.getpid(), self.prebuild, self.nice),
+                                daemon=True)
+        proc.start()
         child.close()
-        self.conn = parent
-        self._ready = False
+        with self._lock:
+            self.proc, self.conn, self._ready = proc, parent, False
 
     @property
     def alive(self) -> bool:
         return self.proc is not None and self.proc.is_alive()
 
+    @property
+    def ready(self) -> bool:
+        """Alive and done starting (kernels loaded, solvers prebuilt): takes a job now."""
+        return self.alive and self._check_ready()
+
     def kill(self) -> None:
-        if self.proc is not None:
-            self.proc.kill()
-            self.proc.join(5)
-        if self.conn is not None:
-            self.conn.close()
-        self.proc, self.conn = None, None
+        with self._lock:
+            proc, conn = self.proc, self.conn
+            self.proc, self.conn, self._ready = None, None, False
+        if proc is not None:
+            proc.kill()
+            proc.join(5)
+        if conn is not None:
+            conn.close()
+
+    def _check_ready(self) -> bool:
+        """Read the worker's "ready" if it has arrived; never blocks."""
+        with self._lock:
+            if not self._ready and self.conn is not None:
+                try:
+                    if self.conn.poll(0):
+                        self._ready = self.conn.recv() == "ready"
+                except (EOFError, OSError):  # the worker died while starting
+                    pass
+            return self._ready
 
     def _wait_ready(self, cancelled: threading.Event, timeout: float = 300.0) -> bool:
-        """Wait for the worker's "ready" (imports done): start-up is not solve time."""
+        """Wait for the worker's "ready" (imports, warm-up, prebuilds done): start-up is
+        not solve time."""
         end = time.monotonic() + timeout
-        while not self._ready:
-            assert self.conn is not None
-            if self.conn.poll(0.02):
-                try:
-                    self._ready = self.conn.recv() == "ready"
-                except EOFError:  # the worker died while importing
-                    return False
-            elif cancelled.is_set() or time.monotonic() > end or not self.alive:
+        while not self._check_ready():
+            if cancelled.is_set() or time.monotonic() > end or not self.alive:
                 return False
+            time.sleep(0.02)
         return True
 
     def run(self, payload: Payload, limit: float,

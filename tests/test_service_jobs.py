@@ -110,3 +110,20 @@ def test_ready_waits_for_the_planner_warm_up(tmp_path: Path) -> None:
         r = c.get("/ready")
         assert r.status_code == 503 and r.json()["status"] == "starting"
         assert r.headers["retry-after"] == "1"
+
+
+def test_job_workers_run_at_lower_priority(tmp_path: Path) -> None:
+    """PHASEPLAN_JOB_NICE (10 by default) is added to each job worker's niceness, so on
+    busy cores the service's own requests run before IPOPT jobs."""
+    import os
+
+    app = create_app(Settings(db_path=tmp_path / "db.sqlite3", job_workers=1))
+    with TestClient(app):
+        proc = app.state.jobs.slots[0].proc
+        want = min(19, os.getpriority(os.PRIO_PROCESS, 0) + 10)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if os.getpriority(os.PRIO_PROCESS, proc.pid) == want:
+                break
+            time.sleep(0.05)
+        assert os.getpriority(os.PRIO_PROCESS, proc.pid) == want

@@ -56,8 +56,8 @@ def sync_detailed(
 ) -> Response[Problem | Ready]:
     """Ready
 
-     Readiness: the database answers, the job workers are alive and the
-    planner's compiled kernels are loaded.
+     Readiness: the database answers, the job workers have started (kernels
+    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -82,8 +82,8 @@ def sync(
 ) -> Problem | Ready | None:
     """Ready
 
-     Readiness: the database answers, the job workers are alive and the
-    planner's compiled kernels are loaded.
+     Readiness: the database answers, the job workers have started (kernels
+    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -104,8 +104,8 @@ async def asyncio_detailed(
 ) -> Response[Problem | Ready]:
     """Ready
 
-     Readiness: the database answers, the job workers are alive and the
-    planner's compiled kernels are loaded.
+     Readiness: the database answers, the job workers have started (kernels
+    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -128,8 +128,8 @@ async def asyncio(
 ) -> Problem | Ready | None:
     """Ready
 
-     Readiness: the database answers, the job workers are alive and the
-    planner's compiled kernels are loaded.
+     Readiness: the database answers, the job workers have started (kernels
+    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
