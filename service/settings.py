@@ -50,6 +50,13 @@ class Settings(BaseSettings):
                     "hand-off, which costs more than the rest of the HTTP layer); larger "
                     "ones, hand waypoints and unseen user robots go to the thread pool. "
                     "0: always the thread pool.")
+    inline_backlog: int = Field(
+        default=0, ge=0, le=1024,
+        description="Such a request is solved on the event loop only while at most this "
+                    "many other requests are in the process (0: only when it is alone). "
+                    "Higher: less CPU per plan under load (no thread hand-offs, no GIL "
+                    "contention), but /health and every queued request wait behind the "
+                    "queued solves.")
     sync_wait: float = Field(default=5.0, ge=0, le=60,
                              description="How long a switching plan waits for one of the "
                                          "sync_solves slots before 503.")

@@ -60,15 +60,14 @@ def _inline(st: Any, body: PlanRequest) -> bool:
 _FEWEST_TASKS = [1 << 30]  # the fewest asyncio tasks seen while a plan request runs
 
 
-def _alone() -> bool:
-    """True when this is the only request the process is handling: no other request's
-    task exists, ready or waiting. The task count includes the server's own tasks; its
-    smallest value seen here is that baseline plus this request's task. Solving on the
-    event loop with others queued would hold each of them (and /health) behind it."""
+def _others() -> int:
+    """How many other requests the process is handling (their tasks ready or waiting).
+    The task count includes the server's own tasks; its smallest value seen here is that
+    baseline plus this request's task."""
     n = len(asyncio.all_tasks())
     if n < _FEWEST_TASKS[0]:
         _FEWEST_TASKS[0] = n
-    return n <= _FEWEST_TASKS[0]
+    return n - _FEWEST_TASKS[0]
 
 
 def _build(request: Request, body: PlanRequest, req: dict[str, Any]) -> Problem:
@@ -101,7 +100,10 @@ async def create_plan(body: PlanRequest, request: Request, response: Response,
     req = _request_dict(body)
     small = _inline(st, body)
     if set(body.methods) == {"switching"}:
-        if small and _alone() and st.sync_slots.acquire(blocking=False):
+        # on the event loop only with at most inline_backlog others waiting: each inline
+        # solve holds every queued request (and /health) behind it
+        if (small and _others() <= st.settings.inline_backlog
+                and st.sync_slots.acquire(blocking=False)):
             try:  # on the event loop: no thread hand-off (~0.1 ms CPU less, no wake-up lag)
                 outcome = run_request(req, None, problem=_build(request, body, req))
             finally:
