@@ -36,8 +36,13 @@ class SegmentDynamics:
     E: np.ndarray
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(eq=False, slots=True)
 class Segment:
+    """One constant-acceleration piece (see the module docstring). Treat it as
+    immutable (``dataclasses.replace`` for a changed copy); it is not declared
+    frozen because a frozen dataclass costs ~1.2 µs more to build, about a
+    third of a 2-point plan's time."""
+
     t: float
     duration: float
     q: np.ndarray
