@@ -40,23 +40,10 @@ class Settings(BaseSettings):
     sync_solves: int = Field(default=1, ge=1, le=64,
                              description="Switching-only plans solved at once in the request "
                                          "(per process; more wait, then 503). 1: the solve is "
-                                         "CPU-bound Python + small numpy calls, so threads only "
-                                         "contend for the GIL (4 at once cost 2-3x CPU per "
-                                         "plan); use uvicorn --workers for more cores.")
-    inline_waypoints: int = Field(
-        default=16, ge=0, le=200,
-        description="Switching-only requests in joint coordinates with at most this many "
-                    "waypoints are solved on the event loop (a few ms each; no thread "
-                    "hand-off, which costs more than the rest of the HTTP layer); larger "
-                    "ones, hand waypoints and unseen user robots go to the thread pool. "
-                    "0: always the thread pool.")
-    inline_backlog: int = Field(
-        default=0, ge=0, le=1024,
-        description="Such a request is solved on the event loop only while at most this "
-                    "many other requests are in the process (0: only when it is alone). "
-                    "Higher: less CPU per plan under load (no thread hand-offs, no GIL "
-                    "contention), but /health and every queued request wait behind the "
-                    "queued solves.")
+                                         "CPU-bound (compiled kernels and small Python "
+                                         "steps), so more threads in one process only "
+                                         "contend for the GIL; use more uvicorn processes "
+                                         "(PHASEPLAN_WORKERS) for more cores.")
     sync_wait: float = Field(default=5.0, ge=0, le=60,
                              description="How long a switching plan waits for one of the "
                                          "sync_solves slots before 503.")

@@ -359,22 +359,3 @@ def test_sync_slots_full_answers_busy_then_201(tmp_path: Path) -> None:
         assert r.headers["location"] == f"/plans/{r.json()['id']}"
         assert r.headers["content-type"] == "application/json"
         assert c.get(r.headers["location"]).json() == r.json()
-
-
-def test_inline_and_thread_pool_paths_agree(tmp_path: Path) -> None:
-    """inline_waypoints=0 sends every switching plan to the thread pool; the plan is
-    the same as the event-loop path's (segments, durations, comparison rows)."""
-    req = cases.five_waypoints()
-    answers = []
-    for inline in (16, 0):
-        app = create_app(Settings(db_path=tmp_path / f"db{inline}.sqlite3",
-                                  start_workers=False, inline_waypoints=inline))
-        with TestClient(app) as c:
-            r = c.post("/plans", json=req)
-            assert r.status_code == 201, r.text
-            answers.append(r.json())
-    a, b = (x["plans"]["switching"] for x in answers)
-    assert a["segments"] == b["segments"] and a["duration"] == b["duration"]
-    rows = [{k: v for k, v in x["comparison"]["rows"][0].items() if k != "compute_time"}
-            for x in answers]
-    assert rows[0] == rows[1]

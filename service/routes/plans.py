@@ -10,7 +10,6 @@ bad request is a 4xx at once, never a failed job.
 
 from __future__ import annotations
 
-import asyncio
 import threading
 from collections import OrderedDict
 from collections.abc import Callable
@@ -19,10 +18,8 @@ from typing import Any, Literal
 from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic_core import to_json
-from starlette.concurrency import run_in_threadpool
 
-from dynamics import robots
-from dynamics.errors import InvalidRequest, UnknownRobot
+from dynamics.errors import InvalidRequest
 from planners.problem import Problem
 from planners.solve import build_problem, plan_from_dict
 from service.errors import ServiceError
@@ -42,42 +39,14 @@ def _request_dict(body: PlanRequest) -> dict[str, Any]:
     return body.model_dump(mode="json", exclude_none=True)
 
 
-def _inline(st: Any, body: PlanRequest) -> bool:
-    """Solve on the event loop: a switching-only request in joint coordinates with at
-    most ``settings.inline_waypoints`` waypoints on an arm this process already has
-    (no IK, no database, a few ms at most)."""
-    if len(body.waypoints) > st.settings.inline_waypoints:
-        return False
-    if any(w.hand is not None for w in body.waypoints):
-        return False
-    try:
-        robots.get(body.robot)
-    except UnknownRobot:
-        return False
-    return True
-
-
-_FEWEST_TASKS = [1 << 30]  # the fewest asyncio tasks seen while a plan request runs
-
-
-def _others() -> int:
-    """How many other requests the process is handling (their tasks ready or waiting).
-    The task count includes the server's own tasks; its smallest value seen here is that
-    baseline plus this request's task."""
-    n = len(asyncio.all_tasks())
-    if n < _FEWEST_TASKS[0]:
-        _FEWEST_TASKS[0] = n
-    return n - _FEWEST_TASKS[0]
-
-
 def _build(request: Request, body: PlanRequest, req: dict[str, Any]) -> Problem:
     """The validated problem (IK included); a stored user robot costs a query once."""
     return build_problem(arm_named(request, body.robot), req)
 
 
-def _solve_in_thread(st: Any, request: Request, body: PlanRequest,
+def _solve_switching(st: Any, request: Request, body: PlanRequest,
                      req: dict[str, Any]) -> Response:
-    """A switching plan in a thread-pool thread: wait up to ``sync_wait`` s for a slot."""
+    """A switching plan, solved in the request: wait up to ``sync_wait`` s for a slot."""
     prob = _build(request, body, req)
     if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
         raise ServiceError("busy", "too many plans are being solved",
@@ -91,36 +60,22 @@ def _solve_in_thread(st: Any, request: Request, body: PlanRequest,
 
 @router.post("/plans", status_code=201, response_model=PlanResponse,
              responses={**PlanErrors, 202: {"model": JobOut, "description": "queued as a job"}})
-async def create_plan(body: PlanRequest, request: Request, response: Response,
-                      wait: float = Query(0.0, ge=0, le=600,
-                                          description="s to wait for an optimal/topp job")
-                      ) -> Any:
+def create_plan(body: PlanRequest, request: Request, response: Response,
+                wait: float = Query(0.0, ge=0, le=600,
+                                    description="s to wait for an optimal/topp job")) -> Any:
     """Plan a motion through the waypoints with each method asked for."""
     st = state(request)
     req = _request_dict(body)
-    small = _inline(st, body)
     if set(body.methods) == {"switching"}:
-        # on the event loop only with at most inline_backlog others waiting: each inline
-        # solve holds every queued request (and /health) behind it
-        if (small and _others() <= st.settings.inline_backlog
-                and st.sync_slots.acquire(blocking=False)):
-            try:  # on the event loop: no thread hand-off (~0.1 ms CPU less, no wake-up lag)
-                outcome = run_request(req, None, problem=_build(request, body, req))
-            finally:
-                st.sync_slots.release()
-            return _finish(st, req, outcome)
-        return await run_in_threadpool(_solve_in_thread, st, request, body, req)
-    if small:  # validated (and so a 4xx at once) before anything is queued
-        _build(request, body, req)
-    else:
-        await run_in_threadpool(_build, request, body, req)
+        return _solve_switching(st, request, body, req)
+    _build(request, body, req)  # validated (and so a 4xx at once) before anything is queued
     job = st.jobs.submit(req)
     waited = min(wait, st.settings.max_wait)
     if waited > 0:
-        job = await run_in_threadpool(st.jobs.wait, job["id"], waited)
+        job = st.jobs.wait(job["id"], waited)
         if job["status"] == "succeeded":
             response.headers["Location"] = f"/plans/{job['plan_id']}"
-            return await run_in_threadpool(st.store.get_plan, job["plan_id"])
+            return st.store.get_plan(job["plan_id"])
     headers = {"Location": f"/jobs/{job['id']}", "Retry-After": str(st.settings.retry_after)}
     return JSONResponse(JobOut(**job).model_dump(), status_code=202, headers=headers)
 
