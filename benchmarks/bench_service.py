@@ -116,6 +116,74 @@ def _stop(proc: subprocess.Popen[bytes]) -> None:
         proc.wait(10)
 
 
+def _socket_owners(pid: int) -> dict[int, int]:
+    """Socket inode -> the child process of ``pid`` holding it (Linux /proc)."""
+    owners: dict[int, int] = {}
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit() or _parent(proc) != pid:
+            continue
+        try:
+            for fd in (proc / "fd").iterdir():
+                link = os.readlink(fd)
+                if link.startswith("socket:["):
+                    owners[int(link[8:-1])] = int(proc.name)
+        except OSError:
+            continue
+    return owners
+
+
+async def _spread(url: str, pid: int, workers: int, count: int,
+                  most: int = 64) -> list[Connection]:
+    """``count`` keep-alive connections spread over the uvicorn processes, ordered so
+    that every prefix is round-robin over them. The processes share one listening
+    socket, and a process accepts every connection it sees while it is free, so a
+    handful of connections opened at once all land on one process (measured: all 8 on
+    one of 2, one core busy); many independent clients spread evenly. Connections are
+    opened one at a time, each while the connections kept so far carry a request (so
+    their processes are busy), until every process owns its share (at most ``most``
+    tries); the owner is found through /proc: the server-side
+    socket whose remote port is the client's local port."""
+    share = -(-count // workers)
+    groups: dict[int, list[Connection]] = {}
+    spare: list[Connection] = []
+    body = json.dumps(_request()).encode()
+    for _ in range(most):
+        if sum(len(g) for g in groups.values()) >= count:
+            break
+        conn = Connection(url)
+        busy = [c for g in groups.values() for c in g]  # keep the owning processes busy
+        await asyncio.gather(conn.request("POST", "/plans", body),
+                             *(c.request("POST", "/plans", body) for c in busy))
+        owner = _owner(conn, pid)
+        keep = owner != -1 and len(groups.get(owner, [])) < share
+        (groups.setdefault(owner, []) if keep else spare).append(conn)
+    for conn in spare:
+        await conn.close()
+    queues = sorted(groups.values(), key=len, reverse=True)
+    out: list[Connection] = []
+    while any(queues):
+        out += [q.pop(0) for q in queues if q]
+    return (out + spare)[:count] if len(out) < count else out[:count]
+
+
+def _parent(proc: Path) -> int:
+    try:
+        return int((proc / "stat").read_text().rsplit(")", 1)[1].split()[1])
+    except OSError:
+        return -1
+
+
+def _owner(conn: Connection, pid: int) -> int:
+    """The uvicorn process (a child of ``pid``) holding ``conn``'s server side, or -1."""
+    port = conn.writer.get_extra_info("sockname")[1] if conn.writer else -1
+    inode = -1
+    for line in Path("/proc/net/tcp").read_text().splitlines()[1:]:
+        f = line.split()
+        if int(f[2].split(":")[1], 16) == port:
+            inode = int(f[9])
+    return _socket_owners(pid).get(inode, -1)
+
+
 async def _round(conns: list[Connection], inflight: int) -> tuple[list[float], float, int]:
     """PER_ROUND plan requests, ``inflight`` at a time, each on its own keep-alive
     connection (``conns[:inflight]``): (latencies s, wall s, non-201)."""
@@ -153,12 +221,13 @@ async def _probe(url: str, until: asyncio.Event, out: list[float]) -> None:
     await conn.close()
 
 
-async def _load(url: str, pid: int) -> tuple[dict[int, dict[str, float]], list[float]]:
+async def _load(url: str, pid: int,
+                workers: int) -> tuple[dict[int, dict[str, float]], list[float]]:
     """Per in-flight level: medians over rounds of p50, p99 (s), plans/s, server and
     client CPU s per plan; and /health latencies (s) probed during the busiest level."""
     out: dict[int, dict[str, float]] = {}
     health: list[float] = []
-    conns = [Connection(url) for _ in range(max(LEVELS))]
+    conns = await _spread(url, pid, workers, max(LEVELS))
     await _round(conns, max(LEVELS))  # warm every connection and worker
     for level in LEVELS:
         p50, p99, rate, cpu, own, errs = [], [], [], [], [], 0
@@ -246,7 +315,7 @@ def _server_rows(workers: int, d50: float) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
         proc, url = _start(Path(tmp) / "bench.sqlite3", workers)
         try:
-            load, loaded = _run(_load(url, proc.pid))
+            load, loaded = _run(_load(url, proc.pid, workers))
             idle, busy, running = _health_under_jobs(url) if workers == 1 else ([], [], 0)
         finally:
             _stop(proc)
