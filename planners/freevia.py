@@ -61,6 +61,12 @@ RAISE_FROM = 1
 #: bench_baselines free-position seed 5, +3.3 % -> +0.07 % against IPOPT;
 #: ~+0.25 ms for 6 joints, 5 waypoints).
 SECOND_START: bool | None = None
+#: Factors for scaling every tau but one, re-minimising that one first, then all
+#: (``freevia_descend._lower_one``; from the level ``RAISE_FROM`` on).
+LOWER = (1.02, 1.05, 1.1, 1.25, 1.5)
+#: Make the LOWER move: None: only when a via position is free (bench_baselines
+#: free-position seed 3: +10.2 % -> +0.5 % against IPOPT; ~+0.8 ms).
+LOWER_MOVE: bool | None = None
 #: Trial factors for tau_k in the pair exchange.
 EXCHANGE = (1.02, 1.05, 1.1)
 
@@ -83,11 +89,12 @@ def choose(problem: Problem, levels: int = LEVELS,
         return q, v, info
     m = max(int(m), 3)  # current, rest / neighbours, one grid point at least
     second = bool(np.any(free_q)) if SECOND_START is None else SECOND_START
+    lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
     q, v, seg, sweeps, stop = freevia_descend.run_levels(
         q, v, free_q, free_v, bounds, levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
-        np.array(RAISE), RAISE_FROM, second)
+        np.array(RAISE), RAISE_FROM, second, np.array(LOWER if lower else (), dtype=float))
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
                 duration=float(seg.sum()))
     return q, v, info

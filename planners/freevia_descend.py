@@ -30,6 +30,12 @@ from planners.jit import njit
 
 Graph = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
+#: Segments the descent shortens to 0 (two vias at one instant: every joint
+#: passes one state there) are given this duration (s) in the states read
+#: back: consumers of the plan (the IPOPT warm start) need positive intervals,
+#: and 1e-5 s is far above rounding (the states differ by ~v x 1e-5).
+LIFT = 1e-5
+
 
 @njit
 def _least(G: Graph, k: int, ra: np.ndarray, rb: np.ndarray, tau: np.ndarray) -> float:
@@ -94,11 +100,76 @@ def _raise_one(G: Graph, tau: np.ndarray, factors: np.ndarray) -> None:
 
 
 @njit
+def _lower_one(G: Graph, tau: np.ndarray, factors: np.ndarray) -> None:
+    """For each k and factor: every other tau times the factor, tau_k
+    re-minimised first, then all (twice); the best total is kept if shorter
+    (the move to a shorter segment whose joints need both sides longer)."""
+    M, _, count, span = G
+    best = tau.sum()
+    keep = tau.copy()
+    for k in range(tau.shape[0]):
+        for f in factors:
+            trial = keep * f
+            trial[k] = keep[k]
+            Rf = forward(M, count, span, trial)
+            Rb = backward(M, count, span, trial)
+            trial[k] = min(trial[k], _least(G, k, Rf[k], Rb[k + 1], trial))
+            _gauss_seidel(G, trial, k)
+            _gauss_seidel(G, trial, -1)
+            if trial.sum() < best and _feasible(G, trial):
+                best = trial.sum()
+                tau[:] = trial
+        keep[:] = tau
+
+
+@njit
+def _collapse(G: Graph, tau: np.ndarray) -> None:
+    """For each segment k that every joint's edge spans beyond (each joint
+    ignores a via next to it): tau_k to 0 (two vias at one instant), its old
+    duration added to both neighbours (every edge over k keeps at least its
+    duration), every other tau re-minimised; the best total is kept if
+    shorter and feasible. Gauss–Seidel alone cannot get there: shrinking
+    tau_k needs both neighbours to grow at once."""
+    span = G[3]
+    K = tau.shape[0]
+    best = tau.sum()
+    keep = tau.copy()
+    for k in range(K):
+        if keep[k] == 0.0 or not _spanned(span, k):
+            continue
+        trial = keep.copy()
+        if k > 0:
+            trial[k - 1] += keep[k]
+        if k < K - 1:
+            trial[k + 1] += keep[k]
+        trial[k] = 0.0
+        if not _feasible(G, trial):
+            continue
+        _gauss_seidel(G, trial, k)
+        _gauss_seidel(G, trial, -1)
+        if trial.sum() <= best and _feasible(G, trial):  # a tie too: the next level gains
+            best = trial.sum()
+            tau[:] = trial
+        keep[:] = tau
+
+
+@njit
+def _spanned(span: np.ndarray, k: int) -> bool:
+    """Whether every joint's edge over segment k spans another segment too."""
+    for j in range(span.shape[2]):
+        if span[0, k, j] == k and span[1, k + 1, j] == k + 1:
+            return False
+    return True
+
+
+@njit
 def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
-            raise_by: np.ndarray) -> int:
+            raise_by: np.ndarray, lower_by: np.ndarray) -> int:
     """Improve the feasible durations tau (K,) in place: per sweep, exact
     least tau_k forward, then pair exchanges backward and forward (stops when
-    a sweep gains less than 1e-12 relative); then :func:`_raise_one`.
+    a sweep gains less than 1e-12 relative); then :func:`_collapse`,
+    :func:`_raise_one` (factors raise_by) and :func:`_lower_one` (factors
+    lower_by; either empty: not made).
     Returns the sweeps run."""
     M, _, count, span = G
     K = tau.shape[0]
@@ -122,8 +193,11 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
         done += 1
         if before - tau.sum() <= 1e-12 * before:
             break
+    _collapse(G, tau)
     if raise_by.shape[0]:
         _raise_one(G, tau, raise_by)
+    if lower_by.shape[0]:
+        _lower_one(G, tau, lower_by)
     return done
 
 
@@ -199,8 +273,8 @@ def read_back(G: Graph, tau: np.ndarray, q: np.ndarray, V: np.ndarray) -> np.nda
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
                lim: np.ndarray, levels: int, m: int, widths: np.ndarray, factors: np.ndarray,
-               sweeps: int, raise_by: np.ndarray, raise_from: int, second_start: bool
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
+               sweeps: int, raise_by: np.ndarray, raise_from: int, second_start: bool,
+               lower_by: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
     """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after
     ``levels`` levels from the given ones (free components already at a
     start value), and their exact segment durations (K,) (s)."""
@@ -214,13 +288,16 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         M, gapped = tables(X, V, count, span, lim)
         G = (M, gapped, count, span)
         tau = seg.copy()
-        total += descend(G, tau, factors, sweeps, raise_by if level >= raise_from else raise_by[:0])
+        late = level >= raise_from
+        total += descend(G, tau, factors, sweeps, raise_by if late else raise_by[:0],
+                         lower_by if late else lower_by[:0])
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if second_start and level == 0 and _feasible(G, alt):
-            total += descend(G, alt, factors, sweeps, raise_by)
+            total += descend(G, alt, factors, sweeps, raise_by, lower_by)
             if alt.sum() < tau.sum():
                 tau = alt
-        q_new, v_new = states(count, span, tau, X, V, read_back(G, tau, q, V), lim)
+        pick = read_back(G, tau, q, V)
+        q_new, v_new = states(count, span, np.maximum(tau, LIFT), X, V, pick, lim)
         seg_new = segment_times(q_new, v_new, lim)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new

@@ -75,8 +75,10 @@ def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
             T = hi
         if r == 1.0 or span >= T:
             break
-    if not math.isfinite(T):
+    if not math.isfinite(T) or t0 <= 0.0:
         return x0, v0
+    if t1 <= 0.0:  # exactly the end state (a via at the edge's end time)
+        return x1, v1
     tau = T * (t0 / span) if span > 0 else 0.0
     a1, a3, vc, p1, p2, p3 = profile1(T, x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
     s1 = min(tau, p1)

@@ -31,9 +31,6 @@ import numpy as np
 from planners.jit import njit
 from planners.phase_scalar import min_time_gap1
 
-#: The least duration of a segment every joint's edge spans beyond, relative to the mean.
-FLOOR = 0.1
-
 
 @njit
 def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray) -> np.ndarray:
@@ -173,16 +170,10 @@ def least(M: np.ndarray, gapped: np.ndarray, count: np.ndarray, span: np.ndarray
     (n, m) (at the ends of the joint's edge over k): the largest of the
     joints' minima, pushed past gaps until every joint has a feasible pair
     (inf if a joint has no pair). Where every joint's edge over segment k
-    spans more segments (each joint ignores a via next to it) the duration
-    could reach 0, and a segment of (nearly) zero duration between states
-    with a velocity is lost to rounding (a gap from ~1e-17 s, or a rigid
-    bang sub-segment): there it is at least ``FLOOR`` times the mean of tau."""
+    spans more segments (each joint ignores a via next to it) it can be 0:
+    two vias at one instant."""
     n = count.shape[1]
-    t = FLOOR * tau.sum() / tau.shape[0]
-    for j in range(n):
-        if span[0, k, j] == k and span[1, k + 1, j] == k + 1:
-            t = 0.0  # a joint with an edge over segment k alone
-            break
+    t = 0.0
     for j in range(n):
         s, e = span[0, k, j], span[1, k + 1, j]
         c = edge_duration(tau, s, e) - tau[k]  # the rest of the edge

@@ -38,8 +38,10 @@ def _min_time_up(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
     # rounding slack on vp² (a peak equal to v0 or v1 is a one-phase profile)
     tol = 64 * EPS * (top * top + np.abs(s) + (b * v0 * v0 + amax * v1 * v1) / (amax + b))
     root = np.sqrt(np.maximum(s, 0.0))
-    # the smallest valid peak: -sqrt(s) when it is still >= top (top < 0), else +sqrt(s)
-    vp = np.where((top < 0.0) & (s <= top * top), -root, np.maximum(root, top))
+    # the smallest valid peak: -sqrt(s) when it is still >= top (top < 0), else +sqrt(s);
+    # top itself when s = top² up to rounding (between identical states: exactly 0 s)
+    vp = np.where(np.abs(s - top * top) <= tol, top,
+                  np.where((top < 0.0) & (s <= top * top), -root, np.maximum(root, top)))
     valid = (s >= -tol) & ((top < 0.0) | (s >= top * top - tol))
     bang = (vp - v0) / amax + (vp - v1) / b
     over = vp > vmax
@@ -88,7 +90,10 @@ def _gap_positive(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray
     # u <= top up to rounding: min_time may then still use the forward branch
     near = u <= top * (1.0 + 1e-9) + 1e-12
     u = np.minimum(u, top)
-    lo = (v0 - u) / b + (v1 - u) / amax
+    # plus the rounding of lo's cancelling terms, so that a rigid profile (full
+    # acceleration, feasible for one duration only: t_min = lo) stays feasible
+    # when another joint's t_min rounds a hair above it
+    lo = (v0 - u) / b + (v1 - u) / amax + 64 * EPS * (v0 / b + v1 / amax)
     w = np.maximum(u, 0.0)
     reverse = (v0 + w) / b + (v1 + w) / amax
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -173,7 +173,10 @@ def _min_time_up(x0: float, v0: float, x1: float, v1: float, vmax: float, amin: 
     top = _nanmax(v0, v1)
     tol = 64 * EPS * (top * top + abs(s) + (b * v0 * v0 + amax * v1 * v1) / (amax + b))
     root = math.sqrt(_nanmax(s, 0.0))
-    vp = -root if (top < 0.0 and s <= top * top) else _nanmax(root, top)
+    if abs(s - top * top) <= tol:  # a one-phase profile up to rounding
+        vp = top
+    else:
+        vp = -root if (top < 0.0 and s <= top * top) else _nanmax(root, top)
     valid = s >= -tol and (top < 0.0 or s >= top * top - tol)
     if vp > vmax:
         t = ((vmax - v0) / amax + (vmax - v1) / b
@@ -197,7 +200,7 @@ def _gap_positive(x0: float, v0: float, x1: float, v1: float, vmin: float, amin:
     u = math.sqrt(_nanmax(-c / k, 0.0))
     near = u <= top * (1.0 + 1e-9) + 1e-12
     u = _nanmin(u, top)
-    lo = (v0 - u) / b + (v1 - u) / amax
+    lo = (v0 - u) / b + (v1 - u) / amax + 64 * EPS * (v0 / b + v1 / amax)  # rounding
     if u <= -vmin:
         w = _nanmax(u, 0.0)
         hi = (v0 + w) / b + (v1 + w) / amax
