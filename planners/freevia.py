@@ -23,11 +23,16 @@ exact (``freevia_search.least``). The search (``freevia_descend``):
 2. Gauss–Seidel sweeps (at most ``SWEEPS``) over the tau_k, each exact
    over all candidate combinations, then pair exchanges both ways (raise tau_k by the
    ``EXCHANGE`` factors and re-minimise tau_{k+1}, and the reverse), then
-   raise one tau_k by the ``RAISE`` factors and re-minimise all the others
-   (from the level ``RAISE_FROM`` on; on the first level also from every
-   joint's own fastest chain, ``SECOND_START``);
+   let a segment every joint's edge spans beyond collapse to 0 (two vias at
+   one instant, as IPOPT does; its time to both neighbours, the others
+   re-minimised), raise one tau_k by the ``RAISE`` factors and re-minimise
+   all the others, and with free positions scale all but one tau_k by the
+   ``LOWER`` factors and re-minimise that one first (from the level
+   ``RAISE_FROM`` on; on the first level also from every joint's own fastest
+   chain, ``SECOND_START``);
 3. read one chain per joint back (nearest the straight-line velocity), take
-   the exact synchronized durations, keep the result only if it is better,
+   the exact synchronized durations (a collapsed segment lifted to
+   ``freevia_descend.LIFT`` s), keep the result only if it is better,
    re-centre a finer grid (half-widths ``WIDTHS`` of the window, cycling),
    repeat ``levels`` times.
 

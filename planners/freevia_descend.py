@@ -271,6 +271,32 @@ def read_back(G: Graph, tau: np.ndarray, q: np.ndarray, V: np.ndarray) -> np.nda
 
 
 @njit
+def _lifted_states(G: Graph, tau: np.ndarray, X: np.ndarray, V: np.ndarray, pick: np.ndarray,
+                   lim: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, v, seg): the states of the chain pick with durations tau, segments
+    shorter than LIFT lifted to it, and their exact durations. Where a lifted
+    segment's states lie on a full-acceleration ramp of some joint, rounding
+    can leave its move a hair short of the ramp (feasible only after a
+    reversal: the duration jumps); then 10 and 100 x LIFT are tried, the
+    shortest result kept."""
+    count, span = G[2], G[3]
+    lift = LIFT
+    q, v = states(count, span, np.maximum(tau, lift), X, V, pick, lim)
+    seg = segment_times(q, v, lim)
+    if tau.min() >= LIFT:
+        return q, v, seg
+    for _ in range(2):
+        if seg.sum() <= np.maximum(tau, lift).sum() * (1.0 + 1e-9):
+            break
+        lift *= 10.0
+        q2, v2 = states(count, span, np.maximum(tau, lift), X, V, pick, lim)
+        seg2 = segment_times(q2, v2, lim)
+        if seg2.sum() < seg.sum():
+            q, v, seg = q2, v2, seg2
+    return q, v, seg
+
+
+@njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
                lim: np.ndarray, levels: int, m: int, widths: np.ndarray, factors: np.ndarray,
                sweeps: int, raise_by: np.ndarray, raise_from: int, second_start: bool,
@@ -296,9 +322,7 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
             total += descend(G, alt, factors, sweeps, raise_by, lower_by)
             if alt.sum() < tau.sum():
                 tau = alt
-        pick = read_back(G, tau, q, V)
-        q_new, v_new = states(count, span, np.maximum(tau, LIFT), X, V, pick, lim)
-        seg_new = segment_times(q_new, v_new, lim)
+        q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new
     return q, v, seg, total, stop

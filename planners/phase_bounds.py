@@ -16,6 +16,11 @@ import numpy as np
 
 ArrayLike = float | np.ndarray
 EPS = float(np.finfo(float).eps)
+#: Absolute slack (s) on a gap's lower end, beyond its own rounding: another
+#: joint's minimum time, rounded up by ~eps x its v/a, must not land in the gap
+#: of a joint whose feasible durations below the gap shrink to one (a
+#: full-acceleration ramp); a profile that much too long ends ~v x 1e-13 off.
+GAP_SLACK = 1e-13
 
 
 def min_time(x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLike, vmin: ArrayLike,
@@ -93,7 +98,7 @@ def _gap_positive(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray
     # plus the rounding of lo's cancelling terms, so that a rigid profile (full
     # acceleration, feasible for one duration only: t_min = lo) stays feasible
     # when another joint's t_min rounds a hair above it
-    lo = (v0 - u) / b + (v1 - u) / amax + 64 * EPS * (v0 / b + v1 / amax)
+    lo = (v0 - u) / b + (v1 - u) / amax + (64 * EPS * (v0 / b + v1 / amax) + GAP_SLACK)
     w = np.maximum(u, 0.0)
     reverse = (v0 + w) / b + (v1 + w) / amax
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -22,6 +22,7 @@ import numpy as np
 
 from planners.jit import njit
 from planners.phase import DURATION_TOL, EPS, ROUND_TOL, Profile
+from planners.phase_bounds import GAP_SLACK
 
 INF = math.inf
 EPS8 = 8.0 * float(np.finfo(float).eps)
@@ -200,7 +201,7 @@ def _gap_positive(x0: float, v0: float, x1: float, v1: float, vmin: float, amin:
     u = math.sqrt(_nanmax(-c / k, 0.0))
     near = u <= top * (1.0 + 1e-9) + 1e-12
     u = _nanmin(u, top)
-    lo = (v0 - u) / b + (v1 - u) / amax + 64 * EPS * (v0 / b + v1 / amax)  # rounding
+    lo = (v0 - u) / b + (v1 - u) / amax + (64 * EPS * (v0 / b + v1 / amax) + GAP_SLACK)
     if u <= -vmin:
         w = _nanmax(u, 0.0)
         hi = (v0 + w) / b + (v1 + w) / amax

@@ -174,7 +174,7 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
     within GRID_TOL on all; so is the default search (3 levels, fewer moves).
     The descent is local. Measured: free velocities one level exact on
     60/60, default worst +0.003 %; free positions under given
-    velocities one level exact on 52/60 (worst +13.4 %: a grid optimum far
+    velocities one level exact on 54/60 (worst +13.4 %: a grid optimum far
     from the start in tau), default worst +6.3 %."""
     exact, rows, rows_default = 0, [], []
     for k in range(60):
@@ -249,18 +249,14 @@ def test_free_velocities_within_one_percent_of_ipopt(seed: int) -> None:
     assert _ipopt_gap(seed, False) <= 0.01
 
 
-#: Free via positions (some joints free at each via): the worst measured gap to
-#: IPOPT on seeds 33-38 (seed 33: IPOPT lets two vias coincide in time, the
-#: search keeps a segment >= FLOOR x the mean; seed 34: a local optimum).
-POSITION_TOL = 0.03
-
-
 def test_free_positions_against_ipopt() -> None:
     """Five waypoints, free via velocities and about half the via positions
-    free: within POSITION_TOL of IPOPT on every seed, within 1 % on most."""
+    free: IPOPT finds at most 1 % less on every seed (measured: max 0.15 %;
+    on seed 33 IPOPT and the search put two vias at one instant, the
+    switching plan's segment lifted to 1e-5 s; warm-starting IPOPT from it
+    works)."""
     gaps = [_ipopt_gap(seed, True) for seed in range(33, 39)]
-    assert max(gaps) <= POSITION_TOL, gaps
-    assert sum(g <= 0.01 for g in gaps) >= 4, gaps
+    assert max(gaps) <= 0.01, gaps
 
 
 def test_warm_up_is_registered_and_runs() -> None:

@@ -233,6 +233,58 @@ def test_one_phase_profiles_are_found_despite_rounding() -> None:
                                       -2.4594444260710278, 2.7420397154134997))
 
 
+def test_identical_moving_states_take_zero_time() -> None:
+    """From a state to the same state (x0 == x1, v0 == v1, moving or not):
+    duration exactly 0, outside the gap (the next profile reverses), on the
+    array and the scalar path; joints all doing so synchronise at 0 (was
+    ~1e-17 s inside a gap from 0 in 5 % of cases: the peak's square root
+    rounded above v0)."""
+    rng = np.random.default_rng(9)
+    n = 120_000
+    _, v0, _, _, vmin, vmax, amin, amax = _random_cases(rng, n)
+    x0 = rng.uniform(-3, 3, n)
+    case = (x0, v0, x0, v0, vmin, vmax, amin, amax)
+    for t, lo, hi in ((phase.min_time(*case), *phase.infeasible_interval(*case)),
+                      phase_scalar.min_time_gap(*case)):
+        i = int(np.argmax(np.abs(t)))
+        assert t[i] == 0.0, _fmt(case, i)
+        assert not np.any((lo < 0.0) & (hi > 0.0))
+        T = phase.common_duration(t.reshape(-1, 6), lo.reshape(-1, 6), hi.reshape(-1, 6))
+        assert np.all(T == 0.0)
+
+
+@pytest.mark.parametrize("delta", [1e-6, 1e-5, 1e-3, 0.1])
+def test_rigid_ramps_synchronise(delta: float) -> None:
+    """Every joint on a full-acceleration ramp for delta s (the only profile
+    of its move that short: its minimum time and, with a gap, the gap's lower
+    end are both delta), six joints together: the common duration is delta up
+    to rounding (not the far end of a gap because one joint's t_min rounds
+    above another's gap_lo), and each joint's profile of it ends at its state."""
+    rng = np.random.default_rng([10, round(-np.log10(delta))])
+    n = 6 * 20_000
+    vmax = rng.uniform(0.5, 5, n)
+    vmin = -vmax * rng.uniform(0.3, 1.5, n)
+    amax = rng.uniform(0.5, 10, n)
+    amin = -amax * rng.uniform(0.3, 1.5, n)
+    a = np.where(rng.random(n) < 0.5, amax, amin)
+    dv = a * delta
+    v0 = np.clip(rng.uniform(vmin, vmax), vmin - np.minimum(dv, 0), vmax - np.maximum(dv, 0))
+    v0[::7] = np.where(a[::7] < 0, vmax[::7], vmin[::7])  # from a velocity bound
+    x0 = np.zeros(n)  # (x1 - x0 then exact: from x0 != 0 the move can round short of the ramp)
+    x1 = v0 * delta + 0.5 * a * delta * delta
+    v1 = v0 + dv
+    case = (x0, v0, x1, v1, vmin, vmax, amin, amax)
+    t, lo, hi = phase.min_time(*case), *phase.infeasible_interval(*case)
+    T = phase.common_duration(t.reshape(-1, 6), lo.reshape(-1, 6), hi.reshape(-1, 6))
+    k = int(np.argmax(np.abs(T - delta)))
+    assert abs(T[k] - delta) < 1e-12, (T[k], [_fmt(case, i) for i in range(6 * k, 6 * k + 6)])
+    prof = phase.profile(np.repeat(T, 6), *case)
+    x, v = phase.end_state(x0, v0, prof)
+    err = np.maximum(np.abs(x - x1), np.abs(v - v1))
+    i = int(np.argmax(err))
+    assert err[i] < 1e-12, _fmt(case, i)
+
+
 def test_profile_at_a_piece_boundary_is_exact() -> None:
     """Regression (soak [6, 130611]): the coast velocity equals v1, so two
     pieces contain T; the one whose root had to be clipped missed by 3e-9."""
