@@ -27,9 +27,9 @@ exact (``freevia_search.least``). The search (``freevia_descend``):
    one instant, as IPOPT does; its time to both neighbours, the others
    re-minimised), raise one tau_k by the ``RAISE`` factors and re-minimise
    all the others, and with free positions scale all but one tau_k by the
-   ``LOWER`` factors and re-minimise that one first (from the level
-   ``RAISE_FROM`` on; on the first level also from every joint's own fastest
-   chain, ``SECOND_START``);
+   ``LOWER`` factors and re-minimise that one first (RAISE from the level
+   ``RAISE_FROM`` on, LOWER on the last level; on the first level both also
+   from every joint's own fastest chain, ``SECOND_START``);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations (a collapsed segment lifted to
    ``freevia_descend.LIFT`` s), keep the result only if it is better,
@@ -67,10 +67,12 @@ RAISE_FROM = 1
 #: ~+0.25 ms for 6 joints, 5 waypoints).
 SECOND_START: bool | None = None
 #: Factors for scaling every tau but one, re-minimising that one first, then all
-#: (``freevia_descend._lower_one``; from the level ``RAISE_FROM`` on).
+#: (``freevia_descend._lower_one``; on the last level and the second start).
 LOWER = (1.02, 1.05, 1.1, 1.25, 1.5)
 #: Make the LOWER move: None: only when a via position is free (bench_baselines
-#: free-position seed 3: +10.2 % -> +0.5 % against IPOPT; ~+0.8 ms).
+#: free-position seed 3: +10.2 % -> +0.5 % against IPOPT; 12 free-position
+#: problems 0.69 -> 1.1 ms; on every level from RAISE_FROM: 1.26 ms, no better
+#: on 200 random ones).
 LOWER_MOVE: bool | None = None
 #: Trial factors for tau_k in the pair exchange.
 EXCHANGE = (1.02, 1.05, 1.1)

@@ -315,8 +315,8 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         G = (M, gapped, count, span)
         tau = seg.copy()
         late = level >= raise_from
-        total += descend(G, tau, factors, sweeps, raise_by if late else raise_by[:0],
-                         lower_by if late else lower_by[:0])
+        lower = lower_by if level == levels - 1 else lower_by[:0]  # and the second start
+        total += descend(G, tau, factors, sweeps, raise_by if late else raise_by[:0], lower)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if second_start and level == 0 and _feasible(G, alt):
             total += descend(G, alt, factors, sweeps, raise_by, lower_by)

@@ -251,7 +251,7 @@ def test_free_velocities_within_one_percent_of_ipopt(seed: int) -> None:
 
 def test_free_positions_against_ipopt() -> None:
     """Five waypoints, free via velocities and about half the via positions
-    free: IPOPT finds at most 1 % less on every seed (measured: max 0.15 %;
+    free: IPOPT finds at most 1 % less on every seed (measured: max 0.3 %;
     on seed 33 IPOPT and the search put two vias at one instant, the
     switching plan's segment lifted to 1e-5 s; warm-starting IPOPT from it
     works)."""
