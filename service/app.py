@@ -172,8 +172,16 @@ def _meta_routes(app: FastAPI) -> None:
         return PlainTextResponse(text, media_type=CONTENT_TYPE)
 
 
+def _own_error_body(resp: dict[str, Any]) -> bool:
+    """An error response declared with its own JSON model (/ready's 503 answers its
+    Ready document), which the spec keeps as it is."""
+    ref = resp.get("content", {}).get("application/json", {}).get("schema", {}).get("$ref", "")
+    return bool(ref) and not ref.endswith(("/Problem", "/HTTPValidationError"))
+
+
 def _openapi(app: FastAPI) -> Any:
-    """The spec with every error response as application/problem+json (Problem)."""
+    """The spec with every error response as application/problem+json (Problem),
+    except those declared with their own model."""
     from fastapi.openapi.utils import get_openapi
 
     def build() -> dict[str, Any]:
@@ -186,7 +194,7 @@ def _openapi(app: FastAPI) -> Any:
             for op in item.values():
                 responses = op.setdefault("responses", {})
                 for status, resp in responses.items():
-                    if status[0] in "45":
+                    if status[0] in "45" and not _own_error_body(resp):
                         resp["content"] = {errors.MEDIA_TYPE: {"schema": ref}}
                         if status == "422" and resp.get("description") == "Validation Error":
                             resp["description"] = "validation_error, ..."

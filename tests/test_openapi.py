@@ -35,7 +35,9 @@ def test_contract_paths_and_problem_errors() -> None:
     for p, item in spec["paths"].items():
         for m, op in item.items():
             for status, resp in op["responses"].items():
-                if status.startswith(("4", "5")):
+                if (m, p, status) == ("get", "/ready", "503"):  # answers its Ready document
+                    assert list(resp["content"]) == ["application/json"], resp
+                elif status.startswith(("4", "5")):
                     assert list(resp["content"]) == ["application/problem+json"], (m, p, status)
 
 

@@ -66,7 +66,11 @@ def test_operation_conforms(label: str, server: Server, plan_id: str) -> None:
     def run(case: Any) -> None:
         _aim(case, plan_id)
         response = case.call(base_url=server.url, timeout=30)
-        case.validate_response(response, checks=CHECKS)
+        documented = str(response.status_code) in operation.definition.raw["responses"]
+        # a documented 503 (/ready while a job worker restarts, busy) is not a failure;
+        # its body must still match the documented schema and content type
+        checks = CHECKS[1:] if response.status_code == 503 and documented else CHECKS
+        case.validate_response(response, checks=checks)
 
     run()
 

@@ -359,3 +359,24 @@ def test_sync_slots_full_answers_busy_then_201(tmp_path: Path) -> None:
         assert r.headers["location"] == f"/plans/{r.json()['id']}"
         assert r.headers["content-type"] == "application/json"
         assert c.get(r.headers["location"]).json() == r.json()
+
+
+def test_not_ready_answers_its_documented_body(tmp_path: Path) -> None:
+    """/ready's 503 (kernels still loading) is the Ready document as application/json,
+    and the spec says so (every other error response is problem+json)."""
+    app = create_app(Settings(db_path=tmp_path / "db.sqlite3", start_workers=False))
+    with TestClient(app) as c:
+        app.state.warm.wait(120)
+        assert c.get("/ready").status_code == 200
+        app.state.warm.clear()
+        r = c.get("/ready")
+        assert r.status_code == 503 and r.headers["content-type"] == "application/json"
+        assert r.json()["status"] == "starting" and r.headers["retry-after"] == "1"
+        spec = c.get("/openapi.json").json()
+        doc = spec["paths"]["/ready"]["get"]["responses"]["503"]["content"]
+        assert doc == {"application/json": {"schema": {"$ref": "#/components/schemas/Ready"}}}
+        ready_fields = set(spec["components"]["schemas"]["Ready"]["properties"])
+        assert set(r.json()) == ready_fields
+        errors = [resp for item in spec["paths"].values() for op in item.values()
+                  for code, resp in op["responses"].items() if code[0] in "45"]
+        assert sum("application/problem+json" in e["content"] for e in errors) == len(errors) - 1

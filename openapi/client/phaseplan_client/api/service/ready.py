@@ -5,7 +5,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
 from ...models.ready import Ready
 from ...types import Response
 
@@ -22,14 +21,14 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | Ready | None:
+) -> Ready | None:
     if response.status_code == 200:
         response_200 = Ready.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 503:
-        response_503 = Problem.from_dict(response.json())
+        response_503 = Ready.from_dict(response.json())
 
         return response_503
 
@@ -41,7 +40,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | Ready]:
+) -> Response[Ready]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -53,7 +52,7 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | Ready]:
+) -> Response[Ready]:
     """Ready
 
      Readiness: the database answers, the job workers have started (kernels
@@ -64,7 +63,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | Ready]
+        Response[Ready]
     """
 
     kwargs = _get_kwargs()
@@ -79,7 +78,7 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | Ready | None:
+) -> Ready | None:
     """Ready
 
      Readiness: the database answers, the job workers have started (kernels
@@ -90,7 +89,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | Ready
+        Ready
     """
 
     return sync_detailed(
@@ -101,7 +100,7 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | Ready]:
+) -> Response[Ready]:
     """Ready
 
      Readiness: the database answers, the job workers have started (kernels
@@ -112,7 +111,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | Ready]
+        Response[Ready]
     """
 
     kwargs = _get_kwargs()
@@ -125,7 +124,7 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | Ready | None:
+) -> Ready | None:
     """Ready
 
      Readiness: the database answers, the job workers have started (kernels
@@ -136,7 +135,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | Ready
+        Ready
     """
 
     return (
