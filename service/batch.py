@@ -26,9 +26,16 @@ def _timeout_line(line_no: int, timeout: float) -> dict[str, Any]:
             "error": problem_body("solver_timeout", f"no answer within {timeout} s")}
 
 
+def _warm() -> None:
+    """Load the planner's compiled kernels in each pool process before its first item."""
+    from planners import jit, solve  # noqa: F401  (solve imports every kernel module)
+
+    jit.warm_up()
+
+
 def _process(items: list[tuple[int, str]], workers: int,
              timeout: float) -> Iterator[dict[str, Any]]:
-    with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
+    with ProcessPoolExecutor(max_workers=max(1, workers), initializer=_warm) as pool:
         futures = [pool.submit(batch_item, n, text) for n, text in items]
         for (n, _), fut in zip(items, futures, strict=True):
             try:
