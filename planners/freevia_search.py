@@ -17,9 +17,9 @@ reaches the goal (backward) through feasible edges (at an ignored via: the
 value at the waypoint before (forward) or after (backward)), and the least
 tau_k with every other tau fixed is exact (:func:`least`).
 ``span[0, w, j]`` is the last waypoint <= w that joint j does not ignore,
-``span[1, w, j]`` the first one >= w. :func:`descend` runs Gauss–Seidel
+``span[1, w, j]`` the first one >= w. ``freevia_descend`` runs Gauss–Seidel
 sweeps over the tau_k and pair exchanges (raise one tau by a factor,
-re-minimise its neighbour); :func:`read_back` takes one chain per joint.
+re-minimise its neighbour) on these, and reads one chain per joint back.
 
 Units: s for durations; arrays as above, K = W - 1 segments.
 """

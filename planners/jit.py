@@ -4,14 +4,17 @@ The switching planner's inner loops (one joint's phase-plane closed forms,
 synchronisation, the free-via search) are written once as plain Python on
 floats and small arrays and compiled with numba (``nopython``, no fastmath:
 IEEE double arithmetic in the written order, so compiled and interpreted
-results agree bit for bit). ``PHASEPLAN_NO_JIT=1`` (or numba missing) runs
-the same functions interpreted: the reference, and a debugging aid.
+results agree bit for bit — except ``.sum()`` of 8 or more elements, which
+numpy adds pairwise and compiled code in order: the last digit of a total can
+differ, and a near-tie in the free-via search can then go the other way).
+``PHASEPLAN_NO_JIT=1`` (or numba missing) runs the same functions
+interpreted: the reference, and a debugging aid.
 
 Compiled code is cached on disk (numba ``cache=True``) in
 ``<cache>/numba-<key>``, ``<cache>`` being ``dynamics.fast.cache_dir()``
 (``$PHASEPLAN_CACHE``, else ``$XDG_CACHE_HOME/phaseplan``, else
-``~/.cache/phaseplan``) and ``<key>`` a hash of every compiled planner
-module's source and the numba version. numba's own check looks only at the
+``~/.cache/phaseplan``) and ``<key>`` a hash of every planner module's
+source and the numba version. numba's own check looks only at the
 calling function's file, so without the key an edit to a kernel in one
 module left stale inlined copies in its callers' caches. An explicit
 ``NUMBA_CACHE_DIR`` is respected as it is. The first use in a fresh cache
@@ -36,13 +39,13 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 def source_key(folder: Path = Path(__file__).parent) -> str:
     """A hash of the numba version and the source of every module in
-    ``folder`` (``planners/``) that compiles kernels (24 hex digits)."""
+    ``folder`` (``planners/``; 24 hex digits). Every module, not only those
+    with kernels: a kernel freezes the constants it imports from others
+    (``phase.ROUND_TOL``, ``phase_bounds.GAP_SLACK``) when it compiles."""
     h = hashlib.sha256(importlib.metadata.version("numba").encode()
                        if importlib.util.find_spec("numba") else b"none")
     for path in sorted(folder.glob("*.py")):
-        text = path.read_bytes()
-        if b"njit" in text:
-            h.update(path.name.encode() + b"\0" + text)
+        h.update(path.name.encode() + b"\0" + path.read_bytes())
     return h.hexdigest()[:24]
 
 

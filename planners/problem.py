@@ -328,6 +328,7 @@ def build(arm: Arm, waypoints: list[dict[str, Any]], limits: dict[str, Any] | No
     bad = _first_bad(raw_wps, lim) if raw_wps else -1
     if bad >= 0:
         _check_waypoint(raw_wps[bad], lim, bad, last)  # raises that waypoint's error
+        raise AssertionError(f"waypoint {bad} failed the batch check but not its own")
     if failure is not None:
         raise failure
     return Problem(arm, tuple(out), lim, torque_limits)

@@ -30,7 +30,7 @@ MERGE_TOL = 1e-15
 def state1(prof: np.ndarray, k: int, j: int, x0: float, v0: float,
            tau: float) -> tuple[float, float]:
     """(x, v) of joint j's profile on waypoint segment k at local time tau s,
-    exact integration (the operations of ``switching._states``)."""
+    by exact integration of its three constant-acceleration phases."""
     t1, t2 = prof[T1, k, j], prof[T2, k, j]
     a1, a3, vc = prof[A1, k, j], prof[A3, k, j], prof[VC, k, j]
     s1 = min(tau, t1)

@@ -18,23 +18,20 @@ def _copy_planners(tmp_path: Path) -> Path:
     return folder
 
 
-def test_cache_key_follows_every_kernel_module(tmp_path: Path) -> None:
-    """Editing any module that compiles kernels changes the key (numba's own
-    check would miss an edit to a callee in another file); editing a module
-    without kernels does not."""
+def test_cache_key_follows_every_planner_module(tmp_path: Path) -> None:
+    """Editing any planner module changes the key: numba's own check would miss an
+    edit to a callee in another file, and a kernel freezes the constants it imports
+    (phase_bounds.GAP_SLACK, phase.ROUND_TOL live in modules without kernels)."""
     folder = _copy_planners(tmp_path)
     key = jit.source_key(folder)
     assert key == jit.source_key(Path(jit.__file__).parent)
-    kernels = [p for p in folder.glob("*.py") if b"njit" in p.read_bytes()]
-    assert len(kernels) >= 5, kernels
-    for path in kernels:
+    modules = sorted(folder.glob("*.py"))
+    assert {"phase.py", "phase_bounds.py", "sync.py"} <= {p.name for p in modules}
+    for path in modules:
         text = path.read_bytes()
         path.write_bytes(text + b"\n# edited\n")
         assert jit.source_key(folder) != key, path.name
         path.write_bytes(text)
-    plain = folder / "verify.py"
-    assert b"njit" not in plain.read_bytes()
-    plain.write_bytes(plain.read_bytes() + b"\n# edited\n")
     assert jit.source_key(folder) == key
 
 

@@ -357,6 +357,7 @@ def test_scalar_kernels_are_callable_from_compiled_code() -> None:
 
     args = (0.0, 1.0, 0.2, 1.0, -2.0, 2.0, -1.0, 1.0)  # a case with a gap
     T, vc, lo, hi = both(*args)
+    assert hi > lo > 0.0  # the case has a gap, so the comparisons below mean something
     assert (lo, hi) == tuple(float(x) for x in phase.infeasible_interval(*args))
     assert vc == float(phase.profile(T, *args).vc)
     assert hasattr(phase_scalar.profile1, "py_func") == ENABLED  # compiled when numba is on
