@@ -5,7 +5,8 @@ Input: waypoint states q, v (W, n), segment durations T (K,) = (W-1,) s and
 profiles (6, K, n) as ``sync.synchronize_arrays`` returns them. Within
 waypoint segment k every joint switches at t1 and t1 + t2; the plan's
 segments start at the union of these switching times (ties and slivers
-shorter than ``MERGE_TOL`` x T merged into the segment before), each with
+shorter than ``MERGE_TOL`` x T merged into the segment before; a first one
+into the segment after, so each waypoint segment starts at its own time), each with
 the exact state of the profile at its start (the waypoint's own state at
 k's start) and the acceleration in force at its middle.
 
@@ -83,7 +84,14 @@ def segment_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.ndarray
         starts = np.empty(sw.shape[0])
         m = 0
         for i in range(sw.shape[0] - 1):
-            if sw[i + 1] - sw[i] > tol:  # drops rounding-level slivers
+            # rounding-level slivers merge into the segment before, except at the
+            # start, which stays at 0 with the waypoint's state (the sliver joins the
+            # segment after)
+            if i == 0:
+                keep = sw[-1] - sw[0] > tol
+            else:
+                keep = sw[i + 1] - sw[i] > tol and (m == 0 or sw[i] - starts[m - 1] > tol)
+            if keep:
                 starts[m] = sw[i]
                 m += 1
         for i in range(m):

@@ -294,6 +294,21 @@ def test_compiled_synchronize_equals_numpy_reference(seed: int) -> None:
                                             *lim_a), axis=1))  # some durations skip a gap
 
 
+
+def _merged(sw: np.ndarray, T: float) -> np.ndarray:
+    """Segment starts from sorted switching times sw (starting at 0) of a waypoint
+    segment of T s: 0 stays (when T > 0); a later switch within 1e-15 T of the next
+    one or of the last kept one is dropped."""
+    tol = 1e-15 * T
+    if T <= 0:
+        return sw[:1]
+    ends = np.append(sw, T)
+    keep = [0.0]
+    for i in range(1, sw.size):
+        if ends[i + 1] - ends[i] > tol and ends[i] - keep[-1] > tol:
+            keep.append(float(ends[i]))
+    return np.array(keep)
+
 def test_two_point_plans_verify_and_switch_where_the_profiles_do() -> None:
     """2000 seeded 2-point problems (nonzero boundary velocities, random
     limits, four arms): every plan verifies at 1e-9, its segments start at
@@ -314,7 +329,7 @@ def test_two_point_plans_verify_and_switch_where_the_profiles_do() -> None:
         T, prof = _numpy_synchronize(a.q[None], a.qd[None], b.q[None], b.qd[None], prob.limits)
         want = np.unique(np.clip(np.concatenate(([0.0], prof.t1[0], prof.t1[0] + prof.t2[0])),
                                  0.0, T[0]))
-        want = want[np.diff(np.append(want, T[0])) > 1e-15 * T[0]] if T[0] > 0 else want[:1]
+        want = _merged(want, T[0])
         starts = np.array([s.t for s in plan.segments])
         if not (rep.ok and plan.duration == pytest.approx(T[0], rel=1e-15, abs=1e-300)
                 and starts.shape == want.shape and np.allclose(starts, want, rtol=1e-15,
@@ -331,3 +346,22 @@ def test_warm_up_is_registered_and_plans() -> None:
 
     assert switching.warm_up in jit._WARM
     switching.warm_up()  # raises if its tiny plan fails
+
+
+def test_a_first_sliver_keeps_the_plan_starting_at_zero() -> None:
+    """A start velocity 2 ulp under its bound gives a first switching interval of
+    ~1e-17 s: the first segment still starts at t = 0 in the start state, and every
+    segment starts where the one before ends."""
+    arm = robots.get("puma560")
+    lim = pb.Limits.from_arm(arm)
+    v0 = np.zeros(6)
+    v0[0] = np.nextafter(np.nextafter(lim.max_velocity[0], 0), 0)
+    q0, q1 = np.zeros(6), np.zeros(6)
+    q0[0], q1[0] = 0.9 * lim.min_position[0], 0.9 * lim.max_position[0]
+    prob = pb.build(arm, [{"q": q0.tolist(), "qd": v0.tolist()}, {"q": q1.tolist()}])
+    plan = switching.plan(prob)
+    assert plan.status == "ok" and verify(plan, prob, 1e-9).ok
+    first = plan.segments[0]
+    assert first.t == 0.0 and np.array_equal(first.q, q0) and np.array_equal(first.qd, v0)
+    for a, b in zip(plan.segments[:-1], plan.segments[1:], strict=True):
+        assert b.t == pytest.approx(a.t + a.duration, rel=1e-15, abs=0)
