@@ -30,6 +30,7 @@ import numpy as np
 
 from planners.jit import njit
 from planners.phase_scalar import min_time_gap1
+from planners.sync import common_duration1
 
 
 @njit
@@ -39,23 +40,12 @@ def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray) -> np.ndarray:
     (``phase.common_duration``); lim (6, n) as in ``freevia_grid``."""
     W, n = q.shape
     out = np.empty(W - 1)
-    lo = np.empty(n)
-    hi = np.empty(n)
+    t_min, lo, hi = np.empty(n), np.empty(n), np.empty(n)
     for k in range(W - 1):
-        T = -np.inf
         for j in range(n):
-            t, lo[j], hi[j] = min_time_gap1(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
-                                            lim[2, j], lim[3, j], lim[4, j], lim[5, j])
-            T = max(T, t)
-        for _ in range(n + 1):
-            nxt = T
-            for j in range(n):
-                if lo[j] < T < hi[j]:
-                    nxt = max(nxt, hi[j])
-            if nxt == T:
-                break
-            T = nxt
-        out[k] = T
+            t_min[j], lo[j], hi[j] = min_time_gap1(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
+                                                   lim[2, j], lim[3, j], lim[4, j], lim[5, j])
+        out[k] = common_duration1(t_min, lo, hi)
     return out
 
 
