@@ -22,13 +22,13 @@ import numpy as np
 from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from dynamics.model import Arm
-from planners import compare, optimal, problem, switching, topp, verify
+from planners import compare, jit, optimal, problem, switching, topp, verify
 from planners.plan import Plan, SegmentDynamics, Status, jsonable, plan_from_dict
 
 log = logging.getLogger("phaseplan.solve")
 
 __all__ = ["METHODS", "MethodResult", "PlanResult", "attach_dynamics", "build_problem",
-           "plan_from_dict", "plan_to_dict", "solve"]
+           "plan_from_dict", "plan_to_dict", "solve", "warm_up"]
 
 METHODS = ("switching", "optimal", "topp")
 
@@ -57,6 +57,13 @@ class PlanResult:
                 "plans": {m: plan_to_dict(r.plan, r.verification, r.torque)
                           for m, r in self.results.items()},
                 "comparison": self.comparison, "limits": self.limits}
+
+
+def warm_up() -> str:
+    """Compile or load every compiled kernel this pipeline uses (this module imports
+    each kernel module, so all are registered with ``planners.jit``); returns
+    ``jit.BACKEND``. Called once per process before the first solve."""
+    return jit.warm_up()
 
 
 def _floats(a: np.ndarray) -> list[Any]:

@@ -126,12 +126,12 @@ class MetricsMiddleware:
 
 
 def _warm_up(done: threading.Event) -> None:
-    """``planners.jit.warm_up`` (no request pays numba's compile or load time)."""
+    """``planners.solve.warm_up`` (no request pays numba's compile or load time)."""
     try:
-        from planners import jit, solve  # noqa: F401  (solve imports every kernel module)
+        from planners import solve
 
         start = time.perf_counter()
-        backend = jit.warm_up()
+        backend = solve.warm_up()
         log.info("planner kernels ready (%s) in %.2f s", backend, time.perf_counter() - start)
     except Exception:
         log.exception("planner warm-up failed (requests compile on first use)")

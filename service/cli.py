@@ -59,11 +59,11 @@ def _validated(data: Any, methods: str | None) -> dict[str, Any]:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from planners import jit
+    from planners import solve
     from service.worker import run_request
 
     req = _validated(_read_json(args.request), args.methods)
-    jit.warm_up()  # load the compiled kernels first: compute times are the planners' own
+    solve.warm_up()  # load the compiled kernels first: compute times are the planners' own
     out = run_request(req)
     if out["status"] != "ok":
         err = out["error"]
