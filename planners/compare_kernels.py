@@ -22,27 +22,12 @@ an all-segments reference and against Pinocchio's hand positions.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any, TypeVar
 
 import numpy as np
 
 from dynamics.model import Arm
-from planners import jit
-from planners.jit import njit, on_warm_up
+from planners.jit import njit, njit_inline, on_warm_up
 from planners.plan import Plan
-
-F = TypeVar("F", bound=Callable[..., Any])
-
-
-def _inline(fn: F) -> F:
-    """A helper compiled into its callers (numba ``inline="always"``): a call between
-    separately compiled functions costs ~50 ns here, more than the helper's work."""
-    if not jit.ENABLED:
-        return fn
-    import numba
-
-    return numba.njit(cache=True, nogil=True, inline="always")(fn)  # type: ignore[return-value]
 
 
 @njit
@@ -132,7 +117,7 @@ def hand_points(arm: Arm, q: np.ndarray) -> np.ndarray:
     return _hand_points(np.ascontiguousarray(q, dtype=float), *_constants(arm))
 
 
-@_inline
+@njit_inline
 def _seg_dist2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
                m: int) -> float:
     """Squared distance of points[p] to segment a[m] + s d[m], s in [0, 1]."""
@@ -148,7 +133,7 @@ def _seg_dist2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.
     return r2
 
 
-@_inline
+@njit_inline
 def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
               start: int, upper: float, floor: float) -> float:
     """Squared distance of points[p] to its nearest segment, given the squared

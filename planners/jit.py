@@ -66,9 +66,20 @@ except ImportError as exc:  # interpreted: the same code, slower
 
 def njit(fn: F) -> F:
     """Compile ``fn`` with numba (nopython, cached), or return it unchanged."""
+    return _compiled(fn)
+
+
+def njit_inline(fn: F) -> F:
+    """:func:`njit` for a small helper compiled into its callers (numba
+    ``inline="always"``): a call between separately compiled functions costs
+    ~50 ns here, more than such a helper's work."""
+    return _compiled(fn, inline="always")
+
+
+def _compiled(fn: F, **options: Any) -> F:
     if not ENABLED:
         return fn
-    return numba.njit(cache=True, nogil=True)(fn)  # type: ignore[return-value]
+    return numba.njit(cache=True, nogil=True, **options)(fn)  # type: ignore[no-any-return]
 
 
 _WARM: list[Callable[[], object]] = []
