@@ -84,6 +84,15 @@ def _start(db: Path, workers: int) -> tuple[subprocess.Popen[bytes], str]:
     return proc, url
 
 
+def _stat(proc: Path) -> list[str] | None:
+    """The fields of /proc/<pid>/stat after the command name (state, ppid, ...), or
+    None when the process is gone."""
+    try:
+        return (proc / "stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+
+
 def _tree_cpu(pid: int) -> float:
     """User + system CPU seconds of process ``pid`` and all its descendants (Linux
     /proc): the server's own cost per request, whatever else loads the machine."""
@@ -92,9 +101,8 @@ def _tree_cpu(pid: int) -> float:
     for entry in Path("/proc").iterdir():
         if not entry.name.isdigit():
             continue
-        try:
-            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-        except OSError:
+        fields = _stat(entry)
+        if fields is None:
             continue
         stats[int(entry.name)] = (int(fields[1]), (int(fields[11]) + int(fields[12])) / tick)
     tree, total, grew = {pid}, 0.0, True
@@ -167,10 +175,8 @@ async def _spread(url: str, pid: int, workers: int, count: int,
 
 
 def _parent(proc: Path) -> int:
-    try:
-        return int((proc / "stat").read_text().rsplit(")", 1)[1].split()[1])
-    except OSError:
-        return -1
+    fields = _stat(proc)
+    return int(fields[1]) if fields else -1
 
 
 def _owner(conn: Connection, pid: int) -> int:
