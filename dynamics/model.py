@@ -14,6 +14,7 @@ SI units: m, rad, kg, kg·m², N, N·m.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -39,6 +40,10 @@ class Arm:
     tool: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = "dh"  # "dh" or "urdf"
     spherical_wrist: bool = False
+    #: A hash of everything that determines the arm's motion and limits (not its name,
+    #: not how it was described): joints, links, limits, drives, gravity, base, tool.
+    #: Two arms with equal hashes plan and move identically; caches are keyed by it.
+    content_hash: str = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.joints) == 0:
@@ -51,6 +56,7 @@ class Arm:
         object.__setattr__(self, "gravity", finite(self.gravity, "arm", "gravity").reshape(3))
         object.__setattr__(self, "base", finite(self.base, "arm", "base").reshape(4, 4))
         object.__setattr__(self, "tool", finite(self.tool, "arm", "tool").reshape(4, 4))
+        object.__setattr__(self, "content_hash", _content_hash(self))
 
     @property
     def dof(self) -> int:
@@ -121,3 +127,26 @@ class Arm:
             raise InvalidRequest(f"{fld} must be finite", pointer=f"/{fld}",
                                  value=np.where(np.isfinite(arr), arr, 0).tolist())
         return arr
+
+
+def _content_hash(arm: Arm) -> str:
+    """24 hex digits of sha256 over the arm's joints (name, kind, placement, axis,
+    after, limits, drive), links (mass, com, inertia), gravity, base and tool."""
+    h = hashlib.sha256(b"arm-v1")
+
+    def put(*arrays: object) -> None:
+        for a in arrays:
+            h.update(np.ascontiguousarray(np.asarray(a, dtype=float)).tobytes())
+
+    for j in arm.joints:
+        h.update(f"{j.name}\0{j.kind}\0".encode())
+        lim, drv = j.limits, j.drive
+        put(j.placement, j.axis, j.after,
+            [lim.min_position, lim.max_position, lim.max_velocity, lim.max_acceleration,
+             lim.max_effort],
+            [drv.motor_inertia, drv.gear_ratio, drv.viscous, drv.coulomb_positive,
+             drv.coulomb_negative])
+    for b in arm.bodies:
+        put([b.mass], b.com, b.inertia)
+    put(arm.gravity, arm.base, arm.tool, [float(arm.spherical_wrist)])
+    return h.hexdigest()[:24]
