@@ -29,10 +29,11 @@ from typing import Any
 import numpy as np
 
 from dynamics import oracle, robots
-from planners import compare, optimal, switching, topp
+from planners import optimal, switching, topp
+from planners.checks import compare
+from planners.checks.verify import verify
 from planners.plan import Plan
 from planners.problem import Limits, Problem, Waypoint
-from planners.verify import verify
 
 SEEDS = range(6)
 SHAPES = (2, 5)

@@ -8,7 +8,7 @@ toppra: ``planners.topp.plan`` (100 gridpoints per waypoint interval, seidel,
 the piecewise-linear path, which must stop at each corner); IPOPT:
 ``planners.optimal.plan`` warm-started from the switching plan and cold;
 both on both cases, in the same run as the switching planner (the anchor).
-Every plan goes through ``planners.verify``; the table gives medians. The
+Every plan goes through ``planners.checks.verify``; the table gives medians. The
 compiled kernels are loaded (or compiled) by ``jit.warm_up()`` first, which
 is timed and reported; for the 2-point case the switching time is split into
 the free-via step (``freevia.choose``), the compiled call
@@ -27,10 +27,11 @@ from typing import Any
 import numpy as np
 
 from dynamics import robots
-from planners import freevia, jit, segments, switching
+from planners import jit, switching
 from planners import problem as pb
+from planners.checks.verify import verify
 from planners.plan import Plan
-from planners.verify import verify
+from planners.switching import freevia, segments
 
 ARM = "puma560"
 CASES = 8

@@ -28,7 +28,8 @@ import numpy as np
 from dynamics import kinematics, robots
 from dynamics.model import Arm
 from planners import problem as pb
-from planners import switching, verify
+from planners import switching
+from planners.checks import verify
 
 ARMS = ("puma560", "stanford")
 

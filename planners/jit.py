@@ -38,14 +38,14 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 
 def source_key(folder: Path = Path(__file__).parent) -> str:
-    """A hash of the numba version and the source of every module in
-    ``folder`` (``planners/``; 24 hex digits). Every module, not only those
-    with kernels: a kernel freezes the constants it imports from others
-    (``phase.ROUND_TOL``, ``phase_bounds.GAP_SLACK``) when it compiles."""
+    """A hash of the numba version and the source of every module under
+    ``folder`` (``planners/`` and its subpackages; 24 hex digits). Every module,
+    not only those with kernels: a kernel freezes the constants it imports from
+    others when it compiles."""
     h = hashlib.sha256(importlib.metadata.version("numba").encode()
                        if importlib.util.find_spec("numba") else b"none")
-    for path in sorted(folder.glob("*.py")):
-        h.update(path.name.encode() + b"\0" + path.read_bytes())
+    for path in sorted(folder.rglob("*.py")):
+        h.update(path.relative_to(folder).as_posix().encode() + b"\0" + path.read_bytes())
     return h.hexdigest()[:24]
 
 

@@ -22,7 +22,8 @@ import numpy as np
 from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from dynamics.model import Arm
-from planners import compare, jit, optimal, problem, switching, topp, verify
+from planners import jit, optimal, problem, switching, topp
+from planners.checks import compare, verify
 from planners.plan import Plan, SegmentDynamics, Status, jsonable, plan_from_dict
 
 log = logging.getLogger("phaseplan.solve")

@@ -75,7 +75,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         fmt = "svg" if args.plot.endswith(".svg") else "png"
         Path(args.plot).write_bytes(plots.render(out["response"], args.kind, fmt))
     if args.table:
-        from planners.compare import format_table
+        from planners.checks.compare import format_table
 
         print(format_table(out["response"]["comparison"]))
         return 0

@@ -11,10 +11,11 @@ import pytest
 
 from dynamics import robots
 from dynamics.kinematics import hand_state
-from planners import compare, optimal, switching, topp
+from planners import optimal, switching, topp
+from planners.checks import compare
+from planners.checks.verify import verify
 from planners.plan import Plan, Segment
 from planners.problem import Limits, Problem, Waypoint
-from planners.verify import verify
 
 ARM = robots.get("puma560")
 LIM = Limits.from_arm(ARM)
@@ -181,7 +182,7 @@ def test_switching_deviations_match_a_dense_independent_grid() -> None:
 def test_compiled_max_distance_equals_every_segment(seed: int) -> None:
     """The compiled early-break maximum (``compare_kernels``) is the all-segments
     maximum: random walks with repeated vertices, points near and far."""
-    from planners import compare_kernels
+    from planners.checks import deviation as compare_kernels
 
     rng = np.random.default_rng(100 + seed)
     dim = (2, 3, 6)[seed % 3]
@@ -200,7 +201,7 @@ def test_compiled_hand_points_match_pinocchio(name: str) -> None:
     frame, on every built-in arm (the Stanford arm has a prismatic joint); and the
     compiled positions against ``Trajectory.at_time``."""
     from dynamics import oracle
-    from planners import compare_kernels
+    from planners.checks import deviation as compare_kernels
 
     arm = robots.get(name)
     rng = np.random.default_rng(7)

@@ -1,4 +1,4 @@
-"""The free-via search (planners.freevia*) against independent answers:
+"""The free-via search (planners.switching.freevia*) against independent answers:
 stopping at every via (phase.py closed forms), an exhaustive enumeration of
 the same candidate grid (phase.py numpy), the independent verifier on seeded
 random problems, and IPOPT."""
@@ -17,11 +17,13 @@ import pytest
 
 from dynamics import robots
 from dynamics.robots import user
-from planners import freevia, jit, optimal, phase, switching
+from planners import jit, optimal, switching
 from planners import problem as pb
-from planners.freevia_descend import run_levels
-from planners.freevia_grid import candidates
-from planners.verify import verify
+from planners.checks.verify import verify
+from planners.switching import freevia
+from planners.switching.freevia.descend import run_levels
+from planners.switching.freevia.grid import candidates
+from tests.reference import phase
 
 PUMA = robots.get("puma560")
 TINY = {n: user.arm_from_dh_table(f"tiny{n}", [{"a": 0.3}] * n) for n in (1, 2)}
@@ -267,7 +269,8 @@ def test_warm_up_is_registered_and_runs() -> None:
 _TINY_PLAN = """
 import json
 from dynamics import robots
-from planners import freevia, jit, problem as pb
+from planners import jit, problem as pb
+from planners.switching import freevia
 p = pb.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
              {"q": [0.5, 0.2, -0.3, 0.1, 0.0, 0.4], "qd": [0.1, 0, 0, 0, 0, 0]}])
 q, v, info = freevia.choose(p)

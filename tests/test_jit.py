@@ -19,14 +19,16 @@ def _copy_planners(tmp_path: Path) -> Path:
 
 
 def test_cache_key_follows_every_planner_module(tmp_path: Path) -> None:
-    """Editing any planner module changes the key: numba's own check would miss an
-    edit to a callee in another file, and a kernel freezes the constants it imports
-    (phase_bounds.GAP_SLACK, phase.ROUND_TOL live in modules without kernels)."""
+    """Editing any planner module, in a subpackage too, changes the key: numba's own
+    check would miss an edit to a callee in another file, and a kernel freezes the
+    constants it imports when it compiles."""
     folder = _copy_planners(tmp_path)
     key = jit.source_key(folder)
     assert key == jit.source_key(Path(jit.__file__).parent)
-    modules = sorted(folder.glob("*.py"))
-    assert {"phase.py", "phase_bounds.py", "sync.py"} <= {p.name for p in modules}
+    modules = sorted(folder.rglob("*.py"))
+    names = {p.relative_to(folder).as_posix() for p in modules}
+    assert {"switching/profile.py", "switching/synchronize.py",
+            "switching/freevia/descend.py", "checks/deviation.py"} <= names
     for path in modules:
         text = path.read_bytes()
         path.write_bytes(text + b"\n# edited\n")

@@ -10,9 +10,11 @@ import pytest
 
 from dynamics import oracle, robots
 from dynamics.errors import InvalidRequest
-from planners import optimal, optimal_starts, switching
+from planners import optimal, switching
+from planners.checks.verify import verify
+from planners.optimal import starts as optimal_starts
+from planners.plan import chain
 from planners.problem import Limits, Problem, Waypoint
-from planners.verify import verify
 
 ARM = robots.get("puma560")
 LIM = Limits.from_arm(ARM)
@@ -183,7 +185,7 @@ def test_polish_removes_waypoint_miss() -> None:
     h, a, _, _ = lay.split(x)
     a_bad = a + 1e-7  # a miss of ~1e-7 at every waypoint
     fixed = optimal.polish(prob, lay, h, a_bad)
-    segs = optimal.chain(prob.waypoints[0].q, prob.waypoints[0].qd, h, fixed)
+    segs = chain(prob.waypoints[0].q, prob.waypoints[0].qd, h, fixed)
     q_end, qd_end = segs[-1].end_state()
     assert np.max(np.abs(q_end - prob.waypoints[-1].q)) < 1e-12
     assert np.max(np.abs(qd_end)) < 1e-12

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-from planners import phase, phase_scalar
+from planners.switching import profile as phase_scalar
+from tests.reference import phase, scalar
 
 
 def _random_cases(rng: np.random.Generator, n: int) -> tuple[np.ndarray, ...]:
@@ -245,7 +246,7 @@ def test_identical_moving_states_take_zero_time() -> None:
     x0 = rng.uniform(-3, 3, n)
     case = (x0, v0, x0, v0, vmin, vmax, amin, amax)
     for t, lo, hi in ((phase.min_time(*case), *phase.infeasible_interval(*case)),
-                      phase_scalar.min_time_gap(*case)):
+                      scalar.min_time_gap_arrays(*case)):
         i = int(np.argmax(np.abs(t)))
         assert t[i] == 0.0, _fmt(case, i)
         assert not np.any((lo < 0.0) & (hi > 0.0))
@@ -318,7 +319,7 @@ def test_scalar_profiles_equal_the_array_path(seed: int) -> None:
     dur = np.where((lo < dur) & (dur < hi), rng.choice([0.0, 1.0], n) * (hi - lo) + lo, dur)
     dur = np.where((lo < dur) & (dur < hi), hi, dur)
     want = phase.profile(dur, *case)
-    got = phase_scalar.profiles(dur, *case)
+    got = scalar.profiles(dur, *case)
     for name in ("a1", "a3", "vc", "t1", "t2", "t3"):
         a, b = getattr(want, name), getattr(got, name)
         bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))))
@@ -335,7 +336,7 @@ def test_scalar_min_time_and_gap_equal_the_array_path() -> None:
     shift = rng.uniform(-2, 2, n) * (rng.random(n) < 0.5)
     case = (x0 + shift, v0, x1 + shift, v1, vmin, vmax, amin, amax)
     want = (phase.min_time(*case), *phase.infeasible_interval(*case))
-    got = phase_scalar.min_time_gap(*case)
+    got = scalar.min_time_gap_arrays(*case)
     assert np.any(want[2] > want[1])  # some cases have a gap
     for name, a, b in zip(("t_min", "gap_lo", "gap_hi"), want, got, strict=True):
         bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))))
@@ -344,20 +345,20 @@ def test_scalar_min_time_and_gap_equal_the_array_path() -> None:
 
 
 def test_scalar_kernels_are_callable_from_compiled_code() -> None:
-    """profile1 and min_time_gap1 compile inside other njit code (the free-via
+    """profile and min_time_gap compile inside other njit code (the free-via
     search calls them there) and agree with phase.py there too."""
     from planners.jit import ENABLED, njit
 
     @njit
     def both(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
              amin: float, amax: float) -> tuple[float, float, float, float]:
-        t, lo, hi = phase_scalar.min_time_gap1(x0, v0, x1, v1, vmin, vmax, amin, amax)
+        t, lo, hi = phase_scalar.min_time_gap(x0, v0, x1, v1, vmin, vmax, amin, amax)
         T = hi if lo < 1.3 * t < hi else 1.3 * t
-        return T, phase_scalar.profile1(T, x0, v0, x1, v1, vmin, vmax, amin, amax)[2], lo, hi
+        return T, phase_scalar.profile(T, x0, v0, x1, v1, vmin, vmax, amin, amax)[2], lo, hi
 
     args = (0.0, 1.0, 0.2, 1.0, -2.0, 2.0, -1.0, 1.0)  # a case with a gap
     T, vc, lo, hi = both(*args)
     assert hi > lo > 0.0  # the case has a gap, so the comparisons below mean something
     assert (lo, hi) == tuple(float(x) for x in phase.infeasible_interval(*args))
     assert vc == float(phase.profile(T, *args).vc)
-    assert hasattr(phase_scalar.profile1, "py_func") == ENABLED  # compiled when numba is on
+    assert hasattr(phase_scalar.profile, "py_func") == ENABLED  # compiled when numba is on

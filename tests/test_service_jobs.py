@@ -78,8 +78,9 @@ def test_prebuild_setting_and_worker_initializer() -> None:
     from pydantic import ValidationError
 
     from dynamics import robots
-    from planners import jit, optimal_solver
-    from planners.optimal_nlp import TORQUE_SEGMENTS
+    from planners import jit
+    from planners.optimal import solver as optimal_solver
+    from planners.optimal.nlp import TORQUE_SEGMENTS
     from planners.problem import Limits, Problem, Waypoint
     from service import slots
 

@@ -12,9 +12,11 @@ from scipy.optimize import minimize
 
 from benchmarks.soak import random_request, run_request
 from dynamics import kinematics, robots
-from planners import freevia, optimal, phase, switching
+from planners import optimal, switching
 from planners import problem as pb
-from planners.verify import verify
+from planners.checks.verify import verify
+from tests.reference import phase
+from tests.reference import switching as ref_switching
 from tests.test_phase import _lp_feasible
 
 PUMA = robots.get("puma560")
@@ -121,7 +123,7 @@ def test_free_vias_beat_stopping_and_a_local_polish(seed: int) -> None:
         lo, hi = pb.velocity_window(q[1:-1], lim)
         if np.any(vv[1:-1] < lo) or np.any(vv[1:-1] > hi):
             return 1e9
-        return float(freevia._segment_times(q, vv, lim).sum())
+        return float(ref_switching.segment_times(q, vv, lim).sum())
 
     res = minimize(total, v[1:-1].ravel(), method="Nelder-Mead",
                    options={"maxfev": 3000, "xatol": 1e-6, "fatol": 1e-9})
@@ -261,7 +263,7 @@ def _numpy_synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.nd
     t_min, (lo, hi) = phase.min_time(*args), phase.infeasible_interval(*args)
     T = phase.common_duration(t_min, lo, hi)
     prof = phase.profile_from(phase.pieces(*args), np.broadcast_to(T[:, None], t_min.shape))
-    return T, switching.follow_lead(prof, q0, v0, q1, v1, t_min, lim)
+    return T, ref_switching.follow_lead(prof, q0, v0, q1, v1, t_min, lim)
 
 
 @pytest.mark.parametrize("seed", [31, 32, 33])
@@ -272,7 +274,7 @@ def test_compiled_synchronize_equals_numpy_reference(seed: int) -> None:
     rng = np.random.default_rng(seed)
     (q0, v0, q1, v1), lim = _random_segments(rng, 3000, 6)
     dur_ref, ref = _numpy_synchronize(q0, v0, q1, v1, lim)
-    dur, got = switching.synchronize(q0, v0, q1, v1, lim)
+    dur, got = ref_switching.synchronize(q0, v0, q1, v1, lim)
 
     def where(k: int) -> str:
         return (f"segment {k}: q0={q0[k].tolist()}, v0={v0[k].tolist()}, q1={q1[k].tolist()}, "

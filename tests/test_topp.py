@@ -13,8 +13,8 @@ import pytest
 from dynamics import oracle, robots
 from dynamics.errors import InvalidRequest
 from planners import switching, topp
+from planners.checks.verify import verify
 from planners.problem import Limits, Problem, Waypoint
-from planners.verify import verify
 
 ARM = robots.get("puma560")
 LIM = Limits.from_arm(ARM)

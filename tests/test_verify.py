@@ -7,8 +7,8 @@ import pytest
 
 from dynamics import robots
 from planners import problem as pb
+from planners.checks.verify import verify
 from planners.plan import Plan, Segment
-from planners.verify import verify
 
 ARM = robots.get("puma560")
 N = ARM.dof

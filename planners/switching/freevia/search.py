@@ -1,11 +1,11 @@
 """The free-via search on candidate tables (compiled with numba).
 
-For candidate states X, V (W, m, n) (``freevia_grid``; ``count[w, j]``
+For candidate states X, V (W, m, n) (``freevia.grid``; ``count[w, j]``
 of them, 0 where joint j ignores via w because both its components are
 free) joint j's edges run from each waypoint s it does not ignore to the
 next one e = span[1, s + 1, j]; the tables M[:, s, j, a, b] (3, K, n, m, m)
 hold the edge's minimum time and infeasible gap (t_min, gap_lo, gap_hi)
-from candidate a of s to candidate b of e (``phase_scalar.min_time_gap1``).
+from candidate a of s to candidate b of e (``profile.min_time_gap``).
 The edge's duration is tau_s + ... + tau_{e-1}, feasible iff t_min <= it
 and not gap_lo < it < gap_hi (with a 1e-14 relative slack: the durations
 are sums). An ignored via costs nothing: any trajectory of that duration
@@ -17,7 +17,7 @@ reaches the goal (backward) through feasible edges (at an ignored via: the
 value at the waypoint before (forward) or after (backward)), and the least
 tau_k with every other tau fixed is exact (:func:`least`).
 ``span[0, w, j]`` is the last waypoint <= w that joint j does not ignore,
-``span[1, w, j]`` the first one >= w. ``freevia_descend`` runs Gauss–Seidel
+``span[1, w, j]`` the first one >= w. ``freevia.descend`` runs Gauss–Seidel
 sweeps over the tau_k and pair exchanges (raise one tau by a factor,
 re-minimise its neighbour) on these, and reads one chain per joint back.
 
@@ -29,23 +29,23 @@ from __future__ import annotations
 import numpy as np
 
 from planners.jit import njit
-from planners.phase_scalar import min_time_gap1
-from planners.sync import common_duration1
+from planners.switching.profile import min_time_gap
+from planners.switching.synchronize import common_duration
 
 
 @njit
 def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray) -> np.ndarray:
     """Exact synchronized duration (K,) of every segment between the states
     q, v (W, n): the least T >= every t_min outside every gap
-    (``phase.common_duration``); lim (6, n) as in ``freevia_grid``."""
+    (``phase.common_duration``); lim (6, n) as in ``freevia.grid``."""
     W, n = q.shape
     out = np.empty(W - 1)
     t_min, lo, hi = np.empty(n), np.empty(n), np.empty(n)
     for k in range(W - 1):
         for j in range(n):
-            t_min[j], lo[j], hi[j] = min_time_gap1(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
+            t_min[j], lo[j], hi[j] = min_time_gap(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
                                                    lim[2, j], lim[3, j], lim[4, j], lim[5, j])
-        out[k] = common_duration1(t_min, lo, hi)
+        out[k] = common_duration(t_min, lo, hi)
     return out
 
 
@@ -63,7 +63,7 @@ def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
             e = span[1, k + 1, j]
             for a in range(count[k, j]):
                 for b in range(count[e, j]):
-                    t, lo, hi = min_time_gap1(X[k, a, j], V[k, a, j], X[e, b, j],
+                    t, lo, hi = min_time_gap(X[k, a, j], V[k, a, j], X[e, b, j],
                                               V[e, b, j], lim[2, j], lim[3, j],
                                               lim[4, j], lim[5, j])
                     M[0, k, j, a, b], M[1, k, j, a, b], M[2, k, j, a, b] = t, lo, hi

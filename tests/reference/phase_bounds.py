@@ -14,13 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from planners.switching.profile import EPS, GAP_SLACK
+
 ArrayLike = float | np.ndarray
-EPS = float(np.finfo(float).eps)
-#: Absolute slack (s) on a gap's lower end, beyond its own rounding: another
-#: joint's minimum time, rounded up by ~eps x its v/a, must not land in the gap
-#: of a joint whose feasible durations below the gap shrink to one (a
-#: full-acceleration ramp); a profile that much too long ends ~v x 1e-13 off.
-GAP_SLACK = 1e-13
 
 
 def min_time(x0: ArrayLike, v0: ArrayLike, x1: ArrayLike, v1: ArrayLike, vmin: ArrayLike,

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.optimal_nlp import Layout
+from planners.optimal.nlp import Layout
 from planners.plan import Segment, chain
 from planners.problem import Problem
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from planners.optimal_nlp import (
+from planners.optimal.nlp import (
     TORQUE_SEGMENTS,
     Layout,
     torque_function,

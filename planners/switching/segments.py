@@ -2,7 +2,7 @@
 the polyline, compiled (numba).
 
 Input: waypoint states q, v (W, n), segment durations T (K,) = (W-1,) s and
-profiles (6, K, n) as ``sync.synchronize_arrays`` returns them. Within
+profiles (6, K, n) as ``synchronize.synchronize_arrays`` returns them. Within
 waypoint segment k every joint switches at t1 and t1 + t2; the plan's
 segments start at the union of these switching times (ties and slivers
 shorter than ``MERGE_TOL`` x T merged into the segment before; a first one
@@ -21,14 +21,14 @@ import math
 import numpy as np
 
 from planners.jit import njit
-from planners.sync import A1, A3, T1, T2, VC, synchronize_arrays
+from planners.switching.synchronize import A1, A3, T1, T2, VC, synchronize_arrays
 
 #: Switching times closer than this (relative to the segment duration) merge.
 MERGE_TOL = 1e-15
 
 
 @njit
-def state1(prof: np.ndarray, k: int, j: int, x0: float, v0: float,
+def joint_state(prof: np.ndarray, k: int, j: int, x0: float, v0: float,
            tau: float) -> tuple[float, float]:
     """(x, v) of joint j's profile on waypoint segment k at local time tau s,
     by exact integration of its three constant-acceleration phases."""
@@ -103,7 +103,7 @@ def segment_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.ndarray
                 if i == 0:
                     x_out[S, j], v_out[S, j] = q[k, j], v[k, j]
                 else:
-                    x_out[S, j], v_out[S, j] = state1(prof, k, j, q[k, j], v[k, j], a)
+                    x_out[S, j], v_out[S, j] = joint_state(prof, k, j, q[k, j], v[k, j], a)
                 t1, t2 = prof[T1, k, j], prof[T2, k, j]
                 a_out[S, j] = (prof[A1, k, j] if mid < t1 else
                                (0.0 if mid < t1 + t2 else prof[A3, k, j]))
@@ -133,7 +133,7 @@ def path_deviation_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.
             tau = T[k] if i == samples - 1 else i * step
             proj = 0.0
             for j in range(n):
-                pt[j] = state1(prof, k, j, q[k, j], v[k, j], tau)[0] - q[k, j]
+                pt[j] = joint_state(prof, k, j, q[k, j], v[k, j], tau)[0] - q[k, j]
                 proj += pt[j] * (q[k + 1, j] - q[k, j])
             s = min(max(proj / length2, 0.0), 1.0) if length2 > 0 else 0.0
             e2 = 0.0

@@ -24,8 +24,7 @@ toppra (which imports matplotlib) is imported on first use; its failures
 works in this environment. Units: SI.
 
 toppra's wrapper (constraints, parametrization, ``ToppFailure``) is in
-:mod:`planners.topp_toppra`, the two paths in :mod:`planners.topp_paths`;
-``ToppFailure``, ``METHOD`` and ``SOLVER`` are re-exported here.
+:mod:`planners.topp.adapter`, the two paths in :mod:`planners.topp.paths`.
 """
 
 from __future__ import annotations
@@ -35,13 +34,11 @@ import time
 import numpy as np
 
 from dynamics.errors import InvalidRequest
-from planners.optimal_starts import fill_free
+from planners.optimal.starts import fill_free
 from planners.plan import Plan
 from planners.problem import Problem
-from planners.topp_paths import linear, spline
-from planners.topp_toppra import METHOD, SOLVER, ToppFailure
-
-__all__ = ["METHOD", "PATHS", "SOLVER", "ToppFailure", "fixed_waypoints", "plan"]
+from planners.topp.adapter import METHOD, SOLVER, ToppFailure
+from planners.topp.paths import linear, spline
 
 PATHS = ("linear", "spline")
 

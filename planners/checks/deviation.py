@@ -1,4 +1,4 @@
-"""Compiled kernels of the comparison (``planners.compare``): hand points and the
+"""Compiled kernels of the comparison (``planners.checks.compare``): hand points and the
 largest distance of a point set from a polyline.
 
 Both are exact re-statements of the numpy reference in ``compare`` (the same

@@ -18,7 +18,7 @@ METHOD = "optimal"
 
 
 def _child(conn: Any, problem: Problem, kwargs: dict[str, Any]) -> None:
-    from planners.optimal import plan
+    from planners.optimal.planner import plan
 
     conn.send("started")
     try:
@@ -39,7 +39,7 @@ def plan_in_subprocess(problem: Problem, *, warm_start: Plan | None = None,
     Exceptions raised in the child (e.g. InvalidRequest) are re-raised here."""
     import multiprocessing as mp
 
-    from planners.optimal import check_time_limit
+    from planners.optimal.planner import check_time_limit
 
     time_limit = check_time_limit(time_limit)
     t0 = time.perf_counter()

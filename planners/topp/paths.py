@@ -24,7 +24,7 @@ import numpy as np
 
 from planners.plan import Plan, Segment, chain
 from planners.problem import Problem
-from planners.topp_toppra import METHOD, ToppFailure, grid_times, parametrize, toppra_module
+from planners.topp.adapter import METHOD, ToppFailure, grid_times, parametrize, toppra_module
 
 
 def _line(q0: np.ndarray, q1: np.ndarray) -> Any:

@@ -1,12 +1,12 @@
 """The free-via search's descent, read-back and levels (compiled with numba).
 
-One level: candidates around the current states (``freevia_grid``), their
-tables (``freevia_search.tables``), a descent on the segment durations tau
+One level: candidates around the current states (``freevia.grid``), their
+tables (``freevia.search.tables``), a descent on the segment durations tau
 from the current ones (so never worse), one chain per joint read back, the
 exact synchronized durations of that chain, kept if shorter. Each level's
 grid is re-centred on the result, with half-width ``widths[level % len]``.
 
-The graph G = (M, gapped, count, span) is as in ``freevia_search``.
+The graph G = (M, gapped, count, span) is as in ``freevia.search``.
 Units: s; arrays (W, n) for states, (K,) for durations.
 """
 
@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.freevia_grid import candidates, spans, states
-from planners.freevia_search import (
+from planners.jit import njit
+from planners.switching.freevia.grid import candidates, spans, states
+from planners.switching.freevia.search import (
     backward,
     edge_duration,
     forward,
@@ -26,7 +27,6 @@ from planners.freevia_search import (
     step_forward,
     tables,
 )
-from planners.jit import njit
 
 Graph = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 

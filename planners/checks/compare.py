@@ -1,7 +1,7 @@
 """Side-by-side comparison of the methods' plans for one problem.
 
 For each method: status, duration, compute time, the worst limit violation
-found by the independent verifier (``planners.verify``), the deviation from
+found by the independent verifier (``planners.checks.verify``), the deviation from
 the piecewise-linear joint path and from its image in hand space, and the
 ratio of the duration to the best (shortest) successful plan.
 
@@ -32,10 +32,11 @@ from scipy.spatial import cKDTree
 from dynamics import recurrence
 from dynamics.kinematics import hand_frame
 from dynamics.model import Arm
-from planners import compare_kernels, jit
+from planners import jit
+from planners.checks import deviation as compare_kernels
+from planners.checks.verify import VerifyReport, verify
 from planners.plan import Plan
 from planners.problem import Problem
-from planners.verify import VerifyReport, verify
 
 TIME_SAMPLES = 1000
 HAND_PATH_SAMPLES = 100

@@ -2,9 +2,9 @@
 
 For K segments between states (K, n) this computes, in one compiled call,
 what ``switching.synchronize`` promises: every joint's minimum time and
-infeasible gap (``phase_scalar.min_time_gap1``), the smallest common
+infeasible gap (``profile.min_time_gap``), the smallest common
 duration outside every gap (``phase.common_duration``), each joint's profile
-of that duration (``phase_scalar.profile1``), and the critical joint's
+of that duration (``profile.profile``), and the critical joint's
 profile scaled onto the joints whose boundary velocities are proportional to
 their displacement (``follow_lead``). The operations are the numpy
 reference's, in the same order, so the results are the same bit for bit
@@ -22,13 +22,13 @@ import math
 import numpy as np
 
 from planners.jit import njit
-from planners.phase_scalar import min_time_gap1, profile1
+from planners.switching.profile import min_time_gap, profile
 
 A1, A3, VC, T1, T2, T3 = range(6)
 
 
 @njit
-def common_duration1(t_min: np.ndarray, gap_lo: np.ndarray, gap_hi: np.ndarray) -> float:
+def common_duration(t_min: np.ndarray, gap_lo: np.ndarray, gap_hi: np.ndarray) -> float:
     """``phase.common_duration`` of one segment: the smallest T >= max t_min
     (s) in no joint's open gap; arrays (n,)."""
     n = t_min.shape[0]
@@ -98,12 +98,12 @@ def synchronize_arrays(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.nd
     t_min, lo, hi = np.empty(n), np.empty(n), np.empty(n)
     for k in range(K):
         for j in range(n):
-            t_min[j], lo[j], hi[j] = min_time_gap1(q0[k, j], v0[k, j], q1[k, j], v1[k, j],
+            t_min[j], lo[j], hi[j] = min_time_gap(q0[k, j], v0[k, j], q1[k, j], v1[k, j],
                                                    vmin[j], vmax[j], amin[j], amax[j])
-        Tk = common_duration1(t_min, lo, hi)
+        Tk = common_duration(t_min, lo, hi)
         T[k] = Tk
         for j in range(n):
-            p = profile1(Tk, q0[k, j], v0[k, j], q1[k, j], v1[k, j], vmin[j], vmax[j],
+            p = profile(Tk, q0[k, j], v0[k, j], q1[k, j], v1[k, j], vmin[j], vmax[j],
                          amin[j], amax[j])
             for i in range(6):
                 prof[i, k, j] = p[i]

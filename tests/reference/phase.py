@@ -28,7 +28,7 @@ ramp), which ``problem.build`` validates.
 
 The closed forms of the minimum time, the gap and the common duration of
 several joints are in ``phase_bounds`` (re-exported here); the same
-operations on floats, compiled, are in ``phase_scalar``. These numpy
+operations on floats, compiled, are ``planners.switching.profile``. These numpy
 functions are the vectorised reference (and what ``freevia`` uses on its
 candidate tables).
 
@@ -42,7 +42,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planners.phase_bounds import (  # re-exported: phase is the public module
+from planners.switching.profile import DURATION_TOL, ROUND_TOL
+from tests.reference.phase_bounds import (  # re-exported: phase is the public module
     EPS,
     ArrayLike,
     common_duration,
@@ -53,10 +54,6 @@ from planners.phase_bounds import (  # re-exported: phase is the public module
 __all__ = ["DURATION_TOL", "EPS", "ROUND_TOL", "Pieces", "Profile", "common_duration",
            "end_state", "feasible_durations", "infeasible_interval", "min_time", "pieces",
            "profile", "profile_from", "state_at"]
-#: Relative tolerance used to accept a duration at an interval end.
-DURATION_TOL = 1e-9
-#: Relative slack on distances when deciding whether a piece is feasible.
-ROUND_TOL = 1e-13
 
 
 @dataclass(frozen=True, eq=False)

@@ -2,9 +2,9 @@
 
 Each of the M waypoint intervals is split into K segments of constant joint
 acceleration and free duration; the switching times are decision variables,
-not grid points (the NLP: ``planners.optimal_nlp``). Waypoints and limits are
+not grid points (the NLP: ``planners.optimal.nlp``). Waypoints and limits are
 variable bounds, so one built solver serves every request of the same shape
-(``planners.optimal_solver`` caches them; ``prebuild`` builds one ahead of a
+(``planners.optimal.solver`` caches them; ``prebuild`` builds one ahead of a
 request). With torque limits, |F(q, q̇, a_k)| <= max_effort at the
 ``TORQUE_FRACTIONS`` of every segment, F the paper's recurrence in casadi
 symbols; at the quarter points the Bézier control points of the quadratics
@@ -17,12 +17,12 @@ The switching plan's duration is then reported as the kinematic lower bound
 (a true bound only where the switching plan is the kinematic optimum).
 
 The answer is re-integrated exactly from the start state after a minimum-norm
-correction of the accelerations (``planners.polish``) that removes IPOPT's
+correction of the accelerations (``planners.optimal.polish``) that removes IPOPT's
 accumulated integration defects (~1e-9), so waypoints are met to rounding error.
 
 The solve is warm-started from a plan (normally the switching plan); without
 one, from a synchronised three-phase profile that stops at every via
-(``planners.optimal_starts``). IPOPT (MUMPS, inside the casadi wheel) is not
+(``planners.optimal.starts``). IPOPT (MUMPS, inside the casadi wheel) is not
 thread-safe: run solves in processes (``plan_in_subprocess`` gives a hard kill
 at the time limit). Units: SI (rad or m, s, N·m).
 """
@@ -36,26 +36,16 @@ from typing import Any
 import numpy as np
 
 from dynamics.errors import InvalidRequest
-from planners.optimal_nlp import (
-    IPOPT_OPTIONS,
-    KINEMATIC_OPTIONS,
+from planners.optimal.nlp import (
     TORQUE_FRACTIONS,
-    TORQUE_HULL,
-    TORQUE_SEGMENTS,
     Layout,
     ipopt_options,
 )
-from planners.optimal_process import plan_in_subprocess
-from planners.optimal_solver import WALL_BUCKETS, prebuild, solve_once, solver, wall_bucket
-from planners.optimal_starts import fill_free, initial_points, per_interval
-from planners.plan import Plan, Status, chain
-from planners.polish import polish, to_plan
+from planners.optimal.polish import to_plan
+from planners.optimal.solver import solve_once, solver, wall_bucket
+from planners.optimal.starts import initial_points, per_interval
+from planners.plan import Plan, Status
 from planners.problem import Problem
-
-__all__ = ["IPOPT_OPTIONS", "KINEMATIC_OPTIONS", "METHOD", "TORQUE_BETWEEN_CHECKS",
-           "TORQUE_BETWEEN_CHECKS_MAX", "TORQUE_FRACTIONS", "TORQUE_HULL", "TORQUE_SEGMENTS",
-           "WALL_BUCKETS", "Layout", "Plan", "chain", "check_time_limit", "fill_free", "plan",
-           "plan_in_subprocess", "polish", "prebuild", "solve_once", "wall_bucket"]
 
 METHOD = "optimal"
 #: Measured: how far |τ| / max_effort exceeds 1 between the check points (PUMA 560).
@@ -93,7 +83,7 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     (IPOPT ``max_wall_time`` and an iteration callback); ``extra_starts`` more initial
     points are tried and the best is kept. ``segments``: pieces per interval (default:
     from the warm start; ``TORQUE_SEGMENTS`` with torque limits). ``graph``: "mx" or
-    "sx" for the torque-limited NLP (see ``planners.optimal_nlp.build``).
+    "sx" for the torque-limited NLP (see ``planners.optimal.nlp.build``).
     Returns a Plan with method "optimal"; status "timeout" if the limit was reached
     before any solve succeeded.
     """

@@ -4,7 +4,7 @@ Every via w gets, per joint j, up to m candidate states (X[w, :, j],
 V[w, :, j]); ``count[w, j]`` says how many are used (1 at the start, the
 goal and a via whose components are all given, 0 where both are free).
 Candidate 0 is the current state, so the descent starts from a chain of the
-grid (and ``freevia_descend`` keeps a level only if it is shorter).
+grid (and ``freevia.descend`` keeps a level only if it is shorter).
 
 - free velocity: the current one, rest, then an even grid over the part of
   the velocity window at that position (``problem.velocity_window``: within
@@ -26,9 +26,9 @@ import math
 
 import numpy as np
 
-from planners.freevia_search import edge_duration
 from planners.jit import njit
-from planners.phase_scalar import min_time_gap1, profile1
+from planners.switching.freevia.search import edge_duration
+from planners.switching.profile import min_time_gap, profile
 
 #: Acceleration scale of the profiles through ignored vias, where their duration allows.
 SOFT = 1.0 - 1e-6
@@ -69,7 +69,7 @@ def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
     one could not be met when another joint needs a hair longer."""
     span = t0 + t1
     for r in (SOFT, 1.0):
-        t_min, lo, hi = min_time_gap1(x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
+        t_min, lo, hi = min_time_gap(x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
         T = max(t_min, span)
         if lo < T < hi:
             T = hi
@@ -80,7 +80,7 @@ def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
     if t1 <= 0.0:  # exactly the end state (a via at the edge's end time)
         return x1, v1
     tau = T * (t0 / span) if span > 0 else 0.0
-    a1, a3, vc, p1, p2, p3 = profile1(T, x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
+    a1, a3, vc, p1, p2, p3 = profile(T, x0, v0, x1, v1, vmin, vmax, r * amin, r * amax)
     s1 = min(tau, p1)
     s2 = min(max(tau - p1, 0.0), p2)
     s3 = min(max(tau - p1 - p2, 0.0), p3)
@@ -153,7 +153,7 @@ def states(count: np.ndarray, span: np.ndarray, tau: np.ndarray, X: np.ndarray,
            V: np.ndarray, pick: np.ndarray, lim: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Waypoint states (W, n) of the chain of candidates pick (W, n) with
     segment durations tau (K,); at a via a joint ignores (count 0, span as
-    in ``freevia_search``), the state its edge's profile passes there
+    in ``freevia.search``), the state its edge's profile passes there
     (:func:`passing`)."""
     W, n = count.shape
     q, v = np.empty((W, n)), np.empty((W, n))

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from dynamics.model import Arm
-from planners.optimal_nlp import TORQUE_SEGMENTS, Built, Layout, bounds, build
+from planners.optimal.nlp import TORQUE_SEGMENTS, Built, Layout, bounds, build
 from planners.plan import Status
 from planners.problem import Limits, Problem, Waypoint
 

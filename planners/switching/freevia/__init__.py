@@ -1,13 +1,13 @@
 """Choosing free via velocities and free via positions to minimise the total
 time of the switching planner.
 
-Every via gets, per joint, up to m candidate states (``freevia_grid``: the
+Every via gets, per joint, up to m candidate states (``freevia.grid``: the
 current one, rest, the neighbours' positions, grids over the allowed
 velocity window and position range); a joint whose position and velocity
 are both free at a via ignores it (its edge runs to its next waypoint; its
 state there is the one its own profile passes at the via's time). Every
 edge gets tables of the joint's minimum time and infeasible gap from
-candidate a to candidate b (``freevia_search.tables``).
+candidate a to candidate b (``freevia.search.tables``).
 In the epigraph form
 
     min sum_k tau_k   s.t. for every joint a chain of candidates such that
@@ -15,7 +15,7 @@ In the epigraph form
 
 the joints decouple for fixed tau: reachability is a boolean forward /
 backward pass over the chain, and the least tau_k with the others fixed is
-exact (``freevia_search.least``). The search (``freevia_descend``):
+exact (``freevia.search.least``). The search (``freevia.descend``):
 
 1. start from the stop-at-every-via solution (free velocities 0, free
    positions interpolated between given ones), so the result is never worse
@@ -32,7 +32,7 @@ exact (``freevia_search.least``). The search (``freevia_descend``):
    from every joint's own fastest chain, ``SECOND_START``);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations (a collapsed segment lifted to
-   ``freevia_descend.LIFT`` s), keep the result only if it is better,
+   ``freevia.descend.LIFT`` s), keep the result only if it is better,
    re-centre a finer grid (half-widths ``WIDTHS`` of the window, cycling),
    repeat ``levels`` times.
 
@@ -48,8 +48,9 @@ from typing import Any
 
 import numpy as np
 
-from planners import freevia_descend, jit, phase
+from planners import jit
 from planners.problem import Limits, Problem
+from planners.switching.freevia import descend
 
 LEVELS = 3
 CANDIDATES = 11
@@ -67,7 +68,7 @@ RAISE_FROM = 1
 #: ~+0.25 ms for 6 joints, 5 waypoints).
 SECOND_START: bool | None = None
 #: Factors for scaling every tau but one, re-minimising that one first, then all
-#: (``freevia_descend._lower_one``; on the last level and the second start).
+#: (``descend._lower_one``; on the last level and the second start).
 LOWER = (1.02, 1.05, 1.1, 1.25, 1.5)
 #: Make the LOWER move: None: only when a via position is free (bench_baselines
 #: free-position seed 3: +10.2 % -> +0.5 % against IPOPT; 12 free-position
@@ -99,7 +100,7 @@ def choose(problem: Problem, levels: int = LEVELS,
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
-    q, v, seg, sweeps, stop = freevia_descend.run_levels(
+    q, v, seg, sweeps, stop = descend.run_levels(
         q, v, free_q, free_v, bounds, levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
         np.array(RAISE), RAISE_FROM, second, np.array(LOWER if lower else (), dtype=float))
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
@@ -122,13 +123,6 @@ def _initial_positions(q: np.ndarray, v: np.ndarray, free_q: np.ndarray,
     lo = lim.min_position + vv * vv / (2.0 * lim.max_acceleration)
     hi = lim.max_position + vv * vv / (2.0 * lim.min_acceleration)
     return np.where(free_q, np.clip(q, lo, np.maximum(lo, hi)), q)
-
-
-def _segment_times(q: np.ndarray, v: np.ndarray, lim: Limits) -> np.ndarray:
-    """Exact synchronized duration of every segment (K,) (closed forms)."""
-    args = (q[:-1], v[:-1], q[1:], v[1:], lim.min_velocity, lim.max_velocity,
-            lim.min_acceleration, lim.max_acceleration)
-    return phase.common_duration(phase.min_time(*args), *phase.infeasible_interval(*args))
 
 
 @jit.on_warm_up

@@ -1,17 +1,27 @@
-"""``phase.profile``, ``phase.min_time`` and ``phase.infeasible_interval``
-for one joint on floats, compiled with numba (``planners.jit``).
+"""One joint in the phase plane, compiled (numba, ``planners.jit``): the
+minimum time, the infeasible gap of durations and the profile of a given
+duration, on floats.
 
-The same operations in the same order as ``phase.pieces``,
-``phase.profile_from`` and ``phase_bounds`` (IEEE double arithmetic, no
-fastmath, a correctly rounded square root), so the results are the same bit
-for bit (up to the sign of a zero); ``tests/test_phase.py`` compares them on
-random cases. :func:`profile1` and :func:`min_time_gap1` are the scalar
-kernels that ``sync`` and the free-via search call from compiled code
-(~0.3-0.5 µs each from Python, far less inside a kernel; a numpy call on a
-tiny array costs ~1 µs). :func:`profiles` and :func:`min_time_gap` apply
-them to broadcast arrays.
+A profile from (x0, v0) to (x1, v1) is *accelerate – coast – accelerate*:
+full acceleration ``a1`` from v0 to the coast velocity ``vc`` (t1 s), coast
+at ``vc`` (t2 s), full acceleration ``a3`` from vc to v1 (t3 s), with
+``a1 = amax if vc >= v0 else amin`` and ``a3 = amin if vc >= v1 else amax``.
+In the (x, v²) plane every phase is a straight line; the switching points are
+where they meet. The profile is a function of ``vc`` alone (R(vc) = D - d1 -
+d3 = c - alpha vc² is the distance left for the coast, t2 = R / vc, dT/dvc =
+-R / vc²), so the feasible durations are at most two intervals: at most one
+open gap. The minimum time is bang-bang (the lines' intersection) or coasts at
+a velocity bound. Of the profiles of a duration T outside the gap,
+:func:`profile` takes the one whose coast velocity is nearest D/T.
 
-Units as in ``phase``: x in rad or m, v in /s, a in /s², T in s.
+:func:`profile` and :func:`min_time_gap` are the kernels ``synchronize`` and
+the free-via search call from compiled code. The vectorised numpy statement
+of the same closed forms, in the same operation order, is the test oracle
+``tests/reference/phase.py`` (IEEE double arithmetic, no fastmath: the
+results agree bit for bit up to the sign of a zero; tests/test_phase.py).
+
+Units: x in rad or m, v in /s, a in /s², T in s; ``vmin < 0 < vmax`` and
+``amin < 0 < amax`` (validated by ``planners.problem``).
 """
 
 from __future__ import annotations
@@ -21,11 +31,19 @@ import math
 import numpy as np
 
 from planners.jit import njit
-from planners.phase import DURATION_TOL, EPS, ROUND_TOL, Profile
-from planners.phase_bounds import GAP_SLACK
 
 INF = math.inf
-EPS8 = 8.0 * float(np.finfo(float).eps)
+EPS = float(np.finfo(float).eps)
+EPS8 = 8.0 * EPS
+#: Relative tolerance used to accept a duration at an interval end.
+DURATION_TOL = 1e-9
+#: Relative slack on distances when deciding whether a piece is feasible.
+ROUND_TOL = 1e-13
+#: Absolute slack (s) on a gap's lower end, beyond its own rounding: another
+#: joint's minimum time, rounded up by ~eps x its v/a, must not land in the gap
+#: of a joint whose feasible durations below the gap shrink to one (a
+#: full-acceleration ramp); a profile that much too long ends ~v x 1e-13 off.
+GAP_SLACK = 1e-13
 
 
 @njit
@@ -39,7 +57,7 @@ def _duration_at(vc: float, v0: float, v1: float, a1: float, a3: float, alpha: f
     return (0.0 if r1 < 0.0 else r1) + (0.0 if r3 < 0.0 else r3) + t2
 
 
-# columns of the per-piece table in profile1
+# columns of the per-piece table in profile
 _STRICT, _INSIDE, _A1, _A3, _ALPHA, _C, _SIGMA, _UA, _UB, _BETA = range(10)
 _EXACT, _RESID, _OFF, _VC = range(10, 14)
 
@@ -120,7 +138,7 @@ def _score(row: np.ndarray, T: float, D: float, v0: float, v1: float, target: fl
 
 
 @njit
-def profile1(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
+def profile(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
              amin: float, amax: float) -> tuple[float, float, float, float, float, float]:
     """(a1, a3, vc, t1, t2, t3) of the profile of duration T (phase.profile)."""
     D = x1 - x0
@@ -211,7 +229,7 @@ def _gap_positive(x0: float, v0: float, x1: float, v1: float, vmin: float, amin:
 
 
 @njit
-def min_time_gap1(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
+def min_time_gap(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
                   amin: float, amax: float) -> tuple[float, float, float]:
     """(phase.min_time, *phase.infeasible_interval) for floats."""
     t = _nanmin(_min_time_up(x0, v0, x1, v1, vmax, amin, amax),
@@ -219,51 +237,3 @@ def min_time_gap1(x0: float, v0: float, x1: float, v1: float, vmin: float, vmax:
     up = _gap_positive(x0, v0, x1, v1, vmin, amin, amax)
     down = _gap_positive(-x0, -v0, -x1, -v1, -vmax, -amax, -amin)
     return t, _nanmax(up[0], down[0]), _nanmax(up[1], down[1])
-
-
-@njit
-def _min_time_gap_rows(args: np.ndarray) -> np.ndarray:
-    """min_time_gap1 on every row of ``args`` (N, 8) -> (N, 3)."""
-    out = np.empty((args.shape[0], 3))
-    for i in range(args.shape[0]):
-        a = args[i]
-        out[i, 0], out[i, 1], out[i, 2] = min_time_gap1(a[0], a[1], a[2], a[3], a[4], a[5],
-                                                        a[6], a[7])
-    return out
-
-
-@njit
-def _profile_rows(args: np.ndarray) -> np.ndarray:
-    """profile1 on every row of ``args`` (N, 9) -> (N, 6)."""
-    out = np.empty((args.shape[0], 6))
-    for i in range(args.shape[0]):
-        a = args[i]
-        p = profile1(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8])
-        for j in range(6):
-            out[i, j] = p[j]
-    return out
-
-
-def _rows(*arrays: np.ndarray) -> tuple[tuple[int, ...], np.ndarray]:
-    """The arrays broadcast to one shape (...) and stacked as rows (N, len(arrays))."""
-    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays))
-    return arrs[0].shape, np.stack([a.ravel() for a in arrs], axis=-1)
-
-
-def min_time_gap(x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
-                 vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
-                 amax: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t_min, gap_lo, gap_hi), arrays (...) broadcast, by :func:`min_time_gap1`."""
-    shape, rows = _rows(x0, v0, x1, v1, vmin, vmax, amin, amax)
-    out = _min_time_gap_rows(rows).reshape(*shape, 3)
-    return out[..., 0], out[..., 1], out[..., 2]
-
-
-def profiles(T: np.ndarray, x0: np.ndarray, v0: np.ndarray, x1: np.ndarray, v1: np.ndarray,
-             vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
-             amax: np.ndarray) -> Profile:
-    """``phase.profile`` for arrays broadcast to one shape (...), by
-    :func:`profile1` per element."""
-    shape, rows = _rows(T, x0, v0, x1, v1, vmin, vmax, amin, amax)
-    out = _profile_rows(rows).reshape(*shape, 6)
-    return Profile(*(out[..., i] for i in range(6)))
