@@ -32,7 +32,7 @@ from dynamics import oracle, robots
 from planners import optimal, switching, topp
 from planners.checks import compare
 from planners.checks.verify import verify
-from planners.plan import Plan
+from planners.motion import Plan
 from planners.problem import Limits, Problem, Waypoint
 
 SEEDS = range(6)

@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 
 from dynamics import robots
-from planners import jit, switching
+from planners import jit, request, switching
 from planners import problem as pb
 from planners.checks.verify import verify
-from planners.plan import Plan
+from planners.motion import Plan
 from planners.switching import freevia, segments
 
 ARM = "puma560"
@@ -57,20 +57,20 @@ def _two_point(rng: np.random.Generator) -> pb.Problem:
         q = rng.uniform(lim.min_position, lim.max_position)
         lo, hi = pb.velocity_window(q, lim, backward=i > 0)
         wps.append({"q": q.tolist(), "qd": rng.uniform(0.5 * lo, 0.5 * hi).tolist()})
-    return pb.build(arm, wps)
+    return request.build(arm, wps)
 
 
 def _rest_to_rest(rng: np.random.Generator) -> pb.Problem:
     arm = robots.get(ARM)
     lim = pb.Limits.from_arm(arm)
-    return pb.build(arm, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
+    return request.build(arm, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
                           for _ in range(2)])
 
 
 def _five_point(rng: np.random.Generator) -> pb.Problem:
     arm = robots.get(ARM)
     lim = pb.Limits.from_arm(arm)
-    return pb.build(arm, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
+    return request.build(arm, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
                           for _ in range(5)])
 
 

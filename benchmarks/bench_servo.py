@@ -28,7 +28,7 @@ import numpy as np
 
 from dynamics import robots
 from dynamics.model import Arm, Body
-from planners.plan import Plan
+from planners.motion import Plan
 from servo import methods, report, simulate
 from servo import payload as servo_payload
 from servo import switching_plans as sw

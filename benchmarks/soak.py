@@ -28,8 +28,9 @@ import numpy as np
 from dynamics import kinematics, robots
 from dynamics.model import Arm
 from planners import problem as pb
-from planners import switching
+from planners import request, switching
 from planners.checks import verify
+from planners.limits import resolve_limits
 
 ARMS = ("puma560", "stanford")
 
@@ -52,6 +53,16 @@ def random_limits(arm: Arm, rng: np.random.Generator) -> dict[str, list[float]]:
             "max_position": (hi - shrink[1] * width).tolist()}
 
 
+def hardware_for(arm: Arm, limits: dict[str, list[float]]) -> Arm:
+    """``arm`` with hard limits wide enough for ``limits`` (a request may only tighten
+    a robot's position, velocity and effort limits): the soak exercises the planner
+    on arbitrary asymmetric limits, so each request gets a robot whose hardware
+    admits them."""
+    vmax = np.maximum.reduce([arm.max_velocity, np.asarray(limits["max_velocity"]),
+                              -np.asarray(limits["min_velocity"])])
+    return arm.with_joint_limits(max_velocity=vmax)
+
+
 def _velocity(x: np.ndarray, lim: pb.Limits, rng: np.random.Generator, start: bool) -> np.ndarray:
     vlo, vhi = pb.velocity_window(x, lim, forward=True, backward=not start)
     v = rng.uniform(vlo, vhi) * rng.choice([0.0, 0.3, 1.0], x.shape)
@@ -61,11 +72,11 @@ def _velocity(x: np.ndarray, lim: pb.Limits, rng: np.random.Generator, start: bo
 def random_request(rng: np.random.Generator) -> dict[str, Any]:
     """A random (valid) plan request: {"robot", "waypoints", "limits", scalings}."""
     name = str(rng.choice(ARMS))
-    arm = robots.get(name)
-    limits = random_limits(arm, rng)
+    limits = random_limits(robots.get(name), rng)
+    arm = hardware_for(robots.get(name), limits)
     vs = float(rng.choice([1.0, rng.uniform(0.1, 1.0)]))
     acs = float(rng.choice([1.0, rng.uniform(0.1, 1.0)]))
-    lim = pb.build_limits(arm, limits, vs, acs)
+    lim = resolve_limits(arm, request.limits_from_mapping(limits).given(), vs, acs)
     n, count = arm.dof, int(rng.choice([2, 2, 3, 5, 7]))
     lo, hi = lim.min_position, lim.max_position
     qs = [rng.uniform(lo, hi)]
@@ -108,8 +119,8 @@ def random_request(rng: np.random.Generator) -> dict[str, Any]:
 
 def run_request(req: dict[str, Any], tol: float = 1e-9) -> tuple[bool, str, pb.Problem | None]:
     """Build, plan, verify one request -> (ok, message, problem)."""
-    arm = robots.get(req["robot"])
-    prob = pb.build(arm, req["waypoints"], req["limits"],
+    arm = hardware_for(robots.get(req["robot"]), req["limits"])
+    prob = request.build(arm, req["waypoints"], req["limits"],
                     velocity_scaling=req["velocity_scaling"],
                     acceleration_scaling=req["acceleration_scaling"])
     plan = switching.plan(prob)

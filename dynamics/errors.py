@@ -46,6 +46,14 @@ class InvalidRequest(PhaseplanError):
     status = 422
 
 
+class LimitsExceedRobot(InvalidRequest):
+    """A request's position, velocity or effort limit is wider than the robot's:
+    those are the hardware's and a request may only tighten them."""
+
+    code = "limits_exceed_robot"
+    status = 422
+
+
 class UnknownRobot(PhaseplanError):
     code = "unknown_robot"
     status = 404
@@ -75,8 +83,3 @@ class InfeasibleProblem(PhaseplanError):
 class SolverTimeout(PhaseplanError):
     code = "solver_timeout"
     status = 504
-
-
-class SolverFailure(PhaseplanError):
-    code = "solver_failure"
-    status = 500

@@ -29,6 +29,8 @@ from typing import Any
 import numpy as np
 
 from dynamics import recurrence
+from dynamics.cache import arm_cache
+from dynamics.config import CONFIG
 from dynamics.model import Arm
 
 CODE_VERSION = "fast-1"
@@ -79,25 +81,13 @@ def arm_key(arm: Arm) -> str:
 
 
 def cache_dir() -> Path:
-    """Where compiled libraries are kept (created if needed)."""
-    env = os.environ.get("PHASEPLAN_CACHE")
-    if env:
-        base = Path(env)
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME")
-        base = (Path(xdg) if xdg else Path.home() / ".cache") / "phaseplan"
-    try:
-        base.mkdir(parents=True, exist_ok=True)
-        return base
-    except OSError:
-        fallback = Path(tempfile.gettempdir()) / "phaseplan-cache"
-        fallback.mkdir(parents=True, exist_ok=True)
-        return fallback
+    """Where compiled libraries are kept (created if needed; ``dynamics.config``)."""
+    return CONFIG.cache()
 
 
 def compiler() -> str | None:
     """The C compiler to use, or None."""
-    for cand in (os.environ.get("CC"), "cc", "gcc"):
+    for cand in (CONFIG.compiler, "cc", "gcc"):
         if cand and shutil.which(cand):
             return cand
     return None
@@ -149,7 +139,9 @@ class Compiled:
     ``backend`` is ``"c"`` or ``"numpy"`` (fallback, with ``reason``).
     Not thread-safe for single states (shared buffers); batches are."""
 
-    def __init__(self, arm: Arm, *, cc: str | None = None) -> None:
+    def __init__(self, arm: Arm, *, cc: str | None = None, cache: Path | None = None) -> None:
+        """``cc``: the C compiler (default: ``compiler()``); ``cache``: the folder of
+        compiled libraries (default: ``cache_dir()``)."""
         self.arm, self.n = arm, arm.dof
         self.backend, self.reason = "numpy", ""
         self._lib: Any = None
@@ -158,7 +150,7 @@ class Compiled:
             self.reason = "no C compiler found (CC, cc, gcc)"
         else:
             try:
-                self.path = build_library(arm, cc, cache_dir())
+                self.path = build_library(arm, cc, cache or cache_dir())
                 self._lib = ctypes.CDLL(str(self.path))
                 self.backend = "c"
             except (OSError, subprocess.SubprocessError) as exc:
@@ -212,15 +204,7 @@ class Compiled:
         return d, e
 
 
-_COMPILED: dict[int, tuple[Arm, Compiled]] = {}
-
-
+@arm_cache(64)
 def compiled(arm: Arm) -> Compiled:
-    """A cached :class:`Compiled` per arm object."""
-    hit = _COMPILED.get(id(arm))
-    if hit is None or hit[0] is not arm:
-        if len(_COMPILED) >= 64:  # arms made per request (payloads) must not pile up
-            _COMPILED.pop(next(iter(_COMPILED)))
-        hit = (arm, Compiled(arm))
-        _COMPILED[id(arm)] = hit
-    return hit[1]
+    """A cached :class:`Compiled` per arm (by its content)."""
+    return Compiled(arm)

@@ -26,10 +26,10 @@ vectorised over a batch of poses: arrays of shape (m, 8, 6).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
+from dynamics.cache import arm_cache
 from dynamics.kinematics import link_frames
 from dynamics.model import Arm
 
@@ -137,7 +137,7 @@ def decoupled(arm: Arm) -> Decoupled | None:
     return _decoupled(arm)
 
 
-@lru_cache(maxsize=64)
+@arm_cache(64)
 def _decoupled(arm: Arm) -> Decoupled | None:
     wrist = wrist_point(arm)
     if wrist is None:

@@ -15,7 +15,7 @@ SI units: m, rad, kg, kg·m², N, N·m.
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -112,6 +112,17 @@ class Arm:
         added to the last link."""
         bodies = (*self.bodies[:-1], self.bodies[-1].combined(payload))
         return Arm(self.name, self.joints, bodies, self.gravity, self.base, self.tool,
+                   self.source, self.spherical_wrist)
+
+    def with_joint_limits(self, **limits: np.ndarray) -> Arm:
+        """The same arm with other joint limits: keyword arrays (n,) named as
+        :class:`JointLimits` fields (min_position, max_position, max_velocity,
+        max_acceleration, max_effort); those not given stay."""
+        joints = tuple(
+            replace(j, limits=replace(j.limits, **{k: float(np.asarray(v, float)[i])
+                                                   for k, v in limits.items()}))
+            for i, j in enumerate(self.joints))
+        return Arm(self.name, joints, self.bodies, self.gravity, self.base, self.tool,
                    self.source, self.spherical_wrist)
 
     def check_q(self, q: object, fld: str = "q") -> np.ndarray:

@@ -257,10 +257,3 @@ def casadi_ops() -> CasadiOps:
 
 
 _CASADI: CasadiOps | None = None
-
-
-def zeros_like_scalar(ops: Ops, x: Any) -> Any:
-    """Materialise a ZERO scalar with the batch shape of ``x``."""
-    if isinstance(ops, CasadiOps):
-        return ops.ca.SX(0)
-    return np.zeros_like(np.asarray(x, dtype=float))

@@ -13,11 +13,11 @@ moved into F_i by ``after_i``. A frame ``hand`` sits at ``after_n · tool``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
 
+from dynamics.cache import arm_cache
 from dynamics.model import Arm, Body
 
 
@@ -107,7 +107,7 @@ def build(arm: Arm) -> Oracle:
     return Oracle(arm, model, model.createData(), hand, tuple(link_frames))
 
 
-@lru_cache(maxsize=64)
+@arm_cache(64)
 def for_arm(arm: Arm) -> Oracle:
-    """A cached oracle per arm object (arms are immutable)."""
+    """A cached oracle per arm (by its content)."""
     return build(arm)

@@ -38,12 +38,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
 from dynamics import ops as O
+from dynamics.cache import arm_cache
 from dynamics.counting import Counting
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
@@ -61,21 +61,15 @@ class _Consts:
     revolute: tuple[bool, ...]
 
 
-_CONST_CACHE: dict[tuple[object, ...], tuple[Arm, _Consts]] = {}
-
-
 def gravity_matrices(arm: Arm) -> np.ndarray:
     """G_j = g ⊗ (J_j e4) = g ⊗ m_j r̄_j for every link, (n, 4, 4) (N·m... kg·m²/s²)."""
     jj = arm.pseudo_inertias()
     return np.einsum("a,jb->jab", arm.gravity_h(), jj[:, :, 3])
 
 
+@arm_cache(256, key=lambda ops: ops.const_key)
 def constants(arm: Arm, ops: O.Ops) -> _Consts:
     """The model constants of ``arm`` converted for ``ops`` (cached per arm and backend)."""
-    key = (id(arm), *ops.const_key)
-    hit = _CONST_CACHE.get(key)
-    if hit is not None and hit[0] is arm:
-        return hit[1]
     jj, gg = arm.pseudo_inertias(), gravity_matrices(arm)
     c = _Consts(tuple(ops.const(j.C0) for j in arm.joints),
                 tuple(ops.const(j.Cs) for j in arm.joints),
@@ -83,9 +77,6 @@ def constants(arm: Arm, ops: O.Ops) -> _Consts:
                 tuple(ops.const(j.Q) for j in arm.joints),
                 tuple(ops.const(x) for x in jj), tuple(ops.const(x) for x in gg),
                 ops.const(arm.base), tuple(j.revolute for j in arm.joints))
-    if len(_CONST_CACHE) > 256:
-        _CONST_CACHE.clear()
-    _CONST_CACHE[key] = (arm, c)
     return c
 
 
@@ -235,7 +226,7 @@ def forward(arm: Arm, q: Any, qd: Any, tau: Any) -> np.ndarray:
     return np.linalg.solve(d, (np.asarray(tau, dtype=float) - e)[..., None])[..., 0]
 
 
-@lru_cache(maxsize=32)
+@arm_cache(32)
 def casadi_function(arm: Arm) -> Any:
     """``casadi.Function`` (q, qd, qdd) -> tau (all n x 1), built from the
     recurrence on SX symbols; cached per arm object."""
@@ -249,7 +240,7 @@ def casadi_function(arm: Arm) -> Any:
                        ["q", "qd", "qdd"], ["tau"])
 
 
-@lru_cache(maxsize=32)
+@arm_cache(32)
 def casadi_terms_function(arm: Arm) -> Any:
     """``casadi.Function`` (q, qd) -> (D n x n, E n x 1), cached per arm object."""
     import casadi as ca

@@ -11,8 +11,8 @@ differ, and a near-tie in the free-via search can then go the other way).
 interpreted: the reference, and a debugging aid.
 
 Compiled code is cached on disk (numba ``cache=True``) in
-``<cache>/numba-<key>``, ``<cache>`` being ``dynamics.fast.cache_dir()``
-(``$PHASEPLAN_CACHE``, else ``$XDG_CACHE_HOME/phaseplan``, else
+``<cache>/numba-<key>``, ``<cache>`` being ``dynamics.config.CONFIG``'s cache
+folder (``$PHASEPLAN_CACHE``, else ``$XDG_CACHE_HOME/phaseplan``, else
 ``~/.cache/phaseplan``) and ``<key>`` a hash of every planner module's
 source and the numba version. numba's own check looks only at the
 calling function's file, so without the key an edit to a kernel in one
@@ -32,7 +32,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
-from dynamics.fast import cache_dir
+from dynamics.config import CONFIG
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -49,10 +49,10 @@ def source_key(folder: Path = Path(__file__).parent) -> str:
     return h.hexdigest()[:24]
 
 
-if "NUMBA_CACHE_DIR" not in os.environ:
-    os.environ["NUMBA_CACHE_DIR"] = str(cache_dir() / f"numba-{source_key()}")
+if "NUMBA_CACHE_DIR" not in os.environ:  # numba reads it when it first compiles
+    os.environ["NUMBA_CACHE_DIR"] = str(CONFIG.cache() / f"numba-{source_key()}")
 
-ENABLED = os.environ.get("PHASEPLAN_NO_JIT", "") in ("", "0")
+ENABLED = CONFIG.jit
 try:
     if not ENABLED:
         raise ImportError("PHASEPLAN_NO_JIT is set")

@@ -126,12 +126,12 @@ class MetricsMiddleware:
 
 
 def _warm_up(done: threading.Event) -> None:
-    """``planners.solve.warm_up`` (no request pays numba's compile or load time)."""
+    """``planners.pipeline.warm_up`` (no request pays numba's compile or load time)."""
     try:
-        from planners import solve
+        from planners import pipeline
 
         start = time.perf_counter()
-        backend = solve.warm_up()
+        backend = pipeline.warm_up()
         log.info("planner kernels ready (%s) in %.2f s", backend, time.perf_counter() - start)
     except Exception:
         log.exception("planner warm-up failed (requests compile on first use)")
@@ -176,11 +176,11 @@ def _own_error_body(resp: dict[str, Any]) -> bool:
     """An error response declared with its own JSON model (/ready's 503 answers its
     Ready document), which the spec keeps as it is."""
     ref = resp.get("content", {}).get("application/json", {}).get("schema", {}).get("$ref", "")
-    return bool(ref) and not ref.endswith(("/Problem", "/HTTPValidationError"))
+    return bool(ref) and not ref.endswith(("/ProblemDetails", "/HTTPValidationError"))
 
 
 def _openapi(app: FastAPI) -> Any:
-    """The spec with every error response as application/problem+json (Problem),
+    """The spec with every error response as application/problem+json (ProblemDetails),
     except those declared with their own model."""
     from fastapi.openapi.utils import get_openapi
 
@@ -189,7 +189,7 @@ def _openapi(app: FastAPI) -> Any:
             return app.openapi_schema
         spec = get_openapi(title=app.title, version=app.version, description=app.description,
                            routes=app.routes)
-        ref = {"$ref": "#/components/schemas/Problem"}
+        ref = {"$ref": "#/components/schemas/ProblemDetails"}
         for item in spec.get("paths", {}).values():
             for op in item.values():
                 responses = op.setdefault("responses", {})

@@ -28,9 +28,9 @@ def _timeout_line(line_no: int, timeout: float) -> dict[str, Any]:
 
 def _warm() -> None:
     """Load the planner's compiled kernels in each pool process before its first item."""
-    from planners import solve
+    from planners import pipeline
 
-    solve.warm_up()
+    pipeline.warm_up()
 
 
 def _process(items: list[tuple[int, str]], workers: int,

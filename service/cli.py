@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from dynamics.errors import PhaseplanError
+from planners import methods as plan_methods
 
 
 class CliError(Exception):
@@ -59,11 +60,11 @@ def _validated(data: Any, methods: str | None) -> dict[str, Any]:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from planners import solve
+    from planners import pipeline
     from service.worker import run_request
 
     req = _validated(_read_json(args.request), args.methods)
-    solve.warm_up()  # load the compiled kernels first: compute times are the planners' own
+    pipeline.warm_up()  # load the compiled kernels first: compute times are the planners' own
     out = run_request(req)
     if out["status"] != "ok":
         err = out["error"]
@@ -75,13 +76,20 @@ def cmd_plan(args: argparse.Namespace) -> int:
         fmt = "svg" if args.plot.endswith(".svg") else "png"
         Path(args.plot).write_bytes(plots.render(out["response"], args.kind, fmt))
     if args.table:
-        from planners.checks.compare import format_table
-
-        print(format_table(out["response"]["comparison"]))
+        print(_table(out["response"]["comparison"]))
         return 0
     json.dump(out["response"], sys.stdout)
     sys.stdout.write("\n")
     return 0
+
+
+def _table(comparison: dict[str, Any]) -> str:
+    """The comparison of a plan response as the library's fixed-width table."""
+    from planners.checks.compare import Comparison, ComparisonRow, format_table
+
+    rows = tuple(ComparisonRow(**{**r, "violations": tuple(r.get("violations", ()))})
+                 for r in comparison["rows"])
+    return format_table(Comparison(rows, comparison["best"], comparison["best_duration"]))
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
@@ -154,7 +162,8 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(func=cmd_serve)
     s = sub.add_parser("plan", help="plan one request, JSON to stdout")
     s.add_argument("request", help="REQUEST.json, or - for stdin")
-    s.add_argument("--methods", default=None, help="comma-separated: switching,optimal,topp")
+    s.add_argument("--methods", default=None,
+                   help=f"comma-separated, any of: {','.join(plan_methods.NAMES)}")
     s.add_argument("--plot", default=None, help="write a plot (.png or .svg)")
     s.add_argument("--kind", default="time", choices=["time", "phase"])
     s.add_argument("--table", action="store_true",

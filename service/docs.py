@@ -1,5 +1,5 @@
 """Offline API docs: /docs (Swagger UI from the installed ``swagger-ui-bundle``)
-and /redoc (a server-rendered reference, see ``service.reference``).
+and /redoc (a server-rendered reference, see ``service.redoc``).
 
 ``swagger-ui-bundle`` ships Swagger UI 4.15, which cannot read OpenAPI 3.1
 (what FastAPI writes), so /docs reads ``/openapi-3.0.json``: the same spec
@@ -74,6 +74,6 @@ def install(app: FastAPI) -> None:
 
     @app.get("/redoc", include_in_schema=False)
     def redoc() -> HTMLResponse:
-        from service import reference
+        from service import redoc
 
-        return HTMLResponse(reference.page(app.openapi()))
+        return HTMLResponse(redoc.page(app.openapi()))

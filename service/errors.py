@@ -20,7 +20,7 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from dynamics.errors import PhaseplanError
-from planners.plan import jsonable
+from service.codec import jsonable
 
 log = logging.getLogger("phaseplan.service")
 
@@ -43,8 +43,8 @@ CODES: dict[str, tuple[int, str]] = {
     "unreachable_pose": (422, "The hand pose is unreachable"),
     "singular_configuration": (422, "Singular configuration"),
     "infeasible_problem": (422, "The planning problem is infeasible"),
+    "limits_exceed_robot": (422, "A requested limit exceeds the robot's hard limit"),
     "solver_timeout": (504, "The solver ran out of time"),
-    "solver_failure": (500, "The solver failed"),
     "phaseplan_error": (400, "Error"),
     "internal_error": (500, "Internal error"),
 }

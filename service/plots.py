@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from planners.plan import Plan
-from planners.solve import plan_from_dict
+from planners.motion import Plan
+from service.codec import plan_from_dict
 
 COLORS = {"switching": "#1f77b4", "optimal": "#d62728", "topp": "#2ca02c"}
 SAMPLES = 400

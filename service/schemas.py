@@ -8,9 +8,13 @@ and are enforced before any library code runs. SI units throughout.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Annotated, Any, Literal
 
 from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, model_validator
+
+from planners import methods as plan_methods
+from planners.problem import PlanOptions as LibraryPlanOptions
 
 MAX_DOF = 12
 MAX_WAYPOINTS = 200
@@ -25,7 +29,8 @@ FreeVector = Annotated[list[Finite | None], Field(min_length=1, max_length=MAX_D
 Vec3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
 Matrix = list[list[float]]
 Row4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
-Method = Literal["switching", "optimal", "topp"]
+#: The planning methods' names, from the library's registry.
+Method = Literal[plan_methods.NAMES]  # type: ignore[valid-type]
 DynMethod = Literal["recurrence", "lagrange", "pinocchio"]
 
 
@@ -134,11 +139,11 @@ class InverseResponse(BaseModel):
 
 class Payload(Strict_):
     """A rigid payload in the last link frame: mass kg, com m, inertia about
-    the com kg·m² (3 principal or 6 = xx, yy, zz, xy, yz, xz)."""
+    the com kg·m² (3 principal moments, or 6 = xx, yy, zz, xy, yz, xz)."""
 
     mass: Finite = Field(ge=0, le=1e4)
     com: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    inertia: Annotated[list[Finite], Field(min_length=3, max_length=6)] = Field(
+    inertia: Vec3 | Annotated[list[Finite], Field(min_length=6, max_length=6)] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0])
 
 
@@ -183,26 +188,34 @@ class LimitsIn(Strict_):
     max_effort: JointVector | None = None
 
 
+_OPTION_FIELDS = {f.name: f for f in dataclasses.fields(LibraryPlanOptions)}
+
+
+def _option(name: str) -> Any:
+    """The pydantic Field of a plan option: default, bounds and description are the
+    library's (``planners.problem.PlanOptions``, the one home of defaults)."""
+    f = _OPTION_FIELDS[name]
+    return Field(default=f.default, description=f.metadata["doc"], **f.metadata["bounds"])
+
+
 class PlanOptions(Strict_):
-    dynamics: Bool = Field(default=False, description="attach D, E at every segment start and "
-                                               "the peak torque per joint")
-    allowed_planning_time: Finite = Field(default=10.0, gt=0, le=600, description="s, per method")
-    velocity_scaling: Finite = Field(default=1.0, gt=0, le=1)
-    acceleration_scaling: Finite = Field(default=1.0, gt=0, le=1)
-    torque_limits: Bool = Field(default=False,
-                                description="keep |tau| <= max_effort where the method can")
-    payload: Payload | None = None
-    topp_path: Literal["linear", "spline"] = Field(
-        default="linear", description="topp: the path through the waypoints")
-    topp_gridpoints: Annotated[int, Strict()] = Field(
-        default=100, ge=2, le=1000, description="topp: grid intervals per waypoint interval")
+    dynamics: Bool = _option("dynamics")
+    allowed_planning_time: Finite = _option("allowed_planning_time")
+    velocity_scaling: Finite = _option("velocity_scaling")
+    acceleration_scaling: Finite = _option("acceleration_scaling")
+    torque_limits: Bool = _option("torque_limits")
+    effort_scaling: Finite = _option("effort_scaling")
+    payload: Payload | None = _option("payload")
+    topp_path: Literal["linear", "spline"] = _option("topp_path")
+    topp_gridpoints: Annotated[int, Strict()] = _option("topp_gridpoints")
 
 
 class PlanRequest(Strict_):
     robot: RobotName
     waypoints: Annotated[list[WaypointIn], Field(min_length=2, max_length=MAX_WAYPOINTS)]
     limits: LimitsIn | None = None
-    methods: Annotated[list[Method], Field(min_length=1, max_length=3)] = Field(
+    methods: Annotated[list[Method], Field(min_length=1,
+                                           max_length=len(plan_methods.NAMES))] = Field(
         default_factory=lambda: list[Method](["switching"]))
     options: PlanOptions = Field(default_factory=PlanOptions)
 
@@ -289,7 +302,7 @@ class Ready(BaseModel):
     queued: int
 
 
-class Problem(BaseModel):
+class ProblemDetails(BaseModel):
     """RFC 9457 problem details."""
 
     type: str

@@ -65,6 +65,16 @@ class Settings(BaseSettings):
         description="uvicorn worker processes of 'phaseplan serve' (and 'make serve') "
                     "when --workers is not given; unset: one per CPU core. Each process "
                     "has its own job workers.")
+    cache: Path | None = Field(
+        default=None,
+        description="PHASEPLAN_CACHE: where compiled code is kept (the planner's numba "
+                    "kernels, the compiled recurrence); read by the library when it is "
+                    "imported (dynamics.config), so set it in the environment. Default: "
+                    "$XDG_CACHE_HOME/phaseplan, else ~/.cache/phaseplan.")
+    no_jit: bool = Field(
+        default=False,
+        description="PHASEPLAN_NO_JIT=1 runs the planner's kernels interpreted (the "
+                    "reference, ~25x slower); read by the library when it is imported.")
     start_workers: bool = Field(
         default=True,
         description="Start the job worker processes at startup (otherwise on the first job).")

@@ -31,10 +31,10 @@ def _warm(prebuild: tuple[tuple[str, int], ...]) -> None:
     solvers named in ``settings.prebuild`` ((robot, waypoints) pairs): before "ready",
     so that no job's time limit pays for them. Failures are logged, never fatal."""
     from dynamics import robots
-    from planners import optimal, solve
+    from planners import optimal, pipeline
 
     try:
-        solve.warm_up()
+        pipeline.warm_up()
     except Exception:
         log.exception("planner warm-up failed in a job worker")
     for name, n_waypoints in prebuild:

@@ -10,27 +10,34 @@ import logging
 from typing import Any
 
 from dynamics.errors import PhaseplanError
-from planners.problem import Problem
-from planners.solve import solve
-from service import userarms
+from planners import pipeline
+from planners.problem import PlanOptions, Problem
+from service import codec, convert, userarms
 from service.errors import library_problem, problem_body
+from service.schemas import PlanRequest
 from service.store import new_id
 
 log = logging.getLogger("phaseplan.worker")
 
 
-def run_request(request: dict[str, Any], robot_def: dict[str, Any] | None = None,
-                plan_id: str | None = None, problem: Problem | None = None) -> dict[str, Any]:
-    """Solve ``request``; never raises. Returns ``{"status": "ok", "response",
-    "solves": [(method, status, seconds)]}`` or ``{"status": "error", "error":
-    problem}``. ``problem``: ``build_problem`` of this request, if the caller has it."""
+def run_request(request: PlanRequest | dict[str, Any],
+                robot_def: dict[str, Any] | None = None, plan_id: str | None = None,
+                problem: tuple[Problem, PlanOptions] | None = None) -> dict[str, Any]:
+    """Solve ``request`` (a validated PlanRequest, or its JSON dict as stored for a
+    job); never raises. Returns ``{"status": "ok", "response", "solves": [(method,
+    status, seconds)]}`` or ``{"status": "error", "error": problem}``. ``problem``:
+    ``convert.problem`` of this request, if the caller has built it."""
     try:
-        arm = userarms.resolve(str(request["robot"]), robot_def)
-        result = solve(arm, request, problem)
-        pid = plan_id or new_id()
+        body = request if isinstance(request, PlanRequest) else PlanRequest.model_validate(
+            request)
+        if problem is None:
+            problem = convert.problem(userarms.resolve(body.robot, robot_def), body)
+        prob, opts = problem
+        result = pipeline.run(prob, body.methods, opts)
         solves = [(m, r.plan.status, float(r.plan.compute_time))
                   for m, r in result.results.items()]
-        return {"status": "ok", "response": result.to_dict(pid), "solves": solves}
+        return {"status": "ok", "response": codec.plan_response(result, plan_id or new_id()),
+                "solves": solves}
     except PhaseplanError as exc:
         return {"status": "error", "error": library_problem(exc)}
     except Exception as exc:
@@ -57,7 +64,6 @@ def batch_item(line_no: int, text: str) -> dict[str, Any]:
     import hashlib
 
     # the id is a digest of the line, so every executor gives identical results
-    out = run_request(req.model_dump(mode="json", exclude_none=True),
-                      plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
+    out = run_request(req, plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
     out.pop("solves", None)
     return {"line": line_no, **out}

@@ -16,7 +16,7 @@ import numpy as np
 from dynamics import robots
 from dynamics.errors import PhaseplanError
 from dynamics.model import Arm
-from planners.plan import Plan, plan_from_dict
+from planners.motion import Plan, PlanTerms
 from servo import methods, report, simulate
 from servo.reference import sample
 from servo.transport import Transport
@@ -36,8 +36,20 @@ def default_request(arm: Arm, seed: int = 0) -> dict[str, Any]:
 
 
 def plan_from_json(body: dict[str, Any], method: str) -> Plan:
-    """A :class:`Plan` from one entry of a plan response's ``plans``."""
-    return plan_from_dict(method, body)
+    """A :class:`Plan` from one entry of a plan response's ``plans`` (the wire
+    shape of docs/service.md: segments with t, duration, q, qd, qdd, dynamics)."""
+    segs = body["segments"]
+    arrays = {k: np.array([s[k] for s in segs], dtype=float)
+              for k in ("t", "duration", "q", "qd", "qdd")}
+    dyn = [s.get("dynamics") for s in segs]
+    terms = (PlanTerms(np.array([d["D"] for d in dyn], dtype=float),
+                       np.array([d["E"] for d in dyn], dtype=float))
+             if segs and all(d is not None for d in dyn) else None)
+    return Plan.from_arrays(method, body["status"], arrays["t"], arrays["duration"],
+                            arrays["q"], arrays["qd"], arrays["qdd"],
+                            np.asarray(body["waypoint_times"], dtype=float),
+                            float(body["compute_time"]), body.get("reason", ""),
+                            dict(body.get("info", {})), terms)
 
 
 def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,

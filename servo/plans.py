@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from planners.plan import Segment
+from planners.motion import Segment
 
 
 def trapezoid(q0: np.ndarray, q1: np.ndarray, t_acc: float, t_coast: float,

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planners.plan import Plan
+from planners.motion import Plan
 
 
 @dataclass(frozen=True, eq=False)

@@ -2,7 +2,7 @@
 
 A plan here is what the service hands a servo for a switching-only request
 with ``options.dynamics``: ``planners.problem.build(arm, waypoints, ...)``,
-``planners.switching.plan(problem)``, then ``planners.solve.attach_dynamics``
+``planners.switching.plan(problem)``, then ``planners.pipeline.attach_dynamics``
 (D, E at every segment start, and the peak |τ| at ``compare.TORQUE_FRACTIONS``
 of every segment). The switching planner ignores torques, so :func:`within_effort`
 lowers the velocity and acceleration scaling (MoveIt-style, the request's
@@ -23,8 +23,8 @@ import numpy as np
 
 from dynamics.errors import PhaseplanError
 from dynamics.model import Arm
-from planners import problem, solve, switching
-from planners.plan import Plan
+from planners import pipeline, request, switching
+from planners.motion import Plan
 
 #: Scalings tried by :func:`within_effort`, largest first.
 SCALINGS = (1.0, 0.8, 0.65, 0.5, 0.4, 0.3, 0.2)
@@ -48,16 +48,18 @@ def plan(arm: Arm, points: Sequence[np.ndarray], *, scaling: float = 1.0,
     limits scaled by ``scaling``; with ``dynamics`` every segment carries D, E
     and ``info["torque"]`` the peak |τ| per joint (N·m or N) and its ratio to
     the effort limit. Raises PhaseplanError when the planner has no plan."""
-    prob = problem.build(arm, waypoints(points, rest_at), velocity_scaling=scaling,
+    prob = request.build(arm, waypoints(points, rest_at), velocity_scaling=scaling,
                          acceleration_scaling=scaling)
     out = switching.plan(prob)
     if not out.ok:
         raise PhaseplanError(f"no switching plan: {out.reason}", pointer="/waypoints",
                              status=out.status)
-    out.info["scaling"] = scaling
+    out = out.with_info(scaling=scaling)
     if dynamics:
-        out, torque = solve.attach_dynamics(arm, out, prob.limits.max_effort)
-        out.info["torque"] = torque
+        out, torque = pipeline.attach_dynamics(prob, out)
+        out = out.with_info(torque={"peak": torque.peak.tolist(),
+                                    "max_effort": torque.max_effort.tolist(),
+                                    "ratio": torque.ratio.tolist()})
     return out
 
 

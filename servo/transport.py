@@ -18,7 +18,7 @@ import httpx
 from phaseplan_client import Client
 from phaseplan_client.api.jobs import get_job
 from phaseplan_client.api.plans import create_plan, get_plan
-from phaseplan_client.models import JobOut, PlanRequest, PlanResponse, Problem
+from phaseplan_client.models import JobOut, PlanRequest, PlanResponse, ProblemDetails
 
 from dynamics.errors import InvalidRequest, PhaseplanError
 
@@ -41,7 +41,7 @@ class Transport:
         self._client.__exit__(kind, exc, tb)
 
     def _check(self, parsed: Any, what: str) -> Any:
-        if isinstance(parsed, Problem):
+        if isinstance(parsed, ProblemDetails):
             problem = parsed.to_dict()
             raise PhaseplanError(f"{what}: {problem.get('detail') or problem.get('title')}",
                                  pointer=str(problem.get("pointer", "")), problem=problem)

@@ -12,10 +12,12 @@ import pytest
 from dynamics import robots
 from dynamics.kinematics import hand_state
 from planners import optimal, switching, topp
-from planners.checks import compare
+from planners.checks import compare, torque
 from planners.checks.verify import verify
-from planners.plan import Plan, Segment
+from planners.motion import Plan, Segment
 from planners.problem import Limits, Problem, Waypoint
+from service.codec import comparison as comparison_json
+from tests.reference import deviation as ref_deviation
 
 ARM = robots.get("puma560")
 LIM = Limits.from_arm(ARM)
@@ -32,7 +34,7 @@ def _problem() -> Problem:
 def test_polyline_distance_hand_checked() -> None:
     vertices = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]])
     points = np.array([[1.0, 1.0], [3.0, 1.0], [-1.0, 0.0], [2.0, 3.0], [1.5, 0.0]])
-    np.testing.assert_allclose(compare.polyline_distance(points, vertices),
+    np.testing.assert_allclose(ref_deviation.polyline_distance(points, vertices),
                                [1.0, 1.0, 1.0, 1.0, 0.0], atol=1e-15)
 
 
@@ -42,7 +44,8 @@ def test_rows_are_json_ready_and_carry_the_verifier_numbers() -> None:
     plans = {"switching": sw, "optimal": optimal.plan(prob, warm_start=sw),
              "topp": topp.plan(prob, reference=sw),
              "broken": Plan.failed("broken", "failed", "on purpose")}
-    out = compare.compare(plans, prob)
+    comp = compare.compare(plans, prob)
+    out = comparison_json(comp)
     json.dumps(out, allow_nan=False)
     rows = {r["method"]: r for r in out["rows"]}
     assert list(rows) == list(plans)
@@ -64,7 +67,7 @@ def test_rows_are_json_ready_and_carry_the_verifier_numbers() -> None:
     assert rows["topp"]["joint_deviation"] < 1e-9
     assert rows["topp"]["hand_deviation"] < 1e-3  # the hand path is sampled (100 per piece)
     assert rows["switching"]["joint_deviation"] > 1e-3
-    table = compare.format_table(out)
+    table = compare.format_table(comp)
     for name in plans:
         assert name in table
     assert "max violation" in table.splitlines()[0]
@@ -80,17 +83,17 @@ def test_hand_deviation_of_a_known_detour() -> None:
     # 2 s along the line at constant speed, waypoints at both ends; joint 2 bulges.
     seg = [Segment(0.0, 1.0, q0, np.r_[0.3, 0.2, 0, 0, 0, 0], np.r_[0, -0.4, 0, 0, 0, 0])]
     plan = Plan("detour", "ok", seg, [0.0, 1.0])
-    dev = compare.deviations(plan, prob)
+    joint_dev, hand_dev = compare.deviations(plan, prob)
     # The joint detour peaks at tau = 0.5: q2 offset 0.2*0.5 - 0.2*0.25 = 0.05 rad.
-    assert dev["joint_deviation"] == pytest.approx(0.05, rel=1e-9)
+    assert joint_dev == pytest.approx(0.05, rel=1e-9)
     # Hand: recompute independently at a finer resolution (2001 samples of both).
     end = seg[0].end_state()[0]
     line = q0 + np.linspace(0, 1, 2001)[:, None] * (end - q0)
     hand_line = hand_state(ARM, line).position
     hand = hand_state(ARM, seg[0].state_at(np.linspace(0, 1, 2001))[0]).position
-    fine = float(np.max(compare.polyline_distance(hand, hand_line)))
+    fine = float(np.max(_slow_polyline_distance(hand, hand_line)))
     assert fine > 1e-2
-    assert dev["hand_deviation"] == pytest.approx(fine, abs=1e-5)
+    assert hand_dev == pytest.approx(fine, abs=1e-5)
 
 
 def test_torque_violation_against_pinocchio() -> None:
@@ -103,17 +106,17 @@ def test_torque_violation_against_pinocchio() -> None:
     orc = oracle.for_arm(ARM)
     taus = []
     for s in sw.segments:
-        for frac in compare.TORQUE_FRACTIONS:
+        for frac in torque.TORQUE_FRACTIONS:
             q, qd = s.state_at(frac * s.duration)
             taus.append(np.abs(orc.rnea(q, qd, s.qdd)))
     peak = np.max(taus, axis=0)
     limits = replace(LIM, max_effort=peak / 1.25)  # the switching plan exceeds by 25%
     tight = replace(prob, limits=limits, torque_limits=True)
-    assert compare.torque_violation(sw, tight) == pytest.approx(0.25, rel=1e-9)
-    row = compare.compare({"switching": sw}, tight)["rows"][0]
-    assert row["torque_violation"] == pytest.approx(0.25, rel=1e-9)
+    assert torque.torque_violation(ARM, sw, tight.effort) == pytest.approx(0.25, rel=1e-9)
+    row = compare.compare({"switching": sw}, tight).rows[0]
+    assert row.torque_violation == pytest.approx(0.25, rel=1e-9)
     loose = replace(tight, limits=replace(LIM, max_effort=2 * peak))
-    assert compare.torque_violation(sw, loose) == 0
+    assert torque.torque_violation(ARM, sw, loose.effort) == 0
     assert "torque viol" in compare.format_table(compare.compare({"switching": sw}, tight))
 
 
@@ -139,11 +142,11 @@ def test_pruned_polyline_distance_equals_every_segment(seed: int,
     points = walk[rng.integers(0, 300, 400)] + rng.normal(size=(400, dim)) * 0.05
     ref = _slow_polyline_distance(points, walk)
     for neighbours in (16, 2):
-        monkeypatch.setattr(compare, "_NEIGHBOURS", neighbours)
-        got = compare.polyline_distance(points, walk)
+        monkeypatch.setattr(ref_deviation, "_NEIGHBOURS", neighbours)
+        got = ref_deviation.polyline_distance(points, walk)
         np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-15,
                                    err_msg=f"seed={seed} neighbours={neighbours}")
-        assert compare.max_polyline_distance(points, walk) == pytest.approx(
+        assert ref_deviation.max_polyline_distance(points, walk) == pytest.approx(
             float(np.max(ref)), rel=1e-12), f"seed={seed} neighbours={neighbours}"
 
 
@@ -155,7 +158,7 @@ def test_switching_deviations_match_a_dense_independent_grid() -> None:
 
     prob = _problem()
     plan = switching.plan(prob)
-    dev = compare.deviations(plan, prob)
+    joint_dev, hand_dev = compare.deviations(plan, prob)
     orc = oracle.for_arm(ARM)
     traj = plan.trajectory()
     vertices = traj.at_time(np.asarray(plan.waypoint_times, float))[0]
@@ -168,14 +171,14 @@ def test_switching_deviations_match_a_dense_independent_grid() -> None:
 
     hand_line = hand(line)
     same = traj.at_time(compare._sample_times(plan))[0]
-    assert dev["joint_deviation"] == pytest.approx(
+    assert joint_dev == pytest.approx(
         float(np.max(_slow_polyline_distance(same, vertices))), rel=1e-12)
-    assert dev["hand_deviation"] == pytest.approx(
+    assert hand_dev == pytest.approx(
         float(np.max(_slow_polyline_distance(hand(same), hand_line))), rel=1e-9, abs=1e-12)
     dense = traj.at_time(np.linspace(0.0, plan.duration, 4 * compare.TIME_SAMPLES + 1))[0]
     fine = float(np.max(_slow_polyline_distance(hand(dense), hand_line)))
-    assert dev["hand_deviation"] <= fine + 1e-12
-    assert dev["hand_deviation"] == pytest.approx(fine, rel=1e-3)
+    assert hand_dev <= fine + 1e-12
+    assert hand_dev == pytest.approx(fine, rel=1e-3)
 
 
 @pytest.mark.parametrize("seed", range(6))

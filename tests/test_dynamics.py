@@ -4,6 +4,7 @@ against Pinocchio (dynamics.oracle) and closed-form one-link arms."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -169,13 +170,12 @@ def test_bad_input_raises_invalid_request() -> None:
 def test_compiled_falls_back_to_numpy_without_compiler(monkeypatch: pytest.MonkeyPatch,
                                                         tmp_path: object) -> None:
     arm = robots.get("puma560")
-    monkeypatch.setenv("PHASEPLAN_CACHE", str(tmp_path))
     monkeypatch.setattr(fast, "compiler", lambda: None)
     with pytest.warns(RuntimeWarning, match="numpy"):
-        comp = fast.Compiled(arm)
+        comp = fast.Compiled(arm, cache=Path(str(tmp_path)))
     assert comp.backend == "numpy" and "compiler" in comp.reason
-    with pytest.warns(RuntimeWarning, match="compilation failed"):
-        broken = fast.Compiled(arm, cc="false")  # a "compiler" that always fails
+    with pytest.warns(RuntimeWarning, match="compilation failed"):  # an empty cache: it compiles
+        broken = fast.Compiled(arm, cc="false", cache=Path(str(tmp_path)))  # "false" always fails
     assert broken.backend == "numpy"
     q, qd, qdd = states(arm, 50, seed=15)
     ref = rnea(arm, q, qd, qdd)

@@ -15,13 +15,15 @@ from typing import Any
 import numpy as np
 import pytest
 
+from benchmarks.soak import hardware_for
 from dynamics import robots
 from dynamics.robots import user
-from planners import jit, optimal, switching
+from planners import jit, optimal, request, switching
 from planners import problem as pb
 from planners.checks.verify import verify
+from planners.limits import resolve_limits
 from planners.switching import freevia
-from planners.switching.freevia.descend import run_levels
+from planners.switching.freevia.descend import Search, run_levels
 from planners.switching.freevia.grid import candidates
 from tests.reference import phase
 
@@ -74,7 +76,8 @@ def _random_problem(rng: np.random.Generator) -> tuple[pb.Problem, dict[str, Any
     waypoints, given via velocities; returns the problem and its request."""
     arm = [PUMA, TINY[1], TINY[2], robots.get("panda")][int(rng.integers(4))]
     limits = _limits(rng, arm) if rng.random() < 0.7 else None
-    lim = pb.build_limits(arm, limits)
+    lim = resolve_limits(arm if limits is None else hardware_for(arm, limits),
+                         request.limits_from_mapping(limits).given())
     n, W = arm.dof, int(rng.integers(3, 7))
     wps: list[dict[str, Any]] = []
     for w in range(W):
@@ -93,9 +96,10 @@ def _random_problem(rng: np.random.Generator) -> tuple[pb.Problem, dict[str, Any
         else:
             wp["q"] = q.tolist()
         wps.append(wp)
-    request = [{k: val for k, val in wp.items() if k != "q_full"} for wp in wps]
-    return pb.build(arm, request, limits), {"arm": arm.name, "limits": limits,
-                                            "waypoints": request}
+    req_wps = [{k: val for k, val in wp.items() if k != "q_full"} for wp in wps]
+    hardware = arm if limits is None else hardware_for(arm, limits)
+    return request.build(hardware, req_wps, limits), {"arm": arm.name, "limits": limits,
+                                                      "waypoints": req_wps}
 
 
 def test_random_problems_verify_and_never_worse_than_stopping() -> None:
@@ -148,7 +152,8 @@ def _tiny_problem(rng: np.random.Generator, free_positions: bool) -> pb.Problem:
     n = int(rng.integers(1, 3))
     arm = TINY[n]
     limits = _limits(rng, arm)
-    lim = pb.build_limits(arm, limits)
+    lim = resolve_limits(arm if limits is None else hardware_for(arm, limits),
+                         request.limits_from_mapping(limits).given())
     W = int(rng.integers(3, 4 if n == 2 else 5))
     wps: list[dict[str, Any]] = []
     for w in range(W):
@@ -157,7 +162,7 @@ def _tiny_problem(rng: np.random.Generator, free_positions: bool) -> pb.Problem:
         if 0 < w < W - 1 and free_positions and rng.random() < 0.5:  # under a given velocity
             wp = {"q": [None] * n, "qd": rng.uniform(-0.3, 0.3, n).tolist()}
         wps.append(wp)
-    return pb.build(arm, wps, limits)
+    return request.build(hardware_for(arm, limits), wps, limits)
 
 
 #: Against the exhaustive optimum of the first level's grid, tiny problems
@@ -190,9 +195,10 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
         widths = np.array(freevia.WIDTHS)
         X, V, count = candidates(q0, v0, fq, fv, _bounds(lim), widths[0], freevia.CANDIDATES)
         best = _exhaustive(X, V, count, lim)
-        q1, v1, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), 1, freevia.CANDIDATES,
-                                     widths, np.array(freevia.EXCHANGE), freevia.SWEEPS,
-                                     np.array(freevia.RAISE), 0, True, np.array(freevia.LOWER))
+        search = Search(1, freevia.CANDIDATES, widths, np.array(freevia.EXCHANGE),
+                        freevia.SWEEPS, np.array(freevia.RAISE), 0, True,
+                        np.array(freevia.LOWER))
+        q1, v1, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), search)
         got = float(_durations(q1, v1, lim).sum())
         full = freevia.choose(prob)[2]["duration"]  # the default: levels, fewer moves
         rows_default.append(full / best - 1)
@@ -216,7 +222,7 @@ def test_fully_free_vias_cost_nothing(seed: int) -> None:
     lim = pb.Limits.from_arm(PUMA)
     a, b = (rng.uniform(lim.min_position, lim.max_position) for _ in range(2))
     vias = int(rng.integers(1, 4))
-    prob = pb.build(PUMA, [{"q": a.tolist()}, *[{"q": [None] * 6}] * vias, {"q": b.tolist()}])
+    prob = request.build(PUMA, [{"q": a.tolist()}, *[{"q": [None] * 6}] * vias, {"q": b.tolist()}])
     plan = switching.plan(prob)
     assert verify(plan, prob, tol=1e-9).ok
     direct = float(_durations(np.stack((a, b)), np.zeros((2, 6)), lim)[0])
@@ -232,7 +238,7 @@ def _ipopt_case(seed: int, free_positions: bool) -> pb.Problem:
         if free_positions and 0 < w < 4:
             q = [None if f else x for f, x in zip(rng.random(6) < 0.5, q, strict=True)]
         wps.append({"q": q})
-    return pb.build(PUMA, wps)
+    return request.build(PUMA, wps)
 
 
 def _ipopt_gap(seed: int, free_positions: bool) -> float:
@@ -269,9 +275,9 @@ def test_warm_up_is_registered_and_runs() -> None:
 _TINY_PLAN = """
 import json
 from dynamics import robots
-from planners import jit, problem as pb
+from planners import jit, request
 from planners.switching import freevia
-p = pb.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
+p = request.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
              {"q": [0.5, 0.2, -0.3, 0.1, 0.0, 0.4], "qd": [0.1, 0, 0, 0, 0, 0]}])
 q, v, info = freevia.choose(p)
 print(json.dumps({"backend": jit.BACKEND, "q": q.tolist(), "v": v.tolist()}))

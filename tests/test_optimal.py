@@ -12,8 +12,8 @@ from dynamics import oracle, robots
 from dynamics.errors import InvalidRequest
 from planners import optimal, switching
 from planners.checks.verify import verify
+from planners.motion import chain
 from planners.optimal import starts as optimal_starts
-from planners.plan import chain
 from planners.problem import Limits, Problem, Waypoint
 
 ARM = robots.get("puma560")

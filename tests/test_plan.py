@@ -8,7 +8,7 @@ import itertools
 import numpy as np
 import pytest
 
-from planners.plan import Plan, Segment, Trajectory, chain
+from planners.motion import Plan, Segment, Trajectory, chain
 
 A, T, Q0 = 2.0, 0.75, 0.3  # one joint: +A for T s, then -A for T s, from rest at Q0
 
@@ -113,7 +113,7 @@ def test_sample_times_increase_when_the_duration_is_a_multiple_of_dt(dt: float) 
 def test_chain_of_nothing_and_a_trajectory_of_nothing() -> None:
     assert chain(np.zeros(2), np.zeros(2), np.zeros(3), np.ones((3, 2))) == []
     with pytest.raises(ValueError):
-        Trajectory([])
+        Trajectory(Plan("test", "ok"))
     assert Plan.failed("test", "failed", "why").duration == 0.0
 
 
@@ -127,7 +127,7 @@ def test_segment_state_at_is_the_constant_acceleration_integral() -> None:
 def test_jsonable_gives_strict_json_with_the_values_kept() -> None:
     import json
 
-    from planners.plan import jsonable
+    from service.codec import jsonable
 
     tree = {1: np.array([1.5, np.nan]), "b": (np.float32(2.5), np.int64(3), np.bool_(True)),
             "c": [float("inf"), -np.inf, None, "s", False], "d": {"e": object}}

@@ -11,6 +11,7 @@ import pytest
 from dynamics import ik, kinematics, robots
 from dynamics.errors import InfeasibleProblem, InvalidRequest, UnreachablePose
 from planners import problem as pb
+from planners import request
 
 ARM = robots.get("puma560")
 N = ARM.dof
@@ -22,7 +23,7 @@ def _wps(*extra: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def test_defaults() -> None:
-    prob = pb.build(ARM, _wps({"q": [None, *(MID[1:] + 0.05).tolist()]}))
+    prob = request.build(ARM, _wps({"q": [None, *(MID[1:] + 0.05).tolist()]}))
     start, via, goal = prob.waypoints
     assert np.all(start.qd == 0) and np.all(goal.qd == 0)
     assert np.all(via.free_qd) and via.free_q.tolist() == [True] + [False] * (N - 1)
@@ -32,7 +33,7 @@ def test_defaults() -> None:
 
 def test_limits_override_and_scaling() -> None:
     limits = {"max_velocity": [1.0] * N, "min_velocity": [-0.5] * N}
-    prob = pb.build(ARM, _wps(), limits, velocity_scaling=0.5, acceleration_scaling=0.25)
+    prob = request.build(ARM, _wps(), limits, velocity_scaling=0.5, acceleration_scaling=0.25)
     assert np.allclose(prob.limits.max_velocity, 0.5)
     assert np.allclose(prob.limits.min_velocity, -0.25)
     assert np.allclose(prob.limits.max_acceleration, 0.25 * ARM.max_acceleration)
@@ -40,12 +41,12 @@ def test_limits_override_and_scaling() -> None:
 
 def test_max_effort_limit_is_accepted_and_checked() -> None:
     effort = (0.5 * ARM.max_effort).tolist()
-    prob = pb.build(ARM, _wps(), {"max_effort": effort}, torque_limits=True)
+    prob = request.build(ARM, _wps(), {"max_effort": effort}, torque_limits=True)
     assert np.array_equal(prob.limits.max_effort, 0.5 * ARM.max_effort)
-    assert np.array_equal(pb.build(ARM, _wps()).limits.max_effort, ARM.max_effort)
+    assert np.array_equal(request.build(ARM, _wps()).limits.max_effort, ARM.max_effort)
     for bad in (0.0, -2.0, float("inf")):
         with pytest.raises(InvalidRequest) as exc:
-            pb.build(ARM, _wps(), {"max_effort": [*effort[:2], bad, *effort[3:]]})
+            request.build(ARM, _wps(), {"max_effort": [*effort[:2], bad, *effort[3:]]})
         assert exc.value.pointer == "/limits/max_effort/2", str(exc.value)
         assert str(bad) in str(exc.value), str(exc.value)
 
@@ -79,7 +80,7 @@ def test_max_effort_limit_is_accepted_and_checked() -> None:
 def test_invalid_requests_name_the_field(wps: list[dict[str, Any]], limits: Any,
                                          kw: dict[str, Any], pointer: str) -> None:
     with pytest.raises(InvalidRequest) as exc:
-        pb.build(ARM, wps, limits, **kw)
+        request.build(ARM, wps, limits, **kw)
     assert exc.value.pointer == pointer, str(exc.value)
 
 
@@ -87,7 +88,7 @@ def test_position_outside_limits() -> None:
     q = MID.copy()
     q[2] = ARM.max_position[2] + 0.01
     with pytest.raises(InvalidRequest) as exc:
-        pb.build(ARM, _wps({"q": q.tolist()}))
+        request.build(ARM, _wps({"q": q.tolist()}))
     e = exc.value
     assert e.pointer == "/waypoints/1/q/2"
     assert e.values["waypoint"] == 1 and e.values["joint"] == 2
@@ -99,7 +100,7 @@ def test_velocity_above_limit() -> None:
     qd = [0.0] * N
     qd[4] = -1.01 * ARM.max_velocity[4]
     with pytest.raises(InvalidRequest) as exc:
-        pb.build(ARM, [{"q": MID.tolist(), "qd": qd}, {"q": MID.tolist()}])
+        request.build(ARM, [{"q": MID.tolist(), "qd": qd}, {"q": MID.tolist()}])
     assert exc.value.pointer == "/waypoints/0/qd/4"
     assert exc.value.values["limit"] == pytest.approx(-ARM.max_velocity[4])
 
@@ -110,14 +111,14 @@ def test_braking_impossible_is_infeasible() -> None:
     qd = [0.0] * N
     qd[0] = 0.9 * ARM.max_velocity[0]  # needs v²/(2a) = 0.32 rad to stop
     with pytest.raises(InfeasibleProblem) as exc:
-        pb.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
+        request.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
     assert exc.value.pointer == "/waypoints/0/qd/0"
     # the same velocity away from the stop is fine at the start...
     qd[0] = -qd[0]
-    pb.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
+    request.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
     # ...but not at a via: it could not have been reached from rest (backward braking)
     with pytest.raises(InfeasibleProblem):
-        pb.build(ARM, _wps({"q": q.tolist(), "qd": qd}))
+        request.build(ARM, _wps({"q": q.tolist(), "qd": qd}))
 
 
 def test_the_first_bad_waypoint_is_reported() -> None:
@@ -145,7 +146,7 @@ def test_the_first_bad_waypoint_is_reported() -> None:
                   InfeasibleProblem, "/waypoints/1/qd/0"))
     for k, (wps, kind, pointer) in enumerate(cases):
         with pytest.raises(kind) as exc:
-            pb.build(ARM, wps)
+            request.build(ARM, wps)
         assert exc.value.pointer == pointer, f"case {k}: {exc.value.pointer}"
 
 
@@ -164,7 +165,7 @@ def test_hand_waypoint_uses_ik_nearest_previous() -> None:
            {"hand": {"position": hand.position.tolist(), "angles": hand.angles.tolist(),
                      "velocity": [0.01, 0.0, 0.0]}},
            {"q": MID.tolist()}]
-    prob = pb.build(ARM, wps)
+    prob = request.build(ARM, wps)
     q = prob.waypoints[1].q
     back = kinematics.hand_state(ARM, q)
     assert np.allclose(back.position, hand.position, atol=1e-9)
@@ -177,5 +178,41 @@ def test_hand_waypoint_uses_ik_nearest_previous() -> None:
 def test_unreachable_hand_waypoint_has_a_pointer() -> None:
     wps = [{"q": MID.tolist()}, {"hand": {"position": [9.0, 9.0, 9.0], "angles": [0, 0, 0]}}]
     with pytest.raises(UnreachablePose) as exc:
-        pb.build(ARM, wps)
+        request.build(ARM, wps)
     assert exc.value.pointer == "/waypoints/1/hand"
+
+
+@pytest.mark.parametrize(("key", "factor", "joint"), [
+    ("max_velocity", 1.5, 0), ("min_velocity", 1.01, 3), ("max_position", 1.0, 2),
+    ("min_position", 1.0, 5), ("max_effort", 2.0, 1)])
+def test_hard_limits_may_be_tightened_never_exceeded(key: str, factor: float,
+                                                     joint: int) -> None:
+    """Position, velocity and effort limits are the robot's hardware: a request wider
+    than the robot on one joint is limits_exceed_robot naming the joint, the field,
+    the requested and the robot's value; the same limits tightened are accepted."""
+    from dynamics.errors import LimitsExceedRobot
+
+    robot = {"max_velocity": ARM.max_velocity, "min_velocity": -ARM.max_velocity,
+             "max_position": ARM.max_position, "min_position": ARM.min_position,
+             "max_effort": ARM.max_effort}[key]
+    wide = robot.copy()
+    wide[joint] = robot[joint] * factor if factor != 1.0 else robot[joint] + np.sign(
+        robot[joint]) * 0.1
+    with pytest.raises(LimitsExceedRobot) as exc:
+        request.build(ARM, _wps(), {key: wide.tolist()})
+    e = exc.value
+    assert e.code == "limits_exceed_robot" and e.pointer == f"/limits/{key}/{joint}"
+    assert e.values["joint"] == joint and e.values["field"] == key
+    assert e.values["value"] == wide[joint] and e.values["limit"] == robot[joint]
+    tight = robot * (0.5 if "velocity" in key or key == "max_effort" else 1.0)
+    prob = request.build(ARM, _wps(), {key: tight.tolist()})
+    assert np.array_equal(getattr(prob.limits, key), tight)
+
+
+def test_acceleration_limits_are_free_planning_parameters() -> None:
+    """URDF carries no acceleration limits: a request may raise them above the
+    robot's nominal values (and the plan uses them)."""
+    fast = (4.0 * ARM.max_acceleration).tolist()
+    prob = request.build(ARM, _wps(), {"max_acceleration": fast})
+    assert np.allclose(prob.limits.max_acceleration, 4.0 * ARM.max_acceleration)
+    assert np.allclose(prob.limits.min_acceleration, -4.0 * ARM.max_acceleration)

@@ -127,7 +127,8 @@ def test_sync_answer_is_the_validated_model_bytes(api: TestClient, case: str) ->
     req = {"switching": cases.switching(), "dynamics": cases.switching(dynamics=True),
            "five": cases.five_waypoints(),
            "torque": cases.switching(torque_limits=True, dynamics=True),
-           "limits": {**cases.switching(), "limits": {"max_position": [0.9] * 6}}}[case]
+           "limits": {**cases.switching(),
+                      "limits": {"max_position": [0.9, 0.9, 0.785, 0.9, 0.9, 0.9]}}}[case]
     r = api.post("/plans", json=req)
     assert r.status_code == 201, r.text
     model = TypeAdapter(PlanResponse)

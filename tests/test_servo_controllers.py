@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from dynamics import robots
-from planners.plan import Plan
+from planners.motion import Plan
 from servo import methods, plans, report, simulate
 from servo import switching_plans as sw
 from servo.plant import PlantOptions, Push

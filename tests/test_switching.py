@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
-from benchmarks.soak import random_request, run_request
+from benchmarks.soak import hardware_for, random_request, run_request
 from dynamics import kinematics, robots
-from planners import optimal, switching
+from planners import optimal, request, switching
 from planners import problem as pb
 from planners.checks.verify import verify
 from tests.reference import phase
@@ -29,7 +29,7 @@ def _two_point(rng: np.random.Generator) -> pb.Problem:
         q = rng.uniform(lim.min_position, lim.max_position)
         lo, hi = pb.velocity_window(q, lim, backward=i > 0)
         wps.append({"q": q.tolist(), "qd": rng.uniform(lo, hi).tolist()})
-    return pb.build(PUMA, wps)
+    return request.build(PUMA, wps)
 
 
 def test_two_point_is_exactly_time_optimal_against_lp() -> None:
@@ -72,7 +72,7 @@ def test_duration_never_below_per_joint_minimum() -> None:
 
 
 def test_rest_to_rest_follows_the_straight_line() -> None:
-    prob = pb.build(PUMA, [{"q": [0, 0, 0, 0, 0, 0]}, {"q": [0.5, -0.3, 0.2, 1, -1, 0.1]}])
+    prob = request.build(PUMA, [{"q": [0, 0, 0, 0, 0, 0]}, {"q": [0.5, -0.3, 0.2, 1, -1, 0.1]}])
     plan = switching.plan(prob)
     assert plan.ok and verify(plan, prob).ok
     # every joint runs the critical joint's profile scaled: it switches with it
@@ -88,7 +88,7 @@ def test_rest_to_rest_follows_the_straight_line() -> None:
 
 
 def test_nonproportional_velocities_use_full_ramps() -> None:
-    prob = pb.build(PUMA, [{"q": [0.0] * 6, "qd": [0.5, 0, 0, 0, 0, 0]},
+    prob = request.build(PUMA, [{"q": [0.0] * 6, "qd": [0.5, 0, 0, 0, 0, 0]},
                            {"q": [0.5, -0.3, 0.2, 1, -1, 0.1]}])
     plan = switching.plan(prob)
     assert verify(plan, prob).ok
@@ -102,7 +102,7 @@ def _free_problem(seed: int) -> pb.Problem:
     rng = np.random.default_rng(seed)
     lim = pb.Limits.from_arm(PUMA)
     wps = [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()} for _ in range(4)]
-    return pb.build(PUMA, wps)
+    return request.build(PUMA, wps)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -134,9 +134,9 @@ def test_free_positions_stay_within_limits_and_help() -> None:
     rng = np.random.default_rng(5)
     lim = pb.Limits.from_arm(PUMA)
     qs = [rng.uniform(lim.min_position, lim.max_position) for _ in range(3)]
-    fixed = pb.build(PUMA, [{"q": q.tolist()} for q in qs])
+    fixed = request.build(PUMA, [{"q": q.tolist()} for q in qs])
     via = [None, *qs[1][1:].tolist()]
-    free = pb.build(PUMA, [{"q": qs[0].tolist()}, {"q": via}, {"q": qs[2].tolist()}])
+    free = request.build(PUMA, [{"q": qs[0].tolist()}, {"q": via}, {"q": qs[2].tolist()}])
     p_fixed, p_free = switching.plan(fixed), switching.plan(free)
     assert verify(p_free, free).ok
     assert p_free.duration <= p_fixed.duration * (1 + 1e-12)
@@ -145,7 +145,7 @@ def test_free_positions_stay_within_limits_and_help() -> None:
 def test_hand_waypoint_plan() -> None:
     q_mid = np.array([0.3, 0.5, -0.8, 0.2, 0.6, -0.4])
     hand = kinematics.hand_state(PUMA, q_mid)
-    prob = pb.build(PUMA, [{"q": [0.0] * 6},
+    prob = request.build(PUMA, [{"q": [0.0] * 6},
                            {"hand": {"position": hand.position.tolist(),
                                      "angles": hand.angles.tolist()}},
                            {"q": [0.1] * 6}])
@@ -191,7 +191,7 @@ def test_within_one_percent_of_ipopt(seed: int) -> None:
     at most our duration) improves on it by less than 1%."""
     rng = np.random.default_rng(seed)
     lim = pb.Limits.from_arm(PUMA)
-    prob = pb.build(PUMA, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
+    prob = request.build(PUMA, [{"q": rng.uniform(lim.min_position, lim.max_position).tolist()}
                            for _ in range(5)])
     ours = switching.plan(prob)
     best = optimal.plan(prob, warm_start=ours, time_limit=60.0)
@@ -208,7 +208,7 @@ def test_within_one_percent_of_ipopt(seed: int) -> None:
     [{"q": [0.1] * 6}, {"q": [None] * 6, "qd": [1.5] * 6}, {"q": [0.1] * 6}],
 ])
 def test_zero_length_and_duplicate_waypoints(wps: list[dict[str, object]]) -> None:
-    prob = pb.build(PUMA, wps)
+    prob = request.build(PUMA, wps)
     plan = switching.plan(prob)
     rep = verify(plan, prob)
     assert plan.ok and rep.ok, (plan.reason, rep.violations)
@@ -321,8 +321,8 @@ def test_two_point_plans_verify_and_switch_where_the_profiles_do() -> None:
         rng = np.random.default_rng([4242, k])
         req = random_request(rng)
         req["waypoints"] = [req["waypoints"][0], req["waypoints"][-1]]
-        arm = robots.get(req["robot"])
-        prob = pb.build(arm, req["waypoints"], req["limits"],
+        arm = hardware_for(robots.get(req["robot"]), req["limits"])
+        prob = request.build(arm, req["waypoints"], req["limits"],
                         velocity_scaling=req["velocity_scaling"],
                         acceleration_scaling=req["acceleration_scaling"])
         plan = switching.plan(prob)
@@ -360,7 +360,7 @@ def test_a_first_sliver_keeps_the_plan_starting_at_zero() -> None:
     v0[0] = np.nextafter(np.nextafter(lim.max_velocity[0], 0), 0)
     q0, q1 = np.zeros(6), np.zeros(6)
     q0[0], q1[0] = 0.9 * lim.min_position[0], 0.9 * lim.max_position[0]
-    prob = pb.build(arm, [{"q": q0.tolist(), "qd": v0.tolist()}, {"q": q1.tolist()}])
+    prob = request.build(arm, [{"q": q0.tolist(), "qd": v0.tolist()}, {"q": q1.tolist()}])
     plan = switching.plan(prob)
     assert plan.status == "ok" and verify(plan, prob, 1e-9).ok
     first = plan.segments[0]

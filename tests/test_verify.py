@@ -7,8 +7,10 @@ import pytest
 
 from dynamics import robots
 from planners import problem as pb
+from planners import request
 from planners.checks.verify import verify
-from planners.plan import Plan, Segment
+from planners.motion import Plan, Segment
+from service.codec import verification
 
 ARM = robots.get("puma560")
 N = ARM.dof
@@ -17,7 +19,7 @@ A = 0.5 * ARM.max_acceleration  # well inside the limits
 
 
 def _problem(d: float = 0.1) -> pb.Problem:
-    return pb.build(ARM, [{"q": MID.tolist()}, {"q": (MID + d).tolist()}])
+    return request.build(ARM, [{"q": MID.tolist()}, {"q": (MID + d).tolist()}])
 
 
 def _rest_to_rest(d: float = 0.1) -> Plan:
@@ -35,7 +37,7 @@ def test_accepts_a_correct_plan() -> None:
     rep = verify(_rest_to_rest(), _problem())
     assert rep.ok, rep.violations
     assert rep.max_violation == 0.0
-    assert rep.to_dict()["ok"] is True
+    assert verification(rep)["ok"] is True  # the JSON of the report
 
 
 def test_velocity_and_acceleration_excess() -> None:
@@ -53,7 +55,7 @@ def test_velocity_and_acceleration_excess() -> None:
 
 def test_position_peak_inside_a_segment() -> None:
     # starts and ends inside the limits but turns around beyond the upper one
-    prob = pb.build(ARM, [{"q": MID.tolist()}, {"q": MID.tolist()}])
+    prob = request.build(ARM, [{"q": MID.tolist()}, {"q": MID.tolist()}])
     x0 = ARM.max_position - 0.05
     v0 = np.full(N, 1.0)
     acc = -ARM.max_acceleration * 0.9
@@ -109,7 +111,7 @@ def test_asymmetric_limits_use_the_lower_bound() -> None:
            "min_velocity": (-0.5 * ARM.max_velocity).tolist(),
            "max_acceleration": ARM.max_acceleration.tolist(),
            "min_acceleration": (-0.25 * ARM.max_acceleration).tolist()}
-    prob = pb.build(ARM, [{"q": MID.tolist()}, {"q": MID.tolist()}], lim)
+    prob = request.build(ARM, [{"q": MID.tolist()}, {"q": MID.tolist()}], lim)
     slow = Segment(0.0, 1e-3, MID.copy(), -0.6 * ARM.max_velocity, np.zeros(N))
     rep = verify(Plan("x", "ok", [slow], [0.0, 1e-3]), prob)
     assert rep.max_violation == pytest.approx(0.2, rel=1e-9), rep.violations

@@ -25,9 +25,10 @@ import math
 
 import numpy as np
 
+from dynamics.cache import arm_cache
 from dynamics.model import Arm
 from planners.jit import njit, njit_inline, on_warm_up
-from planners.plan import Plan
+from planners.motion import Plan
 
 
 @njit
@@ -90,25 +91,19 @@ def _positions(t0: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray,
 def positions(plan: Plan, times: np.ndarray) -> np.ndarray:
     """Positions (T, n) of an ok ``plan`` at ``times`` (T,) s >= 0:
     ``plan.trajectory().at_time(times)[0]``."""
-    segs = plan.segments
-    return _positions(np.array([s.t for s in segs], dtype=float),
-                      np.array([s.duration for s in segs], dtype=float),
-                      np.array([s.q for s in segs], dtype=float),
-                      np.array([s.qd for s in segs], dtype=float),
-                      np.array([s.qdd for s in segs], dtype=float),
-                      np.ascontiguousarray(times, dtype=float))
+    c = np.ascontiguousarray
+    return _positions(c(plan.starts, dtype=float), c(plan.durations, dtype=float),
+                      c(plan.q, dtype=float), c(plan.qd, dtype=float), c(plan.qdd, dtype=float),
+                      c(times, dtype=float))
 
 
+@arm_cache(64)
 def _constants(arm: Arm) -> tuple[np.ndarray, ...]:
-    cached = getattr(arm, "_compare_constants", None)
-    if cached is None:
-        cached = (np.stack([j.C0 for j in arm.joints]), np.stack([j.Cs for j in arm.joints]),
-                  np.stack([j.Cc for j in arm.joints]),
-                  np.array([j.revolute for j in arm.joints]),
-                  np.ascontiguousarray(arm.base, dtype=float),
-                  np.ascontiguousarray(arm.tool[:, 3], dtype=float))
-        object.__setattr__(arm, "_compare_constants", cached)  # Arm is frozen; cache only
-    return cached
+    """The joints' C0, Cs, Cc (n, 4, 4), revolute flags (n,), base (4, 4), hand point (4,)."""
+    return (np.stack([j.C0 for j in arm.joints]), np.stack([j.Cs for j in arm.joints]),
+            np.stack([j.Cc for j in arm.joints]), np.array([j.revolute for j in arm.joints]),
+            np.ascontiguousarray(arm.base, dtype=float),
+            np.ascontiguousarray(arm.tool[:, 3], dtype=float))
 
 
 def hand_points(arm: Arm, q: np.ndarray) -> np.ndarray:

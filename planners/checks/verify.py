@@ -17,13 +17,12 @@ positions, ``max(|min_velocity|, max_velocity)`` for velocities, and
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from planners.plan import Plan
-from planners.problem import Problem
+from planners.motion import Plan
+from planners.problem import Limits, Problem
 
 
 @dataclass
@@ -34,18 +33,10 @@ class VerifyReport:
     waypoint_error: float
     violations: list[str] = field(default_factory=list)
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
 
 def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
-    segs = plan.segments
-    t = np.array([s.t for s in segs], dtype=float)
-    dur = np.array([s.duration for s in segs], dtype=float)
-    q = np.array([s.q for s in segs], dtype=float)
-    qd = np.array([s.qd for s in segs], dtype=float)
-    qdd = np.array([s.qdd for s in segs], dtype=float)
-    return t, dur, q, qd, qdd
+    return tuple(np.asarray(a, dtype=float)
+                 for a in (plan.starts, plan.durations, plan.q, plan.qd, plan.qdd))
 
 
 def _excess(values: np.ndarray, lo: np.ndarray, hi: np.ndarray,
@@ -69,24 +60,40 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
     at most ``tol``. Returns the worst limit violation, the worst continuity
     error and the worst waypoint error, and readable descriptions."""
     msgs: list[str] = []
-    if not plan.ok or not plan.segments:
+    if not plan.ok or not plan.segment_count:
         return VerifyReport(False, np.inf, np.inf, np.inf, [f"no plan: {plan.reason}"])
-    lim = problem.limits
-    t, dur, q, qd, qdd = _arrays(plan)
+    arrays = _arrays(plan)
     n = problem.dof
-    if q.shape[1:] != (n,):
+    if arrays[2].shape[1:] != (n,):
         return VerifyReport(False, np.inf, np.inf, np.inf, [f"segments are not {n}-joint"])
     times = np.asarray(plan.waypoint_times, dtype=float)
-    if not all(np.isfinite(a).all() for a in (t, dur, q, qd, qdd, times)):
+    if not all(np.isfinite(a).all() for a in (*arrays, times)):
         # NaN compares False with every bound, so it would pass the checks below
         return VerifyReport(False, np.inf, np.inf, np.inf,
                             ["a segment or waypoint time holds a non-finite number"])
+    lim = problem.limits
     pos_scale = np.maximum(1.0, lim.max_position - lim.min_position)
     vel_scale = np.maximum(-lim.min_velocity, lim.max_velocity)
-    time_scale = max(1.0, float(t[-1] + dur[-1]))
-    q_end = q + qd * dur[:, None] + 0.5 * qdd * dur[:, None] ** 2
-    qd_end = qd + qdd * dur[:, None]
-    # interior extremum of position where qd crosses zero
+    worst = _limit_excess(arrays, lim, pos_scale, tol, msgs)
+    continuity = _continuity(arrays, pos_scale, vel_scale, tol, msgs)
+    wp_err = _waypoints(plan, problem, arrays, pos_scale, vel_scale, tol, msgs)
+    bad = max(worst, continuity, wp_err)
+    return VerifyReport(bool(bad <= tol), worst, continuity, wp_err, msgs)
+
+
+def _ends(arrays: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """(q, qd) (S, n) at the end of every segment, by exact integration."""
+    _, dur, q, qd, qdd = arrays
+    h = dur[:, None]
+    return q + qd * h + 0.5 * qdd * h * h, qd + qdd * h
+
+
+def _limit_excess(arrays: tuple[np.ndarray, ...], lim: Limits, pos_scale: np.ndarray,
+                  tol: float, msgs: list[str]) -> float:
+    """The worst relative excess of position (segment ends and the interior turning
+    point where qd crosses 0), velocity (ends) and acceleration over their limits."""
+    _, dur, q, qd, qdd = arrays
+    q_end, qd_end = _ends(arrays)
     with np.errstate(divide="ignore", invalid="ignore"):
         tau = np.where(qdd != 0.0, -qd / qdd, -1.0)
     inside = (tau > 0.0) & (tau < dur[:, None])
@@ -108,10 +115,18 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
             r, j = np.unravel_index(int(np.argmax(exc)), exc.shape)
             msgs.append(f"{name} of joint {j} is {vals[r, j]:.12g}, outside "
                         f"[{lo[j]:.12g}, {hi[j]:.12g}] (relative {exc[r, j]:.3g})")
-    if (dur < 0).any():  # (non-finite numbers were rejected above)
+    if (dur < 0).any():  # (non-finite numbers were rejected before)
         worst = max(worst, np.inf)
         msgs.append("a segment has a negative or non-finite duration")
-    # continuity: times, positions, velocities
+    return worst
+
+
+def _continuity(arrays: tuple[np.ndarray, ...], pos_scale: np.ndarray, vel_scale: np.ndarray,
+                tol: float, msgs: list[str]) -> float:
+    """The worst relative jump of time, position and velocity between segments."""
+    t, dur, q, qd, _ = arrays
+    time_scale = max(1.0, float(t[-1] + dur[-1]))
+    q_end, qd_end = _ends(arrays)
     cont = [abs(float(t[0])) / time_scale]
     if len(t) > 1:
         cont.append(float(np.abs(t[1:] - (t[:-1] + dur[:-1])).max()) / time_scale)
@@ -120,9 +135,7 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
     continuity = max(cont)
     if continuity > tol:
         msgs.append(f"segments are not continuous (relative jump {continuity:.3g})")
-    wp_err = _waypoints(plan, problem, (t, dur, q, qd, qdd), pos_scale, vel_scale, tol, msgs)
-    bad = max(worst, continuity, wp_err)
-    return VerifyReport(bool(bad <= tol), worst, continuity, wp_err, msgs)
+    return continuity
 
 
 def _waypoints(plan: Plan, problem: Problem, arrays: tuple[np.ndarray, ...],

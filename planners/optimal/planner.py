@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from dynamics.errors import InvalidRequest
+from planners.motion import Plan, Status
 from planners.optimal.nlp import (
     TORQUE_FRACTIONS,
     Layout,
@@ -44,7 +45,6 @@ from planners.optimal.nlp import (
 from planners.optimal.polish import to_plan
 from planners.optimal.solver import solve_once, solver, wall_bucket
 from planners.optimal.starts import initial_points, per_interval
-from planners.plan import Plan, Status
 from planners.problem import Problem
 
 METHOD = "optimal"
@@ -73,6 +73,26 @@ def _kinematic_first(problem: Problem, time_limit: float) -> Plan | None:
     return kin if kin.ok else None
 
 
+def _warm_start(problem: Problem, warm_start: Plan | None, deadline: float,
+                info: dict[str, Any]) -> Plan | None:
+    """The usable warm start (one of this problem's shape), noted in ``info``; with
+    torque limits and none given, the kinematic optimum (its duration reported as
+    ``info["kinematic_lower_bound"]``)."""
+    warm = warm_start if warm_start is not None and warm_start.ok else None
+    info["warm_start"] = warm.method if warm is not None else None
+    if warm is not None and (len(warm.waypoint_times) != len(problem.waypoints)
+                             or warm.dof != problem.dof):
+        info.update(warm_start=None, warm_start_ignored="it does not match the problem's "
+                    "waypoints or joints")
+        warm = None
+    if problem.torque_limits:
+        if warm is None:
+            warm = _kinematic_first(problem, deadline - time.perf_counter())
+            info["warm_start"] = "optimal_kinematic" if warm is not None else None
+        info["kinematic_lower_bound"] = warm.duration if warm is not None else None
+    return warm
+
+
 def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float = 10.0,
          extra_starts: int = 0, segments: int | None = None, graph: str = "sx") -> Plan:
     """Minimum-time plan by IPOPT, in this process (not thread-safe: use processes).
@@ -93,18 +113,8 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
         raise InvalidRequest(f"graph must be 'sx' or 'mx', got {graph!r}",
                              pointer="/options/optimal_graph", value=str(graph))
     deadline = t_start + time_limit
-    warm = warm_start if warm_start is not None and warm_start.ok else None
-    info: dict[str, Any] = {"warm_start": warm.method if warm is not None else None}
-    if warm is not None and (len(warm.waypoint_times) != len(problem.waypoints)
-                             or warm.trajectory().dof != problem.dof):
-        info.update(warm_start=None, warm_start_ignored="it does not match the problem's "
-                    "waypoints or joints")
-        warm = None
-    if problem.torque_limits:
-        if warm is None:
-            warm = _kinematic_first(problem, deadline - time.perf_counter())
-            info["warm_start"] = "optimal_kinematic" if warm is not None else None
-        info["kinematic_lower_bound"] = warm.duration if warm is not None else None
+    info: dict[str, Any] = {}
+    warm = _warm_start(problem, warm_start, deadline, info)
     k = per_interval(problem, warm, segments)
     built, fresh = solver(problem, k, time_limit, graph)
     info.update(build_time=built.build_time if fresh else 0.0, solver_reused=not fresh,

@@ -4,7 +4,7 @@ constant-acceleration segments.
 IPOPT meets each node's integration equality only to its tolerance (~1e-10), and
 over many segments the defects add up (~1e-9 at the goal). ``polish`` removes them
 with a minimum-norm change of the accelerations (durations fixed), and ``to_plan``
-re-integrates the motion exactly from the start state (``planners.plan.chain``),
+re-integrates the motion exactly from the start state (``planners.motion.chain``),
 so every specified waypoint component is met to rounding error. Units: SI.
 """
 
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from planners.motion import Segment, chain
 from planners.optimal.nlp import Layout
-from planners.plan import Segment, chain
 from planners.problem import Problem
 
 

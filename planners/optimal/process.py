@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from planners.plan import Plan
+from planners.motion import Plan
 from planners.problem import Problem
 
 METHOD = "optimal"

@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 
 from dynamics.model import Arm
+from planners.motion import Status
 from planners.optimal.nlp import TORQUE_SEGMENTS, Built, Layout, bounds, build
-from planners.plan import Status
 from planners.problem import Limits, Problem, Waypoint
 
 WALL_BUCKETS = (0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0)

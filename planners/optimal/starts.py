@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from planners.motion import Plan
 from planners.optimal.nlp import (
     TORQUE_SEGMENTS,
     Layout,
@@ -22,7 +23,6 @@ from planners.optimal.nlp import (
     torque_rows,
     torque_states,
 )
-from planners.plan import Plan
 from planners.problem import Problem
 
 #: Warm-start pieces shorter than this (s) are ignored (IPOPT leaves unused pieces at ~0).

@@ -9,6 +9,19 @@ distance from the polyline), ``freevia/`` (choosing free via velocities and
 positions). Every inner loop is compiled with numba (``planners.jit``).
 """
 
+from planners.methods import Capabilities, Context, Method
+from planners.motion import Plan
+from planners.problem import Problem
 from planners.switching.planner import DEVIATION_SAMPLES, MERGE_TOL, plan, warm_up
 
-__all__ = ["DEVIATION_SAMPLES", "MERGE_TOL", "plan", "warm_up"]
+__all__ = ["DEVIATION_SAMPLES", "MERGE_TOL", "METHOD", "plan", "warm_up"]
+
+
+def _run(problem: Problem, context: Context) -> Plan:
+    return plan(problem)
+
+
+METHOD = Method("switching", "the paper's phase-plane planner: bang-bang profiles, all "
+                "joints synchronised, free vias chosen", Capabilities(
+                    torque_limits=False, free_vias=True, in_request=True,
+                    uses_reference=False), _run)

@@ -35,7 +35,7 @@ import time
 import numpy as np
 
 from planners import jit
-from planners.plan import Plan, Segment
+from planners.motion import Plan
 from planners.problem import Limits, Problem
 from planners.switching import freevia, segments
 
@@ -79,15 +79,15 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)
-    t, d = td.tolist()
-    segs = [Segment(*row) for row in zip(t, d, *states, strict=True)]
-    if not segs:  # every waypoint equal and at rest: one empty segment
-        segs.append(Segment(0.0, 0.0, q[0].copy(), v[0].copy(), np.zeros(q.shape[1])))
+    if td.shape[1] == 0:  # every waypoint equal and at rest: one empty segment
+        td = np.zeros((2, 1))
+        states = np.stack([q[:1], v[:1], np.zeros((1, q.shape[1]))])
     info: dict[str, object] = {"search": search,
                                "path_deviation": {"max": worst, "relative": rel}}
     if problem.torque_limits:
         info["note"] = "torque limits are not enforced by the switching planner"
-    return Plan("switching", "ok", segs, times.tolist(), time.perf_counter() - start, "", info)
+    return Plan.from_arrays("switching", "ok", td[0], td[1], states[0], states[1], states[2],
+                            times, time.perf_counter() - start, "", info)
 
 
 @jit.on_warm_up
@@ -95,7 +95,7 @@ def warm_up() -> None:
     """Compile (or load) the kernels of the 2-point path: a tiny plan through
     every public entry point."""
     from dynamics import robots
-    from planners import problem as pb
+    from planners import request as pb
 
     arm = robots.get("puma560")
     prob = pb.build(arm, [{"q": [0.0] * arm.dof, "qd": [0.1] * arm.dof},

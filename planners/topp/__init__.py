@@ -3,7 +3,22 @@
 spline paths), ``adapter`` (toppra's constraints and parametrization, imported on
 first use)."""
 
-from planners.topp.adapter import METHOD, SOLVER, ToppFailure
+from planners.methods import Capabilities, Context, Method
+from planners.motion import Plan
+from planners.problem import Problem
+from planners.topp.adapter import METHOD as NAME
+from planners.topp.adapter import SOLVER, ToppFailure
 from planners.topp.planner import PATHS, fixed_waypoints, plan
 
 __all__ = ["METHOD", "PATHS", "SOLVER", "ToppFailure", "fixed_waypoints", "plan"]
+
+
+def _run(problem: Problem, context: Context) -> Plan:
+    return plan(problem, reference=context.reference, path=context.options.topp_path,
+                gridpoints=context.options.topp_gridpoints)
+
+
+METHOD = Method(NAME, "time-optimal parametrization by toppra along a fixed path through "
+                "the waypoints (free components from the switching plan)", Capabilities(
+                    torque_limits=True, free_vias=False, in_request=False,
+                    uses_reference=True), _run)

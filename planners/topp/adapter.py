@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import recurrence
-from planners.plan import Status
+from planners.motion import Status
 from planners.problem import Problem
 
 METHOD = "topp"

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from planners.plan import Plan, Segment, chain
+from planners.motion import Plan, Segment, chain
 from planners.problem import Problem
 from planners.topp.adapter import METHOD, ToppFailure, grid_times, parametrize, toppra_module
 

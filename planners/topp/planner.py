@@ -34,8 +34,8 @@ import time
 import numpy as np
 
 from dynamics.errors import InvalidRequest
+from planners.motion import Plan
 from planners.optimal.starts import fill_free
-from planners.plan import Plan
 from planners.problem import Problem
 from planners.topp.adapter import METHOD, SOLVER, ToppFailure
 from planners.topp.paths import linear, spline

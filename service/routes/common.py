@@ -11,7 +11,7 @@ from dynamics.errors import UnknownRobot
 from dynamics.model import Arm
 from service import userarms
 from service.errors import CODES, ServiceError
-from service.schemas import Problem
+from service.schemas import ProblemDetails
 
 
 def state(request: Request) -> Any:
@@ -39,7 +39,7 @@ def problems(*codes: str) -> dict[int | str, dict[str, Any]]:
     out: dict[int | str, dict[str, Any]] = {}
     for code in codes:
         status = CODES[code][0]
-        entry = out.setdefault(status, {"model": Problem, "description": "",
+        entry = out.setdefault(status, {"model": ProblemDetails, "description": "",
                                         "content": {"application/problem+json": {}}})
         entry["description"] = ", ".join(filter(None, [entry["description"], code]))
     return out

@@ -10,7 +10,7 @@ from fastapi import APIRouter, Query, Request
 from dynamics import lagrange, opcount, oracle, recurrence
 from dynamics import payload as payload_mod
 from dynamics.errors import InvalidRequest
-from planners.plan import jsonable
+from service.codec import jsonable
 from service.routes.common import arm as arm_named
 from service.routes.common import problems
 from service.schemas import InverseDynamicsRequest, InverseDynamicsResponse, RobotName

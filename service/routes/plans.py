@@ -20,12 +20,14 @@ from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic_core import to_json
 
 from dynamics.errors import InvalidRequest
-from planners.problem import Problem
-from planners.solve import build_problem, plan_from_dict
+from planners import methods as plan_methods
+from planners.problem import PlanOptions, Problem
+from service import convert
+from service.codec import plan_from_dict
 from service.errors import ServiceError
 from service.routes.common import arm as arm_named
 from service.routes.common import not_found, problems, state
-from service.schemas import JobOut, PlanRequest, PlanResponse, TrajectoryResponse
+from service.schemas import JobOut, Method, PlanRequest, PlanResponse, TrajectoryResponse
 from service.worker import run_request
 
 router = APIRouter(tags=["plans"])
@@ -39,20 +41,20 @@ def _request_dict(body: PlanRequest) -> dict[str, Any]:
     return body.model_dump(mode="json", exclude_none=True)
 
 
-def _build(request: Request, body: PlanRequest, req: dict[str, Any]) -> Problem:
+def _build(request: Request, body: PlanRequest) -> tuple[Problem, PlanOptions]:
     """The validated problem (IK included); a stored user robot costs a query once."""
-    return build_problem(arm_named(request, body.robot), req)
+    return convert.problem(arm_named(request, body.robot), body)
 
 
 def _solve_switching(st: Any, request: Request, body: PlanRequest,
                      req: dict[str, Any]) -> Response:
     """A switching plan, solved in the request: wait up to ``sync_wait`` s for a slot."""
-    prob = _build(request, body, req)
+    prob = _build(request, body)
     if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
         raise ServiceError("busy", "too many plans are being solved",
                            headers={"Retry-After": str(st.settings.retry_after)})
     try:
-        outcome = run_request(req, None, problem=prob)
+        outcome = run_request(body, None, problem=prob)
     finally:
         st.sync_slots.release()
     return _finish(st, req, outcome)
@@ -66,9 +68,9 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
     """Plan a motion through the waypoints with each method asked for."""
     st = state(request)
     req = _request_dict(body)
-    if set(body.methods) == {"switching"}:
+    if all(plan_methods.get(m).capabilities.in_request for m in body.methods):
         return _solve_switching(st, request, body, req)
-    _build(request, body, req)  # validated (and so a 4xx at once) before anything is queued
+    _build(request, body)  # validated (and so a 4xx at once) before anything is queued
     job = st.jobs.submit(req)
     waited = min(wait, st.settings.max_wait)
     if waited > 0:
@@ -127,7 +129,7 @@ def get_plan(plan_id: str, request: Request) -> Any:
     return _stored(request, plan_id)
 
 
-Methods = Literal["switching", "optimal", "topp"]
+Methods = Method
 
 
 @router.get("/plans/{plan_id}/trajectory", response_model=TrajectoryResponse,

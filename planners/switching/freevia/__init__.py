@@ -100,9 +100,10 @@ def choose(problem: Problem, levels: int = LEVELS,
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
-    q, v, seg, sweeps, stop = descend.run_levels(
-        q, v, free_q, free_v, bounds, levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
-        np.array(RAISE), RAISE_FROM, second, np.array(LOWER if lower else (), dtype=float))
+    search = descend.Search(levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
+                            np.array(RAISE), RAISE_FROM, second,
+                            np.array(LOWER if lower else (), dtype=float))
+    q, v, seg, sweeps, stop = descend.run_levels(q, v, free_q, free_v, bounds, search)
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
                 duration=float(seg.sum()))
     return q, v, info
@@ -130,7 +131,7 @@ def warm_up() -> None:
     """Compile (or load) the search with a tiny plan: two joints, free via
     velocity and position."""
     from dynamics import robots
-    from planners.problem import build
+    from planners.request import build
 
     waypoints: list[dict[str, Any]] = [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
                                        {"q": [0.5, 0.2, -0.3, 0.1, 0.0, 0.4]}]

@@ -12,6 +12,8 @@ Units: s; arrays (W, n) for states, (K,) for durations.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from planners.jit import njit
@@ -296,30 +298,47 @@ def _lifted_states(G: Graph, tau: np.ndarray, X: np.ndarray, V: np.ndarray, pick
     return q, v, seg
 
 
+class Search(NamedTuple):
+    """The search's settings (``planners.switching.freevia`` documents each):
+    levels, candidates per via and joint, grid half-widths per level, pair-exchange
+    factors, Gauss–Seidel sweeps, RAISE factors and the first level using them,
+    whether to descend from a second start on the first level, LOWER factors
+    (empty: no LOWER move)."""
+
+    levels: int
+    candidates: int
+    widths: np.ndarray
+    exchange: np.ndarray
+    sweeps: int
+    raise_by: np.ndarray
+    raise_from: int
+    second_start: bool
+    lower_by: np.ndarray
+
+
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
-               lim: np.ndarray, levels: int, m: int, widths: np.ndarray, factors: np.ndarray,
-               sweeps: int, raise_by: np.ndarray, raise_from: int, second_start: bool,
-               lower_by: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
+               lim: np.ndarray, s: Search) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
     """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after
-    ``levels`` levels from the given ones (free components already at a
+    ``s.levels`` levels from the given ones (free components already at a
     start value), and their exact segment durations (K,) (s)."""
     q, v = q.copy(), v.copy()
     seg = segment_times(q, v, lim)
     stop = seg.sum()
     total = 0
-    for level in range(levels):
-        X, V, count = candidates(q, v, free_q, free_v, lim, widths[level % len(widths)], m)
+    for level in range(s.levels):
+        X, V, count = candidates(q, v, free_q, free_v, lim, s.widths[level % len(s.widths)],
+                                 s.candidates)
         span = spans(count)
         M, gapped = tables(X, V, count, span, lim)
         G = (M, gapped, count, span)
         tau = seg.copy()
-        late = level >= raise_from
-        lower = lower_by if level == levels - 1 else lower_by[:0]  # and the second start
-        total += descend(G, tau, factors, sweeps, raise_by if late else raise_by[:0], lower)
+        raise_by = s.raise_by if level >= s.raise_from else s.raise_by[:0]
+        lower = s.lower_by if level == s.levels - 1 else s.lower_by[:0]  # and the second start
+        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
-        if second_start and level == 0 and _feasible(G, alt):
-            total += descend(G, alt, factors, sweeps, raise_by, lower_by)
+        if s.second_start and level == 0 and _feasible(G, alt):
+            total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by)
             if alt.sum() < tau.sum():
                 tau = alt
         q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim)

@@ -34,8 +34,8 @@ from .plan_response_limits import PlanResponseLimits
 from .plan_response_plans import PlanResponsePlans
 from .plot_png_kind import PlotPngKind
 from .plot_svg_kind import PlotSvgKind
-from .problem import Problem
-from .problem_errors_item import ProblemErrorsItem
+from .problem_details import ProblemDetails
+from .problem_details_errors_item import ProblemDetailsErrorsItem
 from .ready import Ready
 from .robot_create import RobotCreate
 from .robot_info import RobotInfo
@@ -82,8 +82,8 @@ __all__ = (
     "PlanResponsePlans",
     "PlotPngKind",
     "PlotSvgKind",
-    "Problem",
-    "ProblemErrorsItem",
+    "ProblemDetails",
+    "ProblemDetailsErrorsItem",
     "Ready",
     "RobotCreate",
     "RobotInfo",

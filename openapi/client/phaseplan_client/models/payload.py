@@ -13,7 +13,7 @@ T = TypeVar("T", bound="Payload")
 @_attrs_define
 class Payload:
     """A rigid payload in the last link frame: mass kg, com m, inertia about
-    the com kg·m² (3 principal or 6 = xx, yy, zz, xy, yz, xz).
+    the com kg·m² (3 principal moments, or 6 = xx, yy, zz, xy, yz, xz).
 
         Attributes:
             mass (float):
@@ -32,8 +32,10 @@ class Payload:
         if not isinstance(self.com, Unset):
             com = self.com
 
-        inertia: list[float] | Unset = UNSET
-        if not isinstance(self.inertia, Unset):
+        inertia: list[float] | Unset
+        if isinstance(self.inertia, Unset):
+            inertia = UNSET
+        else:
             inertia = self.inertia
 
         field_dict: dict[str, Any] = {}
@@ -57,7 +59,16 @@ class Payload:
 
         com = cast(list[float], d.pop("com", UNSET))
 
-        inertia = cast(list[float], d.pop("inertia", UNSET))
+        def _parse_inertia(data: object) -> list[float] | Unset:
+            if isinstance(data, Unset):
+                return data
+            if not isinstance(data, list):
+                raise TypeError()
+            inertia_type_0 = cast(list[float], data)
+
+            return inertia_type_0
+
+        inertia = _parse_inertia(d.pop("inertia", UNSET))
 
         payload = cls(
             mass=mass,

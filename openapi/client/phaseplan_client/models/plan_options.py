@@ -19,20 +19,24 @@ T = TypeVar("T", bound="PlanOptions")
 class PlanOptions:
     """
     Attributes:
-        acceleration_scaling (float | Unset):  Default: 1.0.
+        acceleration_scaling (float | Unset): share of the acceleration limits to use Default: 1.0.
         allowed_planning_time (float | Unset): s, per method Default: 10.0.
         dynamics (bool | Unset): attach D, E at every segment start and the peak torque per joint Default: False.
-        payload (None | Payload | Unset):
+        effort_scaling (float | Unset): share of max_effort a torque-limited plan may use (the rest is left to the
+            servo's feedback) Default: 1.0.
+        payload (None | Payload | Unset): a rigid payload held by the hand
         topp_gridpoints (int | Unset): topp: grid intervals per waypoint interval Default: 100.
         topp_path (PlanOptionsToppPath | Unset): topp: the path through the waypoints Default:
             PlanOptionsToppPath.LINEAR.
-        torque_limits (bool | Unset): keep |tau| <= max_effort where the method can Default: False.
-        velocity_scaling (float | Unset):  Default: 1.0.
+        torque_limits (bool | Unset): keep |tau| <= effort_scaling x max_effort at every instant, in every method that
+            can Default: False.
+        velocity_scaling (float | Unset): share of the velocity limits to use Default: 1.0.
     """
 
     acceleration_scaling: float | Unset = 1.0
     allowed_planning_time: float | Unset = 10.0
     dynamics: bool | Unset = False
+    effort_scaling: float | Unset = 1.0
     payload: None | Payload | Unset = UNSET
     topp_gridpoints: int | Unset = 100
     topp_path: PlanOptionsToppPath | Unset = PlanOptionsToppPath.LINEAR
@@ -47,6 +51,8 @@ class PlanOptions:
         allowed_planning_time = self.allowed_planning_time
 
         dynamics = self.dynamics
+
+        effort_scaling = self.effort_scaling
 
         payload: dict[str, Any] | None | Unset
         if isinstance(self.payload, Unset):
@@ -75,6 +81,8 @@ class PlanOptions:
             field_dict["allowed_planning_time"] = allowed_planning_time
         if dynamics is not UNSET:
             field_dict["dynamics"] = dynamics
+        if effort_scaling is not UNSET:
+            field_dict["effort_scaling"] = effort_scaling
         if payload is not UNSET:
             field_dict["payload"] = payload
         if topp_gridpoints is not UNSET:
@@ -98,6 +106,8 @@ class PlanOptions:
         allowed_planning_time = d.pop("allowed_planning_time", UNSET)
 
         dynamics = d.pop("dynamics", UNSET)
+
+        effort_scaling = d.pop("effort_scaling", UNSET)
 
         def _parse_payload(data: object) -> None | Payload | Unset:
             if data is None:
@@ -133,6 +143,7 @@ class PlanOptions:
             acceleration_scaling=acceleration_scaling,
             allowed_planning_time=allowed_planning_time,
             dynamics=dynamics,
+            effort_scaling=effort_scaling,
             payload=payload,
             topp_gridpoints=topp_gridpoints,
             topp_path=topp_path,

@@ -8,7 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...models.opcount_route_response_opcount_route import (
     OpcountRouteResponseOpcountRoute,
 )
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import UNSET, Response, Unset
 
 
@@ -34,19 +34,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> OpcountRouteResponseOpcountRoute | Problem | None:
+) -> OpcountRouteResponseOpcountRoute | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = OpcountRouteResponseOpcountRoute.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -58,7 +58,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[OpcountRouteResponseOpcountRoute | Problem]:
+) -> Response[OpcountRouteResponseOpcountRoute | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -71,7 +71,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     robot: str | Unset = "puma560",
-) -> Response[OpcountRouteResponseOpcountRoute | Problem]:
+) -> Response[OpcountRouteResponseOpcountRoute | ProblemDetails]:
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
@@ -85,7 +85,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[OpcountRouteResponseOpcountRoute | Problem]
+        Response[OpcountRouteResponseOpcountRoute | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -103,7 +103,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     robot: str | Unset = "puma560",
-) -> OpcountRouteResponseOpcountRoute | Problem | None:
+) -> OpcountRouteResponseOpcountRoute | ProblemDetails | None:
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
@@ -117,7 +117,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        OpcountRouteResponseOpcountRoute | Problem
+        OpcountRouteResponseOpcountRoute | ProblemDetails
     """
 
     return sync_detailed(
@@ -130,7 +130,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     robot: str | Unset = "puma560",
-) -> Response[OpcountRouteResponseOpcountRoute | Problem]:
+) -> Response[OpcountRouteResponseOpcountRoute | ProblemDetails]:
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
@@ -144,7 +144,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[OpcountRouteResponseOpcountRoute | Problem]
+        Response[OpcountRouteResponseOpcountRoute | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -160,7 +160,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     robot: str | Unset = "puma560",
-) -> OpcountRouteResponseOpcountRoute | Problem | None:
+) -> OpcountRouteResponseOpcountRoute | ProblemDetails | None:
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
@@ -174,7 +174,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        OpcountRouteResponseOpcountRoute | Problem
+        OpcountRouteResponseOpcountRoute | ProblemDetails
     """
 
     return (

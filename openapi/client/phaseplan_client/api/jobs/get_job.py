@@ -7,7 +7,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.job_out import JobOut
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import Response
 
 
@@ -27,19 +27,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobOut | Problem | None:
+) -> JobOut | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = JobOut.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -51,7 +51,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobOut | Problem]:
+) -> Response[JobOut | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -64,7 +64,7 @@ def sync_detailed(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[JobOut | Problem]:
+) -> Response[JobOut | ProblemDetails]:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -77,7 +77,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobOut | Problem]
+        Response[JobOut | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -95,7 +95,7 @@ def sync(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> JobOut | Problem | None:
+) -> JobOut | ProblemDetails | None:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -108,7 +108,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobOut | Problem
+        JobOut | ProblemDetails
     """
 
     return sync_detailed(
@@ -121,7 +121,7 @@ async def asyncio_detailed(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[JobOut | Problem]:
+) -> Response[JobOut | ProblemDetails]:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -134,7 +134,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobOut | Problem]
+        Response[JobOut | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -150,7 +150,7 @@ async def asyncio(
     job_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> JobOut | Problem | None:
+) -> JobOut | ProblemDetails | None:
     """Get Job
 
      A job's state; ``plan_id`` once it has succeeded, ``error`` (a problem) if failed.
@@ -163,7 +163,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobOut | Problem
+        JobOut | ProblemDetails
     """
 
     return (

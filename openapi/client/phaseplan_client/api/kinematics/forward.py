@@ -7,7 +7,7 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.forward_request import ForwardRequest
 from ...models.forward_response import ForwardResponse
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import Response
 
 
@@ -32,19 +32,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> ForwardResponse | Problem | None:
+) -> ForwardResponse | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = ForwardResponse.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -56,7 +56,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[ForwardResponse | Problem]:
+) -> Response[ForwardResponse | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -69,7 +69,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: ForwardRequest,
-) -> Response[ForwardResponse | Problem]:
+) -> Response[ForwardResponse | ProblemDetails]:
     """Forward
 
      Joint state -> hand position (m), angles (rad, R = Rz(psi) Ry(theta) Rx(phi)) and,
@@ -83,7 +83,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ForwardResponse | Problem]
+        Response[ForwardResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -101,7 +101,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     body: ForwardRequest,
-) -> ForwardResponse | Problem | None:
+) -> ForwardResponse | ProblemDetails | None:
     """Forward
 
      Joint state -> hand position (m), angles (rad, R = Rz(psi) Ry(theta) Rx(phi)) and,
@@ -115,7 +115,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ForwardResponse | Problem
+        ForwardResponse | ProblemDetails
     """
 
     return sync_detailed(
@@ -128,7 +128,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: ForwardRequest,
-) -> Response[ForwardResponse | Problem]:
+) -> Response[ForwardResponse | ProblemDetails]:
     """Forward
 
      Joint state -> hand position (m), angles (rad, R = Rz(psi) Ry(theta) Rx(phi)) and,
@@ -142,7 +142,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ForwardResponse | Problem]
+        Response[ForwardResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -158,7 +158,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     body: ForwardRequest,
-) -> ForwardResponse | Problem | None:
+) -> ForwardResponse | ProblemDetails | None:
     """Forward
 
      Joint state -> hand position (m), angles (rad, R = Rz(psi) Ry(theta) Rx(phi)) and,
@@ -172,7 +172,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ForwardResponse | Problem
+        ForwardResponse | ProblemDetails
     """
 
     return (

@@ -7,7 +7,7 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.inverse_request import InverseRequest
 from ...models.inverse_response import InverseResponse
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import Response
 
 
@@ -32,19 +32,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> InverseResponse | Problem | None:
+) -> InverseResponse | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = InverseResponse.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -56,7 +56,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[InverseResponse | Problem]:
+) -> Response[InverseResponse | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -69,7 +69,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: InverseRequest,
-) -> Response[InverseResponse | Problem]:
+) -> Response[InverseResponse | ProblemDetails]:
     """Inverse
 
      Hand pose -> every joint solution within limits, nearest to ``near`` first.
@@ -82,7 +82,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[InverseResponse | Problem]
+        Response[InverseResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -100,7 +100,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     body: InverseRequest,
-) -> InverseResponse | Problem | None:
+) -> InverseResponse | ProblemDetails | None:
     """Inverse
 
      Hand pose -> every joint solution within limits, nearest to ``near`` first.
@@ -113,7 +113,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        InverseResponse | Problem
+        InverseResponse | ProblemDetails
     """
 
     return sync_detailed(
@@ -126,7 +126,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: InverseRequest,
-) -> Response[InverseResponse | Problem]:
+) -> Response[InverseResponse | ProblemDetails]:
     """Inverse
 
      Hand pose -> every joint solution within limits, nearest to ``near`` first.
@@ -139,7 +139,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[InverseResponse | Problem]
+        Response[InverseResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -155,7 +155,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     body: InverseRequest,
-) -> InverseResponse | Problem | None:
+) -> InverseResponse | ProblemDetails | None:
     """Inverse
 
      Hand pose -> every joint solution within limits, nearest to ``near`` first.
@@ -168,7 +168,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        InverseResponse | Problem
+        InverseResponse | ProblemDetails
     """
 
     return (

@@ -8,7 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...models.job_out import JobOut
 from ...models.plan_request import PlanRequest
 from ...models.plan_response import PlanResponse
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import UNSET, Response, Unset
 
 
@@ -41,7 +41,7 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobOut | PlanResponse | Problem | None:
+) -> JobOut | PlanResponse | ProblemDetails | None:
     if response.status_code == 201:
         response_201 = PlanResponse.from_dict(response.json())
 
@@ -53,27 +53,27 @@ def _parse_response(
         return response_202
 
     if response.status_code == 400:
-        response_400 = Problem.from_dict(response.json())
+        response_400 = ProblemDetails.from_dict(response.json())
 
         return response_400
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
+        response_413 = ProblemDetails.from_dict(response.json())
 
         return response_413
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
     if response.status_code == 503:
-        response_503 = Problem.from_dict(response.json())
+        response_503 = ProblemDetails.from_dict(response.json())
 
         return response_503
 
@@ -85,7 +85,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobOut | PlanResponse | Problem]:
+) -> Response[JobOut | PlanResponse | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -99,7 +99,7 @@ def sync_detailed(
     client: AuthenticatedClient | Client,
     body: PlanRequest,
     wait: float | Unset = 0.0,
-) -> Response[JobOut | PlanResponse | Problem]:
+) -> Response[JobOut | PlanResponse | ProblemDetails]:
     """Create Plan
 
      Plan a motion through the waypoints with each method asked for.
@@ -113,7 +113,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobOut | PlanResponse | Problem]
+        Response[JobOut | PlanResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -133,7 +133,7 @@ def sync(
     client: AuthenticatedClient | Client,
     body: PlanRequest,
     wait: float | Unset = 0.0,
-) -> JobOut | PlanResponse | Problem | None:
+) -> JobOut | PlanResponse | ProblemDetails | None:
     """Create Plan
 
      Plan a motion through the waypoints with each method asked for.
@@ -147,7 +147,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobOut | PlanResponse | Problem
+        JobOut | PlanResponse | ProblemDetails
     """
 
     return sync_detailed(
@@ -162,7 +162,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
     body: PlanRequest,
     wait: float | Unset = 0.0,
-) -> Response[JobOut | PlanResponse | Problem]:
+) -> Response[JobOut | PlanResponse | ProblemDetails]:
     """Create Plan
 
      Plan a motion through the waypoints with each method asked for.
@@ -176,7 +176,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobOut | PlanResponse | Problem]
+        Response[JobOut | PlanResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -194,7 +194,7 @@ async def asyncio(
     client: AuthenticatedClient | Client,
     body: PlanRequest,
     wait: float | Unset = 0.0,
-) -> JobOut | PlanResponse | Problem | None:
+) -> JobOut | PlanResponse | ProblemDetails | None:
     """Create Plan
 
      Plan a motion through the waypoints with each method asked for.
@@ -208,7 +208,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobOut | PlanResponse | Problem
+        JobOut | PlanResponse | ProblemDetails
     """
 
     return (

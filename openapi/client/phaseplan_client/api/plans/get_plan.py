@@ -7,7 +7,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.plan_response import PlanResponse
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import Response
 
 
@@ -27,19 +27,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> PlanResponse | Problem | None:
+) -> PlanResponse | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = PlanResponse.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -51,7 +51,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[PlanResponse | Problem]:
+) -> Response[PlanResponse | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -64,7 +64,7 @@ def sync_detailed(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[PlanResponse | Problem]:
+) -> Response[PlanResponse | ProblemDetails]:
     """Get Plan
 
      The stored plan response.
@@ -77,7 +77,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[PlanResponse | Problem]
+        Response[PlanResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -95,7 +95,7 @@ def sync(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> PlanResponse | Problem | None:
+) -> PlanResponse | ProblemDetails | None:
     """Get Plan
 
      The stored plan response.
@@ -108,7 +108,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        PlanResponse | Problem
+        PlanResponse | ProblemDetails
     """
 
     return sync_detailed(
@@ -121,7 +121,7 @@ async def asyncio_detailed(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[PlanResponse | Problem]:
+) -> Response[PlanResponse | ProblemDetails]:
     """Get Plan
 
      The stored plan response.
@@ -134,7 +134,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[PlanResponse | Problem]
+        Response[PlanResponse | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -150,7 +150,7 @@ async def asyncio(
     plan_id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> PlanResponse | Problem | None:
+) -> PlanResponse | ProblemDetails | None:
     """Get Plan
 
      The stored plan response.
@@ -163,7 +163,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        PlanResponse | Problem
+        PlanResponse | ProblemDetails
     """
 
     return (

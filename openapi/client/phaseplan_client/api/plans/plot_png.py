@@ -8,7 +8,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.plot_png_kind import PlotPngKind
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...types import UNSET, File, Response, Unset
 
 
@@ -41,19 +41,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> File | Problem | None:
+) -> File | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = File(payload=BytesIO(response.content))
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -65,7 +65,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[File | Problem]:
+) -> Response[File | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -79,7 +79,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> Response[File | Problem]:
+) -> Response[File | ProblemDetails]:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -94,7 +94,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[File | Problem]
+        Response[File | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -114,7 +114,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> File | Problem | None:
+) -> File | ProblemDetails | None:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -129,7 +129,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        File | Problem
+        File | ProblemDetails
     """
 
     return sync_detailed(
@@ -144,7 +144,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> Response[File | Problem]:
+) -> Response[File | ProblemDetails]:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -159,7 +159,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[File | Problem]
+        Response[File | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -177,7 +177,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
-) -> File | Problem | None:
+) -> File | ProblemDetails | None:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
@@ -192,7 +192,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        File | Problem
+        File | ProblemDetails
     """
 
     return (

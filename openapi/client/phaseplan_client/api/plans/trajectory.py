@@ -6,7 +6,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...models.trajectory_method_type_0 import TrajectoryMethodType0
 from ...models.trajectory_response import TrajectoryResponse
 from ...types import UNSET, Response, Unset
@@ -47,19 +47,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | TrajectoryResponse | None:
+) -> ProblemDetails | TrajectoryResponse | None:
     if response.status_code == 200:
         response_200 = TrajectoryResponse.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -71,7 +71,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | TrajectoryResponse]:
+) -> Response[ProblemDetails | TrajectoryResponse]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -86,7 +86,7 @@ def sync_detailed(
     client: AuthenticatedClient | Client,
     dt: float | Unset = 0.01,
     method: None | TrajectoryMethodType0 | Unset = UNSET,
-) -> Response[Problem | TrajectoryResponse]:
+) -> Response[ProblemDetails | TrajectoryResponse]:
     """Trajectory
 
      Uniform samples of one method's plan (the first ok method by default).
@@ -101,7 +101,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | TrajectoryResponse]
+        Response[ProblemDetails | TrajectoryResponse]
     """
 
     kwargs = _get_kwargs(
@@ -123,7 +123,7 @@ def sync(
     client: AuthenticatedClient | Client,
     dt: float | Unset = 0.01,
     method: None | TrajectoryMethodType0 | Unset = UNSET,
-) -> Problem | TrajectoryResponse | None:
+) -> ProblemDetails | TrajectoryResponse | None:
     """Trajectory
 
      Uniform samples of one method's plan (the first ok method by default).
@@ -138,7 +138,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | TrajectoryResponse
+        ProblemDetails | TrajectoryResponse
     """
 
     return sync_detailed(
@@ -155,7 +155,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
     dt: float | Unset = 0.01,
     method: None | TrajectoryMethodType0 | Unset = UNSET,
-) -> Response[Problem | TrajectoryResponse]:
+) -> Response[ProblemDetails | TrajectoryResponse]:
     """Trajectory
 
      Uniform samples of one method's plan (the first ok method by default).
@@ -170,7 +170,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | TrajectoryResponse]
+        Response[ProblemDetails | TrajectoryResponse]
     """
 
     kwargs = _get_kwargs(
@@ -190,7 +190,7 @@ async def asyncio(
     client: AuthenticatedClient | Client,
     dt: float | Unset = 0.01,
     method: None | TrajectoryMethodType0 | Unset = UNSET,
-) -> Problem | TrajectoryResponse | None:
+) -> ProblemDetails | TrajectoryResponse | None:
     """Trajectory
 
      Uniform samples of one method's plan (the first ok method by default).
@@ -205,7 +205,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | TrajectoryResponse
+        ProblemDetails | TrajectoryResponse
     """
 
     return (

@@ -5,7 +5,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...models.robot_create import RobotCreate
 from ...models.robot_info import RobotInfo
 from ...types import Response
@@ -32,14 +32,14 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     if response.status_code == 201:
         response_201 = RobotInfo.from_dict(response.json())
 
         return response_201
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -51,7 +51,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -64,7 +64,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     """Create Robot
 
      Register an arm from a DH table or a URDF string (validated; stored).
@@ -78,7 +78,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotInfo]
+        Response[ProblemDetails | RobotInfo]
     """
 
     kwargs = _get_kwargs(
@@ -96,7 +96,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     """Create Robot
 
      Register an arm from a DH table or a URDF string (validated; stored).
@@ -110,7 +110,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotInfo
+        ProblemDetails | RobotInfo
     """
 
     return sync_detailed(
@@ -123,7 +123,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     """Create Robot
 
      Register an arm from a DH table or a URDF string (validated; stored).
@@ -137,7 +137,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotInfo]
+        Response[ProblemDetails | RobotInfo]
     """
 
     kwargs = _get_kwargs(
@@ -153,7 +153,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     """Create Robot
 
      Register an arm from a DH table or a URDF string (validated; stored).
@@ -167,7 +167,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotInfo
+        ProblemDetails | RobotInfo
     """
 
     return (

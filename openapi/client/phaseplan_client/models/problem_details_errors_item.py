@@ -6,11 +6,11 @@ from typing import Any, Self, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="ProblemErrorsItem")
+T = TypeVar("T", bound="ProblemDetailsErrorsItem")
 
 
 @_attrs_define
-class ProblemErrorsItem:
+class ProblemDetailsErrorsItem:
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -23,10 +23,10 @@ class ProblemErrorsItem:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
-        problem_errors_item = cls()
+        problem_details_errors_item = cls()
 
-        problem_errors_item.additional_properties = d
-        return problem_errors_item
+        problem_details_errors_item.additional_properties = d
+        return problem_details_errors_item
 
     @property
     def additional_keys(self) -> list[str]:

@@ -9,14 +9,14 @@ from attrs import field as _attrs_field
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.problem_errors_item import ProblemErrorsItem
+    from ..models.problem_details_errors_item import ProblemDetailsErrorsItem
 
 
-T = TypeVar("T", bound="Problem")
+T = TypeVar("T", bound="ProblemDetails")
 
 
 @_attrs_define
-class Problem:
+class ProblemDetails:
     """RFC 9457 problem details.
 
     Attributes:
@@ -25,7 +25,7 @@ class Problem:
         status (int):
         title (str):
         type_ (str):
-        errors (list[ProblemErrorsItem] | Unset):
+        errors (list[ProblemDetailsErrorsItem] | Unset):
     """
 
     code: str
@@ -33,7 +33,7 @@ class Problem:
     status: int
     title: str
     type_: str
-    errors: list[ProblemErrorsItem] | Unset = UNSET
+    errors: list[ProblemDetailsErrorsItem] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -72,7 +72,7 @@ class Problem:
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
-        from ..models.problem_errors_item import ProblemErrorsItem
+        from ..models.problem_details_errors_item import ProblemDetailsErrorsItem
 
         d = dict(src_dict)
         code = d.pop("code")
@@ -86,15 +86,15 @@ class Problem:
         type_ = d.pop("type")
 
         _errors = d.pop("errors", UNSET)
-        errors: list[ProblemErrorsItem] | Unset = UNSET
+        errors: list[ProblemDetailsErrorsItem] | Unset = UNSET
         if _errors is not UNSET:
             errors = []
             for errors_item_data in _errors:
-                errors_item = ProblemErrorsItem.from_dict(errors_item_data)
+                errors_item = ProblemDetailsErrorsItem.from_dict(errors_item_data)
 
                 errors.append(errors_item)
 
-        problem = cls(
+        problem_details = cls(
             code=code,
             detail=detail,
             status=status,
@@ -103,8 +103,8 @@ class Problem:
             errors=errors,
         )
 
-        problem.additional_properties = d
-        return problem
+        problem_details.additional_properties = d
+        return problem_details
 
     @property
     def additional_keys(self) -> list[str]:

@@ -1,0 +1,179 @@
+"""The limits in force for a request, and the waypoints checked against them.
+
+A robot's position, velocity and effort limits are its hardware's (hard): a
+request may tighten them, never widen them (``LimitsExceedRobot``, code
+``limits_exceed_robot``). Acceleration limits are planning parameters (URDF
+carries none): a request may set them freely. Velocity and acceleration
+scaling (0, 1] apply after the overrides.
+
+A waypoint is checked for its positions and velocities against the limits and
+for the braking condition: a velocity must be brakable before the position
+limits, forward in time (and backward from rest at a via), under the
+acceleration limits (``problem.velocity_window``). All waypoints are checked in
+one pass of array operations; the first bad one is then checked alone for its
+exact error, the first bad joint (its position before its velocity) reported.
+
+Units: SI; arrays (n,) per joint.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dynamics.errors import InfeasibleProblem, InvalidRequest, LimitsExceedRobot
+from dynamics.model import Arm
+from planners.problem import HARD_LIMITS, Limits, Waypoint, velocity_window
+
+#: Relative slack for limit checks on user input (rounding of JSON numbers).
+INPUT_TOL = 1e-12
+
+
+def _first(bad: np.ndarray) -> int:
+    return int(np.flatnonzero(bad)[0])
+
+
+def _check_lengths(given: dict[str, np.ndarray], n: int) -> None:
+    for key, v in given.items():
+        if v.shape != (n,):
+            raise InvalidRequest(f"/limits/{key} must have {n} components, got {len(v)}",
+                                 pointer=f"/limits/{key}", expected=n, got=len(v))
+
+
+def _check_hard(arm: Arm, given: dict[str, np.ndarray]) -> None:
+    """Every given hard limit within the robot's (INPUT_TOL relative slack)."""
+    robot = {"min_position": arm.min_position, "max_position": arm.max_position,
+             "min_velocity": -arm.max_velocity, "max_velocity": arm.max_velocity,
+             "max_effort": arm.max_effort}
+    for key in HARD_LIMITS:
+        if key not in given:
+            continue
+        want, have = given[key], robot[key]
+        slack = INPUT_TOL * np.maximum(1.0, np.abs(have))
+        wider = want < have - slack if key.startswith("min") else want > have + slack
+        if wider.any():
+            j = _first(wider)
+            raise LimitsExceedRobot(
+                f"{key}[{j}] = {want[j]} is wider than {arm.name}'s {key}[{j}] = {have[j]}: "
+                f"a request may tighten the robot's position, velocity and effort limits, "
+                f"never exceed them", pointer=f"/limits/{key}/{j}", joint=j, field=key,
+                value=float(want[j]), limit=float(have[j]))
+
+
+def _check_signs(out: dict[str, np.ndarray]) -> None:
+    for key, sign in (("max_velocity", 1), ("min_velocity", -1), ("max_acceleration", 1),
+                      ("min_acceleration", -1)):
+        bad = ~(sign * out[key] > 0)
+        if bad.any():
+            j = _first(bad)
+            raise InvalidRequest(f"{key}[{j}] = {out[key][j]} must be "
+                                 f"{'positive' if sign > 0 else 'negative'}",
+                                 pointer=f"/limits/{key}/{j}", joint=j,
+                                 value=float(out[key][j]), limit=0.0)
+    bad = ~(out["min_position"] <= out["max_position"])
+    if bad.any():
+        j = _first(bad)
+        raise InvalidRequest(f"min_position[{j}] > max_position[{j}]",
+                             pointer=f"/limits/min_position/{j}", joint=j,
+                             value=float(out["min_position"][j]),
+                             limit=float(out["max_position"][j]))
+    effort = out["max_effort"]
+    bad = ~((effort > 0) & np.isfinite(effort))
+    if bad.any():
+        j = _first(bad)
+        raise InvalidRequest(f"max_effort[{j}] = {effort[j]} must be positive and finite",
+                             pointer=f"/limits/max_effort/{j}", joint=j,
+                             value=float(effort[j]), limit=0.0)
+
+
+def resolve_limits(arm: Arm, given: dict[str, np.ndarray], velocity_scaling: float = 1.0,
+                   acceleration_scaling: float = 1.0) -> Limits:
+    """The arm's limits overridden by ``given`` (arrays (n,) by LIMIT_KEYS name;
+    min_* default to -max_*), then velocity/acceleration scaled. Raises
+    InvalidRequest or LimitsExceedRobot (a hard limit wider than the robot's)."""
+    _check_lengths(given, arm.dof)
+    vmax = given.get("max_velocity", arm.max_velocity)
+    amax = given.get("max_acceleration", arm.max_acceleration)
+    out = {"min_position": given.get("min_position", arm.min_position),
+           "max_position": given.get("max_position", arm.max_position),
+           "max_velocity": vmax, "min_velocity": given.get("min_velocity", -vmax),
+           "max_acceleration": amax, "min_acceleration": given.get("min_acceleration", -amax),
+           "max_effort": given.get("max_effort", arm.max_effort)}
+    _check_signs(out)
+    _check_hard(arm, given)
+    vs, acs = velocity_scaling, acceleration_scaling
+    return Limits(out["min_position"], out["max_position"], out["min_velocity"] * vs,
+                  out["max_velocity"] * vs, out["min_acceleration"] * acs,
+                  out["max_acceleration"] * acs, out["max_effort"])
+
+
+def _clip(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    return np.minimum(np.maximum(x, lo), hi)
+
+
+def _braking_position(x: np.ndarray, lim: Limits) -> np.ndarray:
+    """x clipped to the position limits; a free position becomes the best one for
+    braking a given velocity (where the braking windows are widest)."""
+    x = _clip(x, lim.min_position, lim.max_position)
+    b, a = -lim.min_acceleration, lim.max_acceleration
+    return np.where(np.isnan(x), (b * lim.max_position + a * lim.min_position) / (a + b), x)
+
+
+def _outside(q: np.ndarray, qd: np.ndarray, lim: Limits) -> tuple[np.ndarray, np.ndarray]:
+    """(position outside its limits, velocity outside its limits), NaN = free = inside."""
+    span = np.maximum(1.0, np.abs(lim.max_position) + np.abs(lim.min_position))
+    pos = ~np.isnan(q) & ~((lim.min_position - INPUT_TOL * span <= q)
+                           & (q <= lim.max_position + INPUT_TOL * span))
+    vel = ~np.isnan(qd) & ~((lim.min_velocity * (1 + INPUT_TOL) <= qd)
+                            & (qd <= lim.max_velocity * (1 + INPUT_TOL)))
+    return pos, vel
+
+
+def _check_one(wp: Waypoint, lim: Limits, i: int) -> None:
+    """One waypoint's position and velocity limits and braking (raises its error)."""
+    where = f"/waypoints/{i}"
+    q, qd = wp.q, wp.qd
+    pos_bad, vel_bad = _outside(q, qd, lim)
+    if pos_bad.any() or vel_bad.any():
+        j = int(np.argmax(pos_bad | vel_bad))
+        x, v = q[j], qd[j]
+        if pos_bad[j]:
+            limit = lim.min_position[j] if x < lim.min_position[j] else lim.max_position[j]
+            raise InvalidRequest(f"waypoint {i} joint {j}: position {x} is outside the limits "
+                                 f"[{lim.min_position[j]}, {lim.max_position[j]}]",
+                                 pointer=f"{where}/q/{j}", waypoint=i, joint=j, value=float(x),
+                                 limit=float(limit))
+        limit = lim.min_velocity[j] if v < 0 else lim.max_velocity[j]
+        raise InvalidRequest(f"waypoint {i} joint {j}: velocity {v} is outside the limits "
+                             f"[{lim.min_velocity[j]}, {lim.max_velocity[j]}]",
+                             pointer=f"{where}/qd/{j}", waypoint=i, joint=j, value=float(v),
+                             limit=float(limit))
+    x = _braking_position(q, lim)
+    lo, hi = velocity_window(x, lim, forward=True, backward=i > 0)
+    for jj in np.flatnonzero((qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))):
+        j = int(jj)
+        v = float(qd[j])
+        raise InfeasibleProblem(
+            f"waypoint {i} joint {j}: velocity {v} at position {x[j]} cannot be reached or "
+            f"braked within the position limits [{lim.min_position[j]}, "
+            f"{lim.max_position[j]}] (allowed velocity here: [{lo[j]}, {hi[j]}])",
+            pointer=f"{where}/qd/{j}", waypoint=i, joint=j, value=v,
+            limit=float(lo[j] if v < 0 else hi[j]), position=float(x[j]))
+
+
+def check_waypoints(wps: list[Waypoint], lim: Limits) -> None:
+    """Raise the error of the first waypoint that breaks a limit or cannot brake:
+    all waypoints tested at once, that one then alone for its exact error."""
+    q = np.array([w.q for w in wps])
+    qd = np.array([w.qd for w in wps])
+    pos, vel = _outside(q, qd, lim)
+    bad = pos | vel
+    lo, hi = velocity_window(_braking_position(q, lim), lim, forward=True, backward=True)
+    lo[0], hi[0] = velocity_window(_braking_position(q[0], lim), lim, forward=True,
+                                   backward=False)
+    bad |= (qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))
+    rows = np.flatnonzero(bad.any(axis=1))
+    if rows.size:
+        i = int(rows[0])
+        _check_one(wps[i], lim, i)  # raises that waypoint's error
+        raise InvalidRequest(f"waypoint {i} breaks a limit", pointer=f"/waypoints/{i}",
+                             waypoint=i)

@@ -1,0 +1,147 @@
+"""The one planning pipeline: problem -> every method asked -> verify ->
+(dynamics) -> compare -> a typed :class:`PlanResult`.
+
+The switching plan is made first whenever a method asked for uses a reference
+(``Capabilities.uses_reference``: a warm start, the free via values): it is
+cheap. Every ok plan is checked by the independent verifier; with
+``options.dynamics`` each gets Paul's D and E at every segment start and its
+peak torques. A method's failure is its plan's status, never an exception
+(a planner bug is logged and reported as "failed"). Called by the service (in
+the request for switching-only plans, in a job worker otherwise), the CLI, the
+batch runners and the library entry point ``planners.plan``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics import recurrence
+from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
+from planners import jit, methods
+from planners.checks.compare import Comparison, compare
+from planners.checks.torque import TORQUE_FRACTIONS, sampled_torques
+from planners.checks.verify import VerifyReport, verify
+from planners.motion import Plan, PlanTerms, Status
+from planners.problem import PlanOptions, Problem
+
+log = logging.getLogger("phaseplan.pipeline")
+
+
+@dataclass(frozen=True, eq=False)
+class TorqueSummary:
+    """Peak |τ| per joint over ``TORQUE_FRACTIONS`` of every segment, the effort
+    limit and their ratio, (n,) each (N·m or N)."""
+
+    peak: np.ndarray
+    max_effort: np.ndarray
+    ratio: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class MethodResult:
+    """One method's plan with its independent check and torque summary."""
+
+    plan: Plan
+    verification: VerifyReport | None = None
+    torque: TorqueSummary | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class PlanResult:
+    """Every method's result for one problem, compared; ``compute_time`` in s."""
+
+    problem: Problem
+    results: dict[str, MethodResult]
+    comparison: Comparison
+    compute_time: float
+
+    @property
+    def plans(self) -> dict[str, Plan]:
+        return {m: r.plan for m, r in self.results.items()}
+
+    @property
+    def robot(self) -> str:
+        return self.problem.arm.name
+
+    @property
+    def joint_names(self) -> list[str]:
+        return self.problem.arm.joint_names
+
+
+def warm_up() -> str:
+    """Compile or load every compiled kernel of the pipeline's methods and checks;
+    returns ``jit.BACKEND``. Called once per process before the first plan."""
+    methods.get("switching")
+    from planners.checks import deviation  # noqa: F401  (registers its warm-up)
+
+    return jit.warm_up()
+
+
+def run_method(name: str, problem: Problem, context: methods.Context) -> Plan:
+    """One method's plan; a failure becomes a non-ok Plan, never an exception."""
+    start = time.perf_counter()
+    try:
+        return methods.get(name).run(problem, context)
+    except PhaseplanError as exc:
+        status: Status = ("infeasible" if isinstance(exc, InfeasibleProblem)
+                          else "timeout" if isinstance(exc, SolverTimeout) else "failed")
+        return Plan.failed(name, status, f"{exc.code}: {exc}", time.perf_counter() - start)
+    except Exception as exc:  # a planner bug must not take the others down
+        log.exception("planner %s crashed", name)
+        return Plan.failed(name, "failed", f"{type(exc).__name__}: {exc}",
+                           time.perf_counter() - start)
+
+
+def attach_dynamics(problem: Problem, plan: Plan) -> tuple[Plan, TorqueSummary]:
+    """D, E at every segment start (one batched call) and the peak |τ| per joint
+    at ``TORQUE_FRACTIONS`` of every segment, against the problem's max_effort."""
+    d_mat, e_vec = recurrence.terms(problem.arm, plan.q, plan.qd)
+    tau = sampled_torques(problem.arm, plan, TORQUE_FRACTIONS)
+    peak = np.max(np.abs(tau), axis=0)
+    effort = problem.limits.max_effort
+    summary = TorqueSummary(peak, effort, peak / effort)
+    return plan.with_terms(PlanTerms(np.asarray(d_mat), np.asarray(e_vec))), summary
+
+
+def _plans(problem: Problem, names: tuple[str, ...], options: PlanOptions) -> dict[str, Plan]:
+    """Each method's plan, the switching plan first when another uses it."""
+    plans: dict[str, Plan] = {}
+    reference: Plan | None = None
+    if "switching" in names or any(methods.get(m).capabilities.uses_reference for m in names):
+        first = run_method("switching", problem, methods.Context(
+            options.allowed_planning_time, None, options))
+        reference = first if first.ok else None
+        if "switching" in names:
+            plans["switching"] = first
+    for m in names:
+        if m != "switching":
+            plans[m] = run_method(m, problem, methods.Context(
+                options.allowed_planning_time, reference, options))
+    return plans
+
+
+def run(problem: Problem, names: Sequence[str] = ("switching",),
+        options: PlanOptions | None = None) -> PlanResult:
+    """Plan ``problem`` with every method in ``names`` (validated: InvalidRequest
+    for an unknown or repeated one), verify and compare the plans."""
+    start = time.perf_counter()
+    opts = options if options is not None else PlanOptions()
+    asked = methods.check(names)
+    results: dict[str, MethodResult] = {}
+    reports: dict[str, VerifyReport] = {}
+    for m, p in _plans(problem, asked, opts).items():
+        if not (p.ok and p.segment_count):
+            results[m] = MethodResult(p)
+            continue
+        reports[m] = verify(p, problem)
+        torque = None
+        if opts.dynamics:
+            p, torque = attach_dynamics(problem, p)
+        results[m] = MethodResult(p, reports[m], torque)
+    comparison = compare({m: r.plan for m, r in results.items()}, problem, reports)
+    return PlanResult(problem, results, comparison, time.perf_counter() - start)
