@@ -117,16 +117,17 @@ def _split(problems: list[pb.Problem], total_s: float) -> str:
     the rest is the plan's median less the two parts."""
     parts: dict[str, list[float]] = {"freevia.choose": [], "segments.plan_arrays": []}
     for prob in problems:
-        q, v, _ = freevia.choose(prob)
-        vmin, vmax, amin, amax = switching._limit_arrays(prob.limits)
-        parts["freevia.choose"].append(_timed_us(partial(freevia.choose, prob)))
+        acc = freevia.kinematic_bounds(prob)
+        q, v, _ = freevia.choose(prob, acc)
+        lim = prob.limits
+        parts["freevia.choose"].append(_timed_us(partial(freevia.choose, prob, acc)))
         parts["segments.plan_arrays"].append(_timed_us(partial(
-            segments.plan_arrays, q, v, vmin, vmax, amin, amax,
+            segments.plan_arrays, q, v, lim.min_velocity, lim.max_velocity, acc[0], acc[1],
             switching.DEVIATION_SAMPLES)))
     med = {k: float(np.median(v)) for k, v in parts.items()}
     rest = total_s * 1e6 - sum(med.values())
     return (", ".join(f"{k} {v:.1f} µs" for k, v in med.items())
-            + f", the rest {rest:.1f} µs (Python: Segment objects, the Plan)")
+            + f", the rest {rest:.1f} µs (Python: the Plan and its info)")
 
 
 def _timed_us(fn: Callable[[], object], repeat: int = 300) -> float:

@@ -122,7 +122,7 @@ def test_choose_reports_exact_durations() -> None:
     info['stop_duration'] the numpy stop-at-every-via duration."""
     for k in range(40):
         prob, req = _random_problem(np.random.default_rng([4343, k]))
-        q, v, info = freevia.choose(prob)
+        q, v, info = freevia.choose(prob, freevia.kinematic_bounds(prob))
         if not info["free_velocities"] + info["free_positions"]:
             continue
         d = float(_durations(q, v, prob.limits).sum())
@@ -133,8 +133,7 @@ def test_choose_reports_exact_durations() -> None:
 
 
 def _bounds(lim: pb.Limits) -> np.ndarray:
-    return np.stack((lim.min_position, lim.max_position, lim.min_velocity, lim.max_velocity,
-                     lim.min_acceleration, lim.max_acceleration))
+    return np.stack((lim.min_position, lim.max_position, lim.min_velocity, lim.max_velocity))
 
 
 def _exhaustive(X: np.ndarray, V: np.ndarray, count: np.ndarray, lim: pb.Limits) -> float:
@@ -190,17 +189,19 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
         q = np.stack([w.q for w in prob.waypoints])
         v = np.stack([w.qd for w in prob.waypoints])
         fq, fv = np.isnan(q), np.isnan(v)
-        q0 = freevia._initial_positions(q, v, fq, lim)
+        acc = freevia.kinematic_bounds(prob)
+        q0 = freevia._initial_positions(q, v, fq, lim, acc)
         v0 = np.where(fv, 0.0, v)
         widths = np.array(freevia.WIDTHS)
-        X, V, count = candidates(q0, v0, fq, fv, _bounds(lim), widths[0], freevia.CANDIDATES)
+        X, V, count = candidates(q0, v0, fq, fv, _bounds(lim), acc, widths[0],
+                                 freevia.CANDIDATES)
         best = _exhaustive(X, V, count, lim)
         search = Search(1, freevia.CANDIDATES, widths, np.array(freevia.EXCHANGE),
                         freevia.SWEEPS, np.array(freevia.RAISE), 0, True,
                         np.array(freevia.LOWER))
-        q1, v1, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), search)
+        q1, v1, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), acc, search)
         got = float(_durations(q1, v1, lim).sum())
-        full = freevia.choose(prob)[2]["duration"]  # the default: levels, fewer moves
+        full = freevia.choose(prob, acc)[2]["duration"]  # the default: levels, fewer moves
         rows_default.append(full / best - 1)
         wps = [{"q": w.q.tolist(), "qd": w.qd.tolist()} for w in prob.waypoints]
         rows.append((got / best - 1, k, wps))
@@ -279,7 +280,7 @@ from planners import jit, request
 from planners.switching import freevia
 p = request.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
              {"q": [0.5, 0.2, -0.3, 0.1, 0.0, 0.4], "qd": [0.1, 0, 0, 0, 0, 0]}])
-q, v, info = freevia.choose(p)
+q, v, info = freevia.choose(p, freevia.kinematic_bounds(p))
 print(json.dumps({"backend": jit.BACKEND, "q": q.tolist(), "v": v.tolist()}))
 """
 

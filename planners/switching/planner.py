@@ -36,22 +36,13 @@ import numpy as np
 
 from planners import jit
 from planners.motion import Plan
-from planners.problem import Limits, Problem
+from planners.problem import Problem
 from planners.switching import freevia, segments
 
 #: Switching times closer than this (relative to the segment duration) merge.
 MERGE_TOL = segments.MERGE_TOL
 #: Samples per waypoint segment for ``info["path_deviation"]``.
 DEVIATION_SAMPLES = 16
-
-
-def _limit_arrays(lim: Limits) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(vmin, vmax, amin, amax) (n,) as contiguous float64 (what the kernels
-    are compiled for; no copy when they already are)."""
-    return (np.ascontiguousarray(lim.min_velocity, dtype=np.float64),
-            np.ascontiguousarray(lim.max_velocity, dtype=np.float64),
-            np.ascontiguousarray(lim.min_acceleration, dtype=np.float64),
-            np.ascontiguousarray(lim.max_acceleration, dtype=np.float64))
 
 
 def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
@@ -68,12 +59,31 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     A validated problem always has a plan; anything else is reported as
     status "failed" with the reason, never raised."""
     start = time.perf_counter()
+    acc = freevia.kinematic_bounds(problem)
     try:
-        q, v, search = freevia.choose(problem, levels=levels)
-        q = np.ascontiguousarray(q, dtype=np.float64)
-        v = np.ascontiguousarray(v, dtype=np.float64)
+        q, v, search = freevia.choose(problem, acc, levels=levels)
+    except (ArithmeticError, ValueError) as exc:
+        return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
+                           time.perf_counter() - start)
+    info: dict[str, object] = {"search": search}
+    if problem.torque_limits:
+        info["note"] = "torque limits are not enforced by the switching planner"
+    return assemble(problem, q, v, acc, start, info)
+
+
+def assemble(problem: Problem, q: np.ndarray, v: np.ndarray, acc: np.ndarray, start: float,
+             info: dict[str, object]) -> Plan:
+    """The plan through the waypoint states q, v (W, n) (free components chosen)
+    under the acceleration bounds ``acc`` (2, K, n) of every segment: one compiled
+    call (``segments.plan_arrays``). ``start``: the perf_counter of the request
+    (for compute_time); ``info`` gains ``path_deviation``."""
+    lim = problem.limits
+    try:
         durations, td, states, times, worst, rel = segments.plan_arrays(
-            q, v, *_limit_arrays(problem.limits), DEVIATION_SAMPLES)
+            np.ascontiguousarray(q, dtype=np.float64), np.ascontiguousarray(v, dtype=np.float64),
+            np.ascontiguousarray(lim.min_velocity, dtype=np.float64),
+            np.ascontiguousarray(lim.max_velocity, dtype=np.float64),
+            np.ascontiguousarray(acc[0]), np.ascontiguousarray(acc[1]), DEVIATION_SAMPLES)
         if not all(math.isfinite(T) for T in durations.tolist()):
             raise FloatingPointError(f"non-finite segment durations {durations.tolist()}")
     except (ArithmeticError, ValueError) as exc:
@@ -82,10 +92,7 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     if td.shape[1] == 0:  # every waypoint equal and at rest: one empty segment
         td = np.zeros((2, 1))
         states = np.stack([q[:1], v[:1], np.zeros((1, q.shape[1]))])
-    info: dict[str, object] = {"search": search,
-                               "path_deviation": {"max": worst, "relative": rel}}
-    if problem.torque_limits:
-        info["note"] = "torque limits are not enforced by the switching planner"
+    info["path_deviation"] = {"max": worst, "relative": rel}
     return Plan.from_arrays("switching", "ok", td[0], td[1], states[0], states[1], states[2],
                             times, time.perf_counter() - start, "", info)
 

@@ -151,7 +151,8 @@ def plan_arrays(q: np.ndarray, v: np.ndarray, vmin: np.ndarray, vmax: np.ndarray
                 amin: np.ndarray, amax: np.ndarray, samples: int
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, float]:
     """Everything of ``switching.plan`` after the via choice in one call, through
-    waypoint states q, v (W, n): (durations (K,), segment starts and
+    waypoint states q, v (W, n) with velocity limits (n,) and acceleration limits
+    per waypoint segment (K, n): (durations (K,), segment starts and
     durations (2, S), segment q, qd, qdd (3, S, n), waypoint times (W,), path
     deviation max and relative). Few arrays: each one returned costs a box."""
     T, prof = synchronize_arrays(q[:-1], v[:-1], q[1:], v[1:], vmin, vmax, amin, amax)

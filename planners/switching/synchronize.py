@@ -64,8 +64,14 @@ def _lead(t_min: np.ndarray) -> int:
 def follow_lead_row(prof: np.ndarray, k: int, t_min: np.ndarray, q0: np.ndarray,
                     v0: np.ndarray, q1: np.ndarray, v1: np.ndarray, vmin: np.ndarray,
                     vmax: np.ndarray, amin: np.ndarray, amax: np.ndarray) -> None:
-    """``switching.follow_lead`` on segment k of ``prof`` (6, K, n), in place;
-    states (n,) of that segment, limits (n,)."""
+    """Where a joint's boundary velocities are proportional to its displacement with
+    the ratio of the segment's critical joint (rest to rest, say), give it the
+    critical joint's profile scaled by D_j / D_lead: the same switching times,
+    exactly on the straight joint-space line; only where the lead moves
+    monotonically and the scaled velocity and accelerations respect the joint's own
+    limits. Segment k of ``prof`` (6, K, n), in place; states (n,) of that segment,
+    limits (n,) (accelerations: this segment's). The numpy statement is the test
+    oracle ``tests/reference/switching.py``."""
     lead = _lead(t_min)
     d_lead = q1[lead] - q0[lead]
     a1, a3, vc = prof[A1, k, lead], prof[A3, k, lead], prof[VC, k, lead]
@@ -91,7 +97,8 @@ def synchronize_arrays(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.nd
                        vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
                        amax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Common durations T (K,) s and profiles (6, K, n) for K segments from
-    states (q0, v0) to (q1, v1), (K, n) each; limits (n,)."""
+    states (q0, v0) to (q1, v1), (K, n) each; velocity limits (n,), acceleration
+    limits per segment (K, n)."""
     K, n = q0.shape
     T = np.empty(K)
     prof = np.empty((6, K, n))
@@ -99,13 +106,14 @@ def synchronize_arrays(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.nd
     for k in range(K):
         for j in range(n):
             t_min[j], lo[j], hi[j] = min_time_gap(q0[k, j], v0[k, j], q1[k, j], v1[k, j],
-                                                   vmin[j], vmax[j], amin[j], amax[j])
+                                                   vmin[j], vmax[j], amin[k, j], amax[k, j])
         Tk = common_duration(t_min, lo, hi)
         T[k] = Tk
         for j in range(n):
             p = profile(Tk, q0[k, j], v0[k, j], q1[k, j], v1[k, j], vmin[j], vmax[j],
-                         amin[j], amax[j])
+                         amin[k, j], amax[k, j])
             for i in range(6):
                 prof[i, k, j] = p[i]
-        follow_lead_row(prof, k, t_min, q0[k], v0[k], q1[k], v1[k], vmin, vmax, amin, amax)
+        follow_lead_row(prof, k, t_min, q0[k], v0[k], q1[k], v1[k], vmin, vmax, amin[k],
+                        amax[k])
     return T, prof

@@ -10,7 +10,7 @@ import numpy as np
 from planners.problem import Limits
 from planners.switching import segments
 from planners.switching import synchronize as sync
-from planners.switching.planner import DEVIATION_SAMPLES, _limit_arrays
+from planners.switching.planner import DEVIATION_SAMPLES
 from tests.reference import phase
 
 
@@ -20,7 +20,11 @@ def synchronize(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
     between states (K, n) (compiled: ``sync.synchronize_arrays``)."""
     a, b, c, d = (np.ascontiguousarray(x, dtype=np.float64)
                   for x in np.broadcast_arrays(q0, v0, q1, v1))
-    T, prof = sync.synchronize_arrays(a, b, c, d, *_limit_arrays(lim))
+    K = a.shape[0]
+    tile = [np.ascontiguousarray(np.tile(x, (K, 1)), dtype=np.float64)
+            for x in (lim.min_acceleration, lim.max_acceleration)]
+    T, prof = sync.synchronize_arrays(a, b, c, d, np.ascontiguousarray(lim.min_velocity),
+                                      np.ascontiguousarray(lim.max_velocity), *tile)
     return T, phase.Profile(*prof)
 
 

@@ -79,17 +79,26 @@ LOWER_MOVE: bool | None = None
 EXCHANGE = (1.02, 1.05, 1.1)
 
 
-def choose(problem: Problem, levels: int = LEVELS,
+def kinematic_bounds(problem: Problem) -> np.ndarray:
+    """The acceleration bounds (2, K, n) of every segment from the problem's limits."""
+    K = len(problem.waypoints) - 1
+    lim = problem.limits
+    return np.ascontiguousarray(np.stack((np.tile(lim.min_acceleration, (K, 1)),
+                                          np.tile(lim.max_acceleration, (K, 1)))))
+
+
+def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
            m: int = CANDIDATES) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
-    """Waypoint positions and velocities (W, n), free components chosen, and
-    facts about the search: levels, sweeps, free_velocities, free_positions,
-    and with free components stop_duration (s, stopping at every via with the
-    start positions) and duration (s, the result)."""
+    """Waypoint positions and velocities (W, n), free components chosen under the
+    acceleration bounds ``acc`` (2, K, n) of every segment (min, max), and facts
+    about the search: levels, sweeps, free_velocities, free_positions, and with free
+    components stop_duration (s, stopping at every via with the start positions) and
+    duration (s, the result)."""
     lim = problem.limits
     q = np.stack([w.q for w in problem.waypoints])
     v = np.stack([w.qd for w in problem.waypoints])
     free_q, free_v = np.isnan(q), np.isnan(v)
-    q = _initial_positions(q, v, free_q, lim)
+    q = _initial_positions(q, v, free_q, lim, acc)
     v = np.where(free_v, 0.0, v)
     info: dict[str, Any] = {"levels": 0, "sweeps": 0, "free_velocities": int(free_v.sum()),
                             "free_positions": int(free_q.sum())}
@@ -99,20 +108,22 @@ def choose(problem: Problem, levels: int = LEVELS,
     second = bool(np.any(free_q)) if SECOND_START is None else SECOND_START
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
-                       lim.max_velocity, lim.min_acceleration, lim.max_acceleration))
+                       lim.max_velocity))
     search = descend.Search(levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
                             np.array(RAISE), RAISE_FROM, second,
                             np.array(LOWER if lower else (), dtype=float))
-    q, v, seg, sweeps, stop = descend.run_levels(q, v, free_q, free_v, bounds, search)
+    q, v, seg, sweeps, stop = descend.run_levels(q, v, free_q, free_v, bounds,
+                                                 np.ascontiguousarray(acc, dtype=float), search)
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
                 duration=float(seg.sum()))
     return q, v, info
 
 
-def _initial_positions(q: np.ndarray, v: np.ndarray, free_q: np.ndarray,
-                       lim: Limits) -> np.ndarray:
+def _initial_positions(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, lim: Limits,
+                       acc: np.ndarray) -> np.ndarray:
     """Free positions: linear in the waypoint index between given ones, then
-    moved into the range where the given velocity (if any) can be braked."""
+    moved into the range where the given velocity (if any) can be braked (with
+    the outgoing segment's accelerations)."""
     if not free_q.any():
         return q
     q = q.copy()
@@ -121,8 +132,9 @@ def _initial_positions(q: np.ndarray, v: np.ndarray, free_q: np.ndarray,
         known = ~free_q[:, j]
         q[~known, j] = np.interp(idx[~known], idx[known], q[known, j])
     vv = np.where(np.isnan(v), 0.0, v)
-    lo = lim.min_position + vv * vv / (2.0 * lim.max_acceleration)
-    hi = lim.max_position + vv * vv / (2.0 * lim.min_acceleration)
+    out = np.minimum(np.arange(q.shape[0]), acc.shape[1] - 1)  # each waypoint's outgoing
+    lo = lim.min_position + vv * vv / (2.0 * acc[1, out])
+    hi = lim.max_position + vv * vv / (2.0 * acc[0, out])
     return np.where(free_q, np.clip(q, lo, np.maximum(lo, hi)), q)
 
 
@@ -135,4 +147,5 @@ def warm_up() -> None:
 
     waypoints: list[dict[str, Any]] = [{"q": [0.0] * 6}, {"q": [0.3, None, 0.1, 0.0, 0.2, None]},
                                        {"q": [0.5, 0.2, -0.3, 0.1, 0.0, 0.4]}]
-    choose(build(robots.get("puma560"), waypoints))
+    prob = build(robots.get("puma560"), waypoints)
+    choose(prob, kinematic_bounds(prob))

@@ -274,7 +274,8 @@ def read_back(G: Graph, tau: np.ndarray, q: np.ndarray, V: np.ndarray) -> np.nda
 
 @njit
 def _lifted_states(G: Graph, tau: np.ndarray, X: np.ndarray, V: np.ndarray, pick: np.ndarray,
-                   lim: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                   lim: np.ndarray, acc: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, v, seg): the states of the chain pick with durations tau, segments
     shorter than LIFT lifted to it, and their exact durations. Where a lifted
     segment's states lie on a full-acceleration ramp of some joint, rounding
@@ -283,16 +284,16 @@ def _lifted_states(G: Graph, tau: np.ndarray, X: np.ndarray, V: np.ndarray, pick
     shortest result kept."""
     count, span = G[2], G[3]
     lift = LIFT
-    q, v = states(count, span, np.maximum(tau, lift), X, V, pick, lim)
-    seg = segment_times(q, v, lim)
+    q, v = states(count, span, np.maximum(tau, lift), X, V, pick, lim, acc)
+    seg = segment_times(q, v, lim, acc)
     if tau.min() >= LIFT:
         return q, v, seg
     for _ in range(2):
         if seg.sum() <= np.maximum(tau, lift).sum() * (1.0 + 1e-9):
             break
         lift *= 10.0
-        q2, v2 = states(count, span, np.maximum(tau, lift), X, V, pick, lim)
-        seg2 = segment_times(q2, v2, lim)
+        q2, v2 = states(count, span, np.maximum(tau, lift), X, V, pick, lim, acc)
+        seg2 = segment_times(q2, v2, lim, acc)
         if seg2.sum() < seg.sum():
             q, v, seg = q2, v2, seg2
     return q, v, seg
@@ -318,19 +319,20 @@ class Search(NamedTuple):
 
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
-               lim: np.ndarray, s: Search) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
+               lim: np.ndarray, acc: np.ndarray, s: Search
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
     """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after
     ``s.levels`` levels from the given ones (free components already at a
     start value), and their exact segment durations (K,) (s)."""
     q, v = q.copy(), v.copy()
-    seg = segment_times(q, v, lim)
+    seg = segment_times(q, v, lim, acc)
     stop = seg.sum()
     total = 0
     for level in range(s.levels):
-        X, V, count = candidates(q, v, free_q, free_v, lim, s.widths[level % len(s.widths)],
-                                 s.candidates)
+        X, V, count = candidates(q, v, free_q, free_v, lim, acc,
+                                 s.widths[level % len(s.widths)], s.candidates)
         span = spans(count)
-        M, gapped = tables(X, V, count, span, lim)
+        M, gapped = tables(X, V, count, span, lim, acc)
         G = (M, gapped, count, span)
         tau = seg.copy()
         raise_by = s.raise_by if level >= s.raise_from else s.raise_by[:0]
@@ -341,7 +343,8 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
             total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by)
             if alt.sum() < tau.sum():
                 tau = alt
-        q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim)
+        q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim,
+                                                  acc)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new
     return q, v, seg, total, stop

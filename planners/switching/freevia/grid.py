@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from planners.jit import njit
-from planners.switching.freevia.search import edge_duration
+from planners.switching.freevia.search import edge_acc, edge_duration
 from planners.switching.profile import min_time_gap, profile
 
 #: Acceleration scale of the profiles through ignored vias, where their duration allows.
@@ -35,13 +35,18 @@ SOFT = 1.0 - 1e-6
 
 
 @njit
-def window(x: float, xlo: float, xhi: float, vmin: float, vmax: float, amin: float,
-           amax: float) -> tuple[float, float]:
-    """(lo, hi) velocity allowed at position x: ``problem.velocity_window`` for one joint."""
-    up = max(xhi - x, 0.0)
-    down = max(x - xlo, 0.0)
-    hi = min(min(vmax, math.sqrt(-2.0 * amin * up)), math.sqrt(2.0 * amax * down))
-    lo = max(max(vmin, -math.sqrt(2.0 * amax * down)), -math.sqrt(-2.0 * amin * up))
+def window(x: float, lim: np.ndarray, acc: np.ndarray, w: int, j: int) -> tuple[float, float]:
+    """(lo, hi) velocity allowed for joint j at position x at waypoint w:
+    ``problem.velocity_window`` with the outgoing segment's accelerations for the
+    forward braking and the incoming segment's for the backward one."""
+    K = acc.shape[1]
+    f, b = min(w, K - 1), max(w - 1, 0)
+    up = max(lim[1, j] - x, 0.0)
+    down = max(x - lim[0, j], 0.0)
+    hi = min(min(lim[3, j], math.sqrt(-2.0 * acc[0, f, j] * up)),
+             math.sqrt(2.0 * acc[1, b, j] * down))
+    lo = max(max(lim[2, j], -math.sqrt(2.0 * acc[1, f, j] * down)),
+             -math.sqrt(-2.0 * acc[0, b, j] * up))
     return lo, max(lo, hi)
 
 
@@ -91,9 +96,9 @@ def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
 
 @njit
 def _velocity_only(X: np.ndarray, V: np.ndarray, w: int, j: int, m: int, width: float,
-                   lim: np.ndarray) -> None:
+                   lim: np.ndarray, acc: np.ndarray) -> None:
     x = X[w, 0, j]
-    lo, hi = window(x, lim[0, j], lim[1, j], lim[2, j], lim[3, j], lim[4, j], lim[5, j])
+    lo, hi = window(x, lim, acc, w, j)
     vk = min(max(V[w, 0, j], lo), hi)
     V[w, 1, j] = min(max(0.0, lo), hi)
     for i in range(2, m):
@@ -104,11 +109,11 @@ def _velocity_only(X: np.ndarray, V: np.ndarray, w: int, j: int, m: int, width: 
 
 @njit
 def _position_only(q: np.ndarray, X: np.ndarray, V: np.ndarray, w: int, j: int, m: int,
-                   width: float, lim: np.ndarray) -> None:
+                   width: float, lim: np.ndarray, acc: np.ndarray) -> None:
     vk = V[w, 0, j]
-    # where velocity vk can brake inside the position limits
-    lo = lim[0, j] + vk * vk / (2.0 * lim[5, j])
-    hi = max(lo, lim[1, j] + vk * vk / (2.0 * lim[4, j]))
+    # where velocity vk can brake inside the position limits (the outgoing segment's)
+    lo = lim[0, j] + vk * vk / (2.0 * acc[1, w, j])
+    hi = max(lo, lim[1, j] + vk * vk / (2.0 * acc[0, w, j]))
     xk = X[w, 0, j]
     X[w, 1, j] = min(max(q[w - 1, j], lo), hi)
     X[w, 2, j] = min(max(q[w + 1, j], lo), hi)
@@ -120,11 +125,11 @@ def _position_only(q: np.ndarray, X: np.ndarray, V: np.ndarray, w: int, j: int, 
 
 @njit
 def candidates(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
-               lim: np.ndarray, width: float,
+               lim: np.ndarray, acc: np.ndarray, width: float,
                m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(X, V, count): candidate positions and velocities (W, m, n) around the
-    current waypoint states q, v (W, n); lim (6, n) = position, velocity,
-    acceleration bounds (min, max)."""
+    current waypoint states q, v (W, n); lim (4, n) = position and velocity
+    bounds (min, max), acc (2, K, n) the acceleration bounds of every segment."""
     W, n = q.shape
     X = np.empty((W, m, n))
     V = np.empty((W, m, n))
@@ -139,9 +144,9 @@ def candidates(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
                 count[w, j] = 0  # the joint ignores the via
                 continue
             if free_v[w, j]:
-                _velocity_only(X, V, w, j, m, width, lim)
+                _velocity_only(X, V, w, j, m, width, lim, acc)
             elif free_q[w, j]:
-                _position_only(q, X, V, w, j, m, width, lim)
+                _position_only(q, X, V, w, j, m, width, lim, acc)
             else:
                 continue
             count[w, j] = m
@@ -150,7 +155,8 @@ def candidates(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
 
 @njit
 def states(count: np.ndarray, span: np.ndarray, tau: np.ndarray, X: np.ndarray,
-           V: np.ndarray, pick: np.ndarray, lim: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+           V: np.ndarray, pick: np.ndarray, lim: np.ndarray,
+           acc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Waypoint states (W, n) of the chain of candidates pick (W, n) with
     segment durations tau (K,); at a via a joint ignores (count 0, span as
     in ``freevia.search``), the state its edge's profile passes there
@@ -164,12 +170,11 @@ def states(count: np.ndarray, span: np.ndarray, tau: np.ndarray, X: np.ndarray,
         for j in range(n):
             if count[w, j] == 0:
                 s, e = span[0, w, j], span[1, w, j]
+                amin, amax = edge_acc(acc, s, e, j)
                 x, vv = passing(q[s, j], v[s, j], q[e, j], v[e, j], edge_duration(tau, s, w),
-                                edge_duration(tau, w, e), lim[2, j], lim[3, j], lim[4, j],
-                                lim[5, j])
+                                edge_duration(tau, w, e), lim[2, j], lim[3, j], amin, amax)
                 q[w, j] = min(max(x, lim[0, j]), lim[1, j])
-                lo, hi = window(q[w, j], lim[0, j], lim[1, j], lim[2, j], lim[3, j],
-                                lim[4, j], lim[5, j])
+                lo, hi = window(q[w, j], lim, acc, w, j)
                 v[w, j] = min(max(vv, lo), hi)
     return q, v
 

@@ -34,24 +34,37 @@ from planners.switching.synchronize import common_duration
 
 
 @njit
-def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray) -> np.ndarray:
+def edge_acc(acc: np.ndarray, s: int, e: int, j: int) -> tuple[float, float]:
+    """(amin, amax) of joint j on an edge over the segments s..e-1: the tightest
+    (acc (2, K, n): per-segment acceleration bounds)."""
+    lo, hi = acc[0, s, j], acc[1, s, j]
+    for k in range(s + 1, e):
+        lo = max(lo, acc[0, k, j])
+        hi = min(hi, acc[1, k, j])
+    return lo, hi
+
+
+@njit
+def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray, acc: np.ndarray) -> np.ndarray:
     """Exact synchronized duration (K,) of every segment between the states
     q, v (W, n): the least T >= every t_min outside every gap
-    (``phase.common_duration``); lim (6, n) as in ``freevia.grid``."""
+    (``synchronize.common_duration``); lim (4, n), acc (2, K, n) as in
+    ``freevia.grid``."""
     W, n = q.shape
     out = np.empty(W - 1)
     t_min, lo, hi = np.empty(n), np.empty(n), np.empty(n)
     for k in range(W - 1):
         for j in range(n):
             t_min[j], lo[j], hi[j] = min_time_gap(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
-                                                   lim[2, j], lim[3, j], lim[4, j], lim[5, j])
+                                                  lim[2, j], lim[3, j], acc[0, k, j],
+                                                  acc[1, k, j])
         out[k] = common_duration(t_min, lo, hi)
     return out
 
 
 @njit
 def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
-           lim: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+           lim: np.ndarray, acc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(M, gapped): M (3, K, n, m, m) t_min, gap_lo, gap_hi of every candidate
     edge (entries beyond ``count`` are not filled), gapped (K, n) whether
     joint j's edge from waypoint s has a gap for some pair."""
@@ -61,11 +74,11 @@ def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
     for k in range(W - 1):
         for j in range(n):
             e = span[1, k + 1, j]
+            amin, amax = edge_acc(acc, k, e, j)
             for a in range(count[k, j]):
                 for b in range(count[e, j]):
                     t, lo, hi = min_time_gap(X[k, a, j], V[k, a, j], X[e, b, j],
-                                              V[e, b, j], lim[2, j], lim[3, j],
-                                              lim[4, j], lim[5, j])
+                                             V[e, b, j], lim[2, j], lim[3, j], amin, amax)
                     M[0, k, j, a, b], M[1, k, j, a, b], M[2, k, j, a, b] = t, lo, hi
                     gapped[k, j] |= hi > lo
     return M, gapped
