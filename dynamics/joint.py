@@ -51,15 +51,34 @@ def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
+#: The robot's own limits: a plan request may tighten them, never widen them.
+HARD_LIMITS: tuple[str, ...] = ("min_position", "max_position", "max_velocity", "max_effort")
+#: Planning parameters, not properties of the robot (URDF carries none): a plan
+#: request may set them freely.
+SOFT_LIMITS: tuple[str, ...] = ("max_acceleration",)
+
+
 @dataclass(frozen=True)
 class JointLimits:
-    """Per-joint bounds (rad or m, /s, /s², N·m or N)."""
+    """Per-joint bounds (rad or m, /s, /s², N·m or N).
+
+    ``continuous``: a revolute joint without position limits (URDF
+    ``continuous``); ``min_position``/``max_position`` are then a finite box
+    chosen by phaseplan, not limits of the robot, so they are not hard."""
 
     min_position: float
     max_position: float
     max_velocity: float
     max_acceleration: float
     max_effort: float
+    continuous: bool = False
+
+    def hard(self) -> dict[str, bool]:
+        """Which limits are the robot's (hard: a request may only tighten them) and
+        which are planning parameters (soft): ``{position, velocity, acceleration,
+        effort}``. Position is soft only for a continuous joint."""
+        return {"position": not self.continuous, "velocity": True, "acceleration": False,
+                "effort": True}
 
     def validate(self, where: str) -> None:
         for fld in ("min_position", "max_position", "max_velocity", "max_acceleration",

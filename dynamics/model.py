@@ -21,9 +21,20 @@ import numpy as np
 
 from dynamics.body import Body
 from dynamics.errors import InvalidModel
-from dynamics.joint import JOINT_KINDS, Drive, Joint, JointKind, JointLimits, finite, skew
+from dynamics.joint import (
+    HARD_LIMITS,
+    JOINT_KINDS,
+    SOFT_LIMITS,
+    Drive,
+    Joint,
+    JointKind,
+    JointLimits,
+    finite,
+    skew,
+)
 
-__all__ = ["JOINT_KINDS", "Arm", "Body", "Drive", "Joint", "JointKind", "JointLimits", "skew"]
+__all__ = ["HARD_LIMITS", "JOINT_KINDS", "SOFT_LIMITS", "Arm", "Body", "Drive", "Joint",
+           "JointKind", "JointLimits", "skew"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,7 +142,8 @@ class Arm:
 
 def _content_hash(arm: Arm) -> str:
     """24 hex digits of sha256 over the arm's joints (name, kind, placement, axis,
-    after, limits, drive), links (mass, com, inertia), gravity, base and tool."""
+    after, limits with the continuous flag, drive), links (mass, com, inertia),
+    gravity, base and tool."""
     h = hashlib.sha256(b"arm-v1")
 
     def put(*arrays: object) -> None:
@@ -143,7 +155,7 @@ def _content_hash(arm: Arm) -> str:
         lim, drv = j.limits, j.drive
         put(j.placement, j.axis, j.after,
             [lim.min_position, lim.max_position, lim.max_velocity, lim.max_acceleration,
-             lim.max_effort],
+             lim.max_effort, float(lim.continuous)],
             [drv.motor_inertia, drv.gear_ratio, drv.viscous, drv.coulomb_positive,
              drv.coulomb_negative])
     for b in arm.bodies:

@@ -129,12 +129,12 @@ EXTERNAL = ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY e SYSTEM "file:///etc/pa
     (EXTERNAL, "/urdf", "rejected"),
     ("<robot><link", "/urdf", "well-formed"),
     ("<robut/>", "/urdf", "<robot>"),
-    (planar_urdf(_joint("j3", "l1", "side", "revolute") + _link("side")), "/urdf/joints/",
+    (planar_urdf(_joint("j3", "l1", "side", "revolute") + _link("side")), "/tool_link",
      "serial"),
     (planar_urdf(_joint("f", "l2", "x", "floating") + _link("x")), "/urdf/joints/f/type",
      "floating"),
     (planar_urdf(_joint("p", "l2", "x", "planar") + _link("x")), "/urdf/joints/p/type", "planar"),
-    (planar_urdf(_joint("j9", "base", "l2")), "/urdf/joints/j9", "two parent"),
+    (planar_urdf(_joint("j9", "base", "l2")), "/urdf/joints/j9", "kinematic loop"),
     (planar_urdf(_joint("j9", "base", "nowhere")), "/urdf/joints/j9/child", "unknown"),
     (planar_urdf(_link("orphan")), "/urdf/links", "root"),
     (planar_urdf().replace('<mass value="2.0"/>', '<mass value="-2"/>'), "/urdf/links/l1/mass",
@@ -159,7 +159,7 @@ def test_oversize_urdf_and_unknown_tool_link() -> None:
     assert err.value.values["limit"] == 1000
     with pytest.raises(InvalidModel, match="tool link") as err:
         urdf.arm_from_urdf_string("x", planar_urdf(), tool_link="nope")
-    assert err.value.pointer == "/urdf/tool_link"
+    assert err.value.pointer == "/tool_link"
 
 
 def test_continuous_joint_gets_finite_box() -> None:

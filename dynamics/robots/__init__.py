@@ -2,16 +2,21 @@
 
 ``get(name)`` returns an immutable :class:`~dynamics.model.Arm`; built-in arms
 are built once and cached. ``register(arm)`` adds a user-defined arm (from a
-DH table or URDF) under its name.
+DH table or URDF) under its name for library users; the service does not use
+it (it resolves stored robots by content hash, ``service.userarms``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
+from typing import TYPE_CHECKING
 
 from dynamics.errors import InvalidRequest, UnknownRobot
 from dynamics.model import Arm
+
+if TYPE_CHECKING:
+    from dynamics.robots.urdf_chain import Chain
 
 _BUILTIN: dict[str, Callable[[], Arm]] = {}
 _USER: dict[str, Arm] = {}
@@ -36,6 +41,26 @@ def _builtin_builders() -> dict[str, Callable[[], Arm]]:
 @cache
 def _build(name: str) -> Arm:
     return _builtin_builders()[name]()
+
+
+def builtin_names() -> list[str]:
+    """Names of the built-in arms."""
+    return list(_builtin_builders())
+
+
+def builtin_named_like(name: str) -> str | None:
+    """The built-in name equal to ``name`` ignoring case (reserved), else None."""
+    return next((b for b in _builtin_builders() if b.lower() == name.lower()), None)
+
+
+def builtin_chain(name: str) -> Chain | None:
+    """The URDF chain (base link, tool link, locked joints) of a built-in URDF arm;
+    None for the DH arms."""
+    if name not in ("ur5", "panda") or name not in _builtin_builders():
+        return None
+    from dynamics.robots import urdf
+
+    return urdf.builtin(name)[1]
 
 
 def names() -> list[str]:

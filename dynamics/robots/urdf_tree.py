@@ -1,4 +1,4 @@
-"""URDF documents read safely: elements to numbers, and the link/joint tree.
+"""URDF documents read safely (``parse``): elements to numbers, and the link/joint tree.
 
 Used by :mod:`dynamics.robots.urdf` (see there for how the tree becomes an
 arm). Every problem raises :class:`InvalidModel` with a pointer under
@@ -10,7 +10,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from xml.etree.ElementTree import Element
 
+import defusedxml.ElementTree as SafeET
 import numpy as np
+from defusedxml import DefusedXmlException
 
 from dynamics.errors import InvalidModel
 from dynamics.model import Body, JointLimits
@@ -18,6 +20,7 @@ from dynamics.model import Body, JointLimits
 MOVING = ("revolute", "continuous", "prismatic")
 KINDS = (*MOVING, "fixed")
 PTR = "/urdf"
+CONTINUOUS_BOX = 2 * np.pi  # rad: the finite position box of a continuous joint (soft)
 
 
 def bad(message: str, where: str = "", **values: object) -> InvalidModel:
@@ -83,8 +86,27 @@ def pseudo_inertia(link: Element) -> np.ndarray:
     return body.pseudo_inertia()
 
 
+def parse(text: str | bytes, max_bytes: int = 1_000_000) -> Tree:
+    """The checked link/joint tree of URDF text; raises InvalidModel (pointer
+    ``/urdf``) for oversize input, entities, DTDs, external references and
+    malformed XML (``defusedxml``: nothing is fetched or expanded)."""
+    data = text.encode() if isinstance(text, str) else bytes(text)
+    if len(data) > max_bytes:
+        raise bad(f"URDF is {len(data)} bytes, more than the limit {max_bytes}", "",
+                   size=len(data), limit=max_bytes)
+    try:
+        root = SafeET.fromstring(data, forbid_dtd=True)
+    except DefusedXmlException as exc:
+        raise bad(f"URDF rejected: {type(exc).__name__} (entities, DTDs and external "
+                   "references are not allowed)", "", reason=type(exc).__name__) from None
+    except SafeET.ParseError as exc:
+        raise bad(f"URDF is not well-formed XML: {exc}", "", reason=str(exc)) from None
+    return Tree(root)
+
+
 class Tree:
-    """Links and joints of a URDF document, checked to form a tree."""
+    """Links and joints of a URDF document, checked to form a tree (one root link,
+    one parent joint per link, no kinematic loop)."""
 
     def __init__(self, root: Element) -> None:
         if root.tag != "robot":
@@ -96,18 +118,25 @@ class Tree:
         for j in root.findall("joint"):
             self._add_joint(j)
         roots = [n for n in self.links if n not in self.parent_joint]
+        if not roots:
+            raise bad("kinematic loop: every link has a parent joint (no root link)", "/links")
         if len(roots) != 1:
             raise bad(f"a URDF arm needs exactly one root link, found {roots}", "/links",
                        roots=roots)
         self.root = roots[0]
-        seen, stack = set(), [self.root]
+        self.order = self._walk()  # every link, parents before children
+        if len(self.order) != len(self.links):
+            loop = sorted(set(self.links) - set(self.order))
+            raise bad(f"kinematic loop: links {loop} form a cycle not connected to the root",
+                       "/links", links=loop)
+
+    def _walk(self) -> list[str]:
+        order, stack = [], [self.root]
         while stack:
             link = stack.pop()
-            seen.add(link)
+            order.append(link)
             stack.extend(self.child(j) for j in self.children[link])
-        if len(seen) != len(self.links):
-            raise bad("links not connected to the root (a cycle?): "
-                       f"{sorted(set(self.links) - seen)}", "/links")
+        return order
 
     def _add_joint(self, j: Element) -> None:
         name = str(j.get("name"))
@@ -126,7 +155,8 @@ class Tree:
         if name in self.joints:
             raise bad(f"duplicate joint name {name!r}", where, joint=name)
         if cname in self.parent_joint:
-            raise bad(f"link {cname!r} has two parent joints (not a tree)", where,
+            raise bad(f"kinematic loop: link {cname!r} has two parent joints "
+                       f"({self.parent_joint[str(cname)]!r} and {name!r}; not a tree)", where,
                        joint=name, link=cname)
         self.joints[name] = j
         self.parent_joint[str(cname)] = name
@@ -138,37 +168,43 @@ class Tree:
     def parent(self, joint: str) -> str:
         return str(self.joints[joint].find("parent").get("link"))  # type: ignore[union-attr]
 
-    def moving(self, joint: str, locked: Sequence[str]) -> bool:
-        return self.joints[joint].get("type") in MOVING and joint not in locked
+    def kind(self, joint: str) -> str:
+        return str(self.joints[joint].get("type"))
 
-    def has_moving(self, link: str, locked: Sequence[str]) -> bool:
-        return any(self.moving(j, locked) or self.has_moving(self.child(j), locked)
-                   for j in self.children[link])
+    def path(self, top: str, bottom: str) -> list[str] | None:
+        """Joint names from link ``top`` down to link ``bottom``; None if ``bottom``
+        is not ``top`` or below it."""
+        path, link = [], bottom
+        while link != top:
+            if link == self.root:
+                return None
+            path.append(self.parent_joint[link])
+            link = self.parent(path[-1])
+        return path[::-1]
 
-    def chain(self, tool_link: str | None, locked: Sequence[str]) -> list[str]:
-        """Joint names from the root to the tool link (or to the last moving joint)."""
-        if tool_link is not None:
-            if tool_link not in self.links:
-                raise bad(f"unknown tool link {tool_link!r}", "/tool_link", link=tool_link)
-            path, link = [], tool_link
-            while link != self.root:
-                path.append(self.parent_joint[link])
-                link = self.parent(path[-1])
-            return path[::-1]
-        path, link = [], self.root
-        while True:
-            branches = [j for j in self.children[link]
-                        if self.moving(j, locked) or self.has_moving(self.child(j), locked)]
-            if not branches:
-                return path
-            if len(branches) > 1:
-                raise bad(f"not a single serial chain: link {link!r} carries moving "
-                           f"branches {branches}", f"/joints/{branches[1]}", joints=branches)
-            path.append(branches[0])
-            link = self.child(branches[0])
+    def mimic(self, joint: str) -> tuple[str, float, float] | None:
+        """(leader joint, multiplier, offset) of a ``<mimic>`` joint, else None."""
+        elem = self.joints[joint].find("mimic")
+        if elem is None:
+            return None
+        where = f"/joints/{joint}/mimic"
+        leader = str(elem.get("joint"))
+        if leader not in self.joints:
+            raise bad(f"joint {joint!r} mimics unknown joint {leader!r}", where, joint=joint,
+                       leader=leader)
+        return (leader, attr(elem, "multiplier", where, "1"), attr(elem, "offset", where, "0"))
+
+
+def velocity(j: Element, name: str) -> float:
+    """The ``<limit velocity=>`` of a moving joint (rad/s or m/s), checked later."""
+    lim = j.find("limit")
+    return 0.0 if lim is None else attr(lim, "velocity", f"/joints/{name}/limit", "0")
 
 
 def limits(j: Element, name: str, accel: float) -> JointLimits:
+    """A moving joint's limits: URDF ``lower``/``upper`` (a continuous joint gets the
+    finite box ±``CONTINUOUS_BOX``, marked continuous), ``velocity``, ``effort``, and
+    ``accel`` (URDF has none)."""
     kind = j.get("type")
     where = f"/joints/{name}/limit"
     lim = j.find("limit")
@@ -176,11 +212,11 @@ def limits(j: Element, name: str, accel: float) -> JointLimits:
         raise bad(f"joint {name!r}: a {kind} joint needs <limit velocity= effort=>", where,
                    joint=name)
     if kind == "continuous":
-        lo, hi = -2 * np.pi, 2 * np.pi
+        lo, hi = -CONTINUOUS_BOX, CONTINUOUS_BOX
     else:
         lo, hi = attr(lim, "lower", where, "0"), attr(lim, "upper", where, "0")
     vel, eff = attr(lim, "velocity", where), attr(lim, "effort", where)
-    limits = JointLimits(lo, hi, vel, accel, eff)
+    limits = JointLimits(lo, hi, vel, accel, eff, continuous=kind == "continuous")
     try:
         limits.validate(f"joints/{name}")
     except InvalidModel as exc:
@@ -188,18 +224,27 @@ def limits(j: Element, name: str, accel: float) -> JointLimits:
     return limits
 
 
-def fixed_transform(tree: Tree, name: str) -> np.ndarray:
-    """The transform of a fixed or locked joint (locked at 0 clipped to its limits)."""
+def fixed_transform(tree: Tree, name: str, value: float = 0.0) -> np.ndarray:
+    """The constant transform of a fixed joint, or of a moving joint held at
+    ``value`` (rad or m): origin · motion(value)."""
     j = tree.joints[name]
     t = origin(j.find("origin"), f"/joints/{name}")
     kind = j.get("type")
     if kind == "fixed":
         return t
+    return t @ motion(kind, axis(j, name), value)
+
+
+def position_range(tree: Tree, name: str) -> tuple[float, float]:
+    """A moving joint's position range (±inf for a continuous joint)."""
+    j = tree.joints[name]
+    if j.get("type") == "continuous":
+        return -np.inf, np.inf
     lim = j.find("limit")
-    lo = -np.inf if lim is None else attr(lim, "lower", f"/joints/{name}/limit", "0")
-    hi = np.inf if lim is None else attr(lim, "upper", f"/joints/{name}/limit", "0")
-    q = float(np.clip(0.0, lo, hi)) if kind != "continuous" else 0.0
-    return t @ motion(kind, axis(j, name), q)
+    where = f"/joints/{name}/limit"
+    if lim is None:
+        raise bad(f"joint {name!r}: a {j.get('type')} joint needs <limit>", where, joint=name)
+    return attr(lim, "lower", where, "0"), attr(lim, "upper", where, "0")
 
 
 def axis(j: Element, name: str) -> np.ndarray:
