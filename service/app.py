@@ -26,7 +26,7 @@ from service.metrics import CONTENT_TYPE, Metrics
 from service.routes import dynamics, jobs, kinematics, plans, robots
 from service.schemas import Health, Ready
 from service.settings import Settings
-from service.store import Store
+from service.store import Store, StoredRobot
 
 log = logging.getLogger("phaseplan.service")
 DRAIN_LIMIT = 64 * 1024 * 1024  # read (and drop) at most this much of an oversized body
@@ -212,17 +212,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or Settings()
     store = Store(settings.db_path)
     metrics = Metrics()
-    defs: dict[str, dict[str, Any]] = {}
-
-    def robot_def(name: str) -> dict[str, Any] | None:
-        """A stored user robot's definition (cached; a miss asks the database for that
-        name only, so robots stored by another service process are found)."""
-        if name not in defs:
-            found = store.robot(name)
-            if found is None:
-                return None
-            defs[name] = found
-        return defs[name]
+    def robot_def(name: str) -> StoredRobot | None:
+        """A user robot as stored now (a primary-key query, never a cached copy: another
+        service process may have replaced it); handed to the job worker with the job."""
+        return store.robot(name)
 
     def on_solves(solves: list[tuple[str, str, float]]) -> None:
         for m, s, sec in solves:
@@ -234,11 +227,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(_: FastAPI) -> AsyncIterator[None]:
-        for name, definition in store.robots().items():
+        for stored in store.robots():  # built once here, so a broken one is logged at start
             try:
-                userarms.register(definition)
+                userarms.cached(stored)
             except Exception:
-                log.exception("stored robot %s no longer loads", name)
+                log.exception("stored robot %s no longer loads", stored["name"])
         # the planner's compiled kernels load (or compile, in a fresh checkout) in the
         # background: the service answers at once, /ready says "starting" until done
         threading.Thread(target=_warm_up, args=(warm,), daemon=True,

@@ -37,6 +37,8 @@ CODES: dict[str, tuple[int, str]] = {
     "method_not_allowed": (405, "Method not allowed"),
     "busy": (503, "The service is saturated; retry later"),
     "job_finished": (409, "The job has already finished"),
+    "robot_exists": (409, "A robot with this name exists"),
+    "builtin_robot": (409, "Built-in robots cannot be replaced or deleted"),
     "invalid_model": (422, "The arm model is invalid"),
     "invalid_request": (422, "The request is invalid"),
     "unknown_robot": (404, "Unknown robot"),

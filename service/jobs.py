@@ -25,7 +25,7 @@ from typing import Any
 from service.errors import ServiceError, problem_body
 from service.settings import Settings
 from service.slots import Slot, alive
-from service.store import Store
+from service.store import Store, StoredRobot
 
 log = logging.getLogger("phaseplan.jobs")
 INTERRUPTED = "the service stopped while this job was running"
@@ -36,7 +36,7 @@ class JobRunner:
     """Queue + slots + the job records in ``store``."""
 
     def __init__(self, settings: Settings, store: Store, on_solves: OnSolves | None = None,
-                 robot_defs: Callable[[str], dict[str, Any] | None] | None = None) -> None:
+                 robot_defs: Callable[[str], StoredRobot | None] | None = None) -> None:
         self.settings, self.store = settings, store
         self.on_solves = on_solves or (lambda _: None)
         self.robot_defs = robot_defs or (lambda _: None)
@@ -184,7 +184,8 @@ class JobRunner:
             return
         if kind == "done" and outcome["status"] == "ok":
             response = outcome["response"]
-            self.store.save_plan(job_id, str(request["robot"]), request, response)
+            self.store.save_plan(job_id, str(request["robot"]), request, response,
+                                 response.get("robot_hash"))
             self.on_solves(outcome.get("solves", []))
             self.store.update_job(job_id, "succeeded", plan_id=job_id, only_if=("running",))
         elif kind == "done":

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from dynamics.model import Arm
 from planners.plan import Plan
 from planners.solve import plan_from_dict
 
@@ -34,15 +35,17 @@ def _limits(stored: dict[str, Any], dof: int) -> dict[str, np.ndarray]:
 
 
 def _torques(stored: dict[str, Any], plan: Plan, q: np.ndarray, qd: np.ndarray,
-             qdd: np.ndarray) -> np.ndarray | None:
+             qdd: np.ndarray, arm: Arm | None) -> np.ndarray | None:
+    """τ along the samples, when the plan has dynamics and ``arm`` (else the built-in
+    named by the plan) is the robot it was planned for (same content hash)."""
     if not plan.segments or plan.segments[0].dynamics is None:
         return None
     from dynamics import recurrence, robots
 
-    try:
+    if arm is None and stored["robot"] in robots.builtin_names():
         arm = robots.get(stored["robot"])
-    except Exception:
-        return None
+    if arm is None or stored.get("robot_hash") not in (None, arm.content_hash):
+        return None  # a user robot unknown here, deleted or replaced since
     return np.asarray(recurrence.torques(arm, q, qd, qdd))
 
 
@@ -61,7 +64,7 @@ def _figure(rows: int, cols: int) -> Any:
     return fig, axes
 
 
-def time_figure(stored: dict[str, Any]) -> Any:
+def time_figure(stored: dict[str, Any], arm: Arm | None = None) -> Any:
     plans = _ok_plans(stored)
     names = stored["joint_names"]
     dof = len(names)
@@ -69,7 +72,7 @@ def time_figure(stored: dict[str, Any]) -> Any:
     sampled = {}
     for m, p in plans.items():
         t, q, qd, qdd = p.trajectory().sample(max(p.duration, 1e-9) / SAMPLES)
-        sampled[m] = (t, q, qd, qdd, _torques(stored, p, q, qd, qdd))
+        sampled[m] = (t, q, qd, qdd, _torques(stored, p, q, qd, qdd, arm))
     with_tau = any(s[4] is not None for s in sampled.values())
     labels = ["q", "q̇", "q̈"] + (["τ"] if with_tau else [])
     bounds = [("min_position", "max_position"), ("min_velocity", "max_velocity"),
@@ -178,9 +181,10 @@ def _accel_lines(ax: Any, plan: Plan, j: int) -> None:
     ax.set_ylim(y0, y1)
 
 
-def render(stored: dict[str, Any], kind: str = "time", fmt: str = "png") -> bytes:
-    """The figure as PNG or SVG bytes."""
-    fig = phase_figure(stored) if kind == "phase" else time_figure(stored)
+def render(stored: dict[str, Any], kind: str = "time", fmt: str = "png",
+           arm: Arm | None = None) -> bytes:
+    """The figure as PNG or SVG bytes; ``arm``: the plan's robot, for τ (a user robot)."""
+    fig = phase_figure(stored) if kind == "phase" else time_figure(stored, arm)
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=90)
     return buf.getvalue()

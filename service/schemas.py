@@ -15,16 +15,16 @@ from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, model_va
 MAX_DOF = 12
 MAX_WAYPOINTS = 200
 MAX_URDF_CHARS = 200_000
-MAX_DH_ROWS = MAX_DOF
 
 Finite = Annotated[float, Strict(), AllowInfNan(False)]
 Bool = Annotated[bool, Strict()]
-RobotName = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
+#: Starts with a letter or digit (no "." or ".." names); unique ignoring case.
+RobotName = Annotated[str, Field(min_length=1, max_length=64,
+                                 pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")]
 JointVector = Annotated[list[Finite], Field(min_length=1, max_length=MAX_DOF)]
 FreeVector = Annotated[list[Finite | None], Field(min_length=1, max_length=MAX_DOF)]
 Vec3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
 Matrix = list[list[float]]
-Row4 = Annotated[list[Finite], Field(min_length=4, max_length=4)]
 Method = Literal["switching", "optimal", "topp"]
 DynMethod = Literal["recurrence", "lagrange", "pinocchio"]
 
@@ -34,67 +34,6 @@ class Strict_(BaseModel):
 
 
 # ---- robots -------------------------------------------------------------------------------
-
-class JointInfo(BaseModel):
-    name: str
-    type: Literal["revolute", "prismatic"]
-    min_position: float
-    max_position: float
-    max_velocity: float
-    max_acceleration: float
-    max_effort: float
-
-
-class RobotInfo(BaseModel):
-    name: str
-    dof: int
-    source: str
-    joints: list[JointInfo]
-
-
-class DHRow(Strict_):
-    """One standard DH row, ``A = Rz(theta) Tz(d) Tx(a) Rx(alpha)`` (the joint
-    value adds to theta, or to d if prismatic), with the link's mass (kg),
-    centre of mass (m, link frame), inertia about the centre of mass (kg·m²:
-    [Ixx, Iyy, Izz] or 3x3) and the joint's limits. Omitted = the library's
-    default (docs/service.md)."""
-
-    type: Literal["revolute", "prismatic"] = "revolute"
-    a: Finite = 0.0
-    d: Finite = 0.0
-    alpha: Finite = 0.0
-    theta: Finite = 0.0
-    mass: Finite | None = None
-    com: Vec3 | None = None
-    inertia: Vec3 | Annotated[list[Vec3], Field(min_length=3, max_length=3)] | None = None
-    min_position: Finite | None = None
-    max_position: Finite | None = None
-    max_velocity: Finite | None = None
-    max_acceleration: Finite | None = None
-    max_effort: Finite | None = None
-    name: Annotated[str, Field(min_length=1, max_length=64)] | None = None
-
-
-class DHTable(Strict_):
-    rows: Annotated[list[DHRow], Field(min_length=1, max_length=MAX_DH_ROWS)]
-    gravity: Vec3 = Field(default_factory=lambda: [0.0, 0.0, -9.81])
-    tool: Vec3 | Annotated[list[Row4], Field(min_length=4, max_length=4)] | None = Field(
-        default=None, description="hand point offset (3,) m or 4x4 hand frame in the last link")
-
-
-class RobotCreate(Strict_):
-    """A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF text)."""
-
-    name: RobotName
-    dh: DHTable | None = None
-    urdf: Annotated[str, Field(min_length=1, max_length=MAX_URDF_CHARS)] | None = None
-
-    @model_validator(mode="after")
-    def _one_source(self) -> RobotCreate:
-        if (self.dh is None) == (self.urdf is None):
-            raise ValueError("give exactly one of 'dh' or 'urdf'")
-        return self
-
 
 # ---- kinematics and dynamics ------------------------------------------------------------
 
@@ -254,6 +193,8 @@ class PlanResponse(BaseModel):
     comparison: dict[str, Any]
     limits: dict[str, list[float]] = Field(default_factory=dict,
                                            description="the limits the plan was made under")
+    robot_hash: str | None = Field(default=None, description="the content hash of the robot "
+                                   "the plan was made for (GET /robots/{name}: content_hash)")
 
 
 class TrajectoryPoint(BaseModel):

@@ -15,8 +15,10 @@ import time
 from multiprocessing.connection import Connection
 from typing import Any
 
+from service.store import StoredRobot
+
 log = logging.getLogger("phaseplan.worker")
-Payload = tuple[dict[str, Any], dict[str, Any] | None, str]
+Payload = tuple[dict[str, Any], StoredRobot | None, str]  # (request, stored robot, plan id)
 
 
 def _orphan_watch(parent: int) -> None:

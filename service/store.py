@@ -16,9 +16,9 @@ import threading
 import time
 import uuid
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 from pydantic_core import to_json
 
@@ -32,6 +32,20 @@ CREATE TABLE IF NOT EXISTS jobs (
 CREATE TABLE IF NOT EXISTS robots (
     name TEXT PRIMARY KEY, created REAL NOT NULL, definition TEXT NOT NULL);
 """
+# Columns added after the first release: (table, column, type). Added to old files on open.
+_ADDED = (("plans", "robot_hash", "TEXT"), ("robots", "name_key", "TEXT"),
+          ("robots", "content_hash", "TEXT"), ("robots", "updated", "REAL"))
+
+
+class StoredRobot(TypedDict):
+    """A user robot as stored: its definition (the POST /robots body), the content
+    hash of the arm it built when stored (``Arm.content_hash``), times (s since epoch)."""
+
+    name: str
+    definition: dict[str, Any]
+    content_hash: str | None
+    created: float
+    updated: float
 
 ACTIVE = ("queued", "running")
 
@@ -56,6 +70,7 @@ class Store:
         with self._db() as db:
             db.execute("PRAGMA journal_mode=WAL")
             db.executescript(_SCHEMA)
+            _migrate(db)
 
     def _connect(self) -> sqlite3.Connection:
         db = sqlite3.connect(self.path, timeout=30.0)
@@ -85,12 +100,14 @@ class Store:
 
     # plans ---------------------------------------------------------------------------------
     def save_plan(self, plan_id: str, robot: str, request: dict[str, Any],
-                  response: dict[str, Any] | bytes) -> None:
-        """Store a plan response (a dict, or its JSON bytes when already serialised)."""
+                  response: dict[str, Any] | bytes, robot_hash: str | None = None) -> None:
+        """Store a plan response (a dict, or its JSON bytes when already serialised)
+        with the content hash of the robot it was planned for."""
         text = response.decode() if isinstance(response, bytes) else _dumps(response)
         with self._db() as db:
-            db.execute("INSERT OR REPLACE INTO plans VALUES (?, ?, ?, ?, ?)",
-                       (plan_id, time.time(), robot, _dumps(request), text))
+            db.execute("INSERT OR REPLACE INTO plans (id, created, robot, request, response, "
+                       "robot_hash) VALUES (?, ?, ?, ?, ?, ?)",
+                       (plan_id, time.time(), robot, _dumps(request), text, robot_hash))
 
     def get_plan(self, plan_id: str) -> dict[str, Any] | None:
         with self._db() as db:
@@ -157,18 +174,77 @@ class Store:
         return [r[0] for r in rows]
 
     # robots --------------------------------------------------------------------------------
-    def save_robot(self, name: str, definition: dict[str, Any]) -> None:
-        with self._db() as db:
-            db.execute("INSERT OR REPLACE INTO robots VALUES (?, ?, ?)",
-                       (name, time.time(), _dumps(definition)))
+    def add_robot(self, name: str, definition: dict[str, Any], content_hash: str) -> str | None:
+        """Store a new robot; names are unique ignoring case. Returns None, or the
+        existing name that ``name`` clashes with (nothing is stored then)."""
+        existing = self.robot_named_like(name)
+        if existing is not None:
+            return existing
+        now = time.time()
+        try:
+            with self._db() as db:
+                db.execute("INSERT INTO robots (name, created, definition, name_key, "
+                           "content_hash, updated) VALUES (?, ?, ?, ?, ?, ?)",
+                           (name, now, _dumps(definition), name.lower(), content_hash, now))
+        except sqlite3.IntegrityError:  # another process stored it just now
+            return self.robot_named_like(name) or name
+        return None
 
-    def robot(self, name: str) -> dict[str, Any] | None:
-        """One stored definition by name (a primary-key lookup), None if absent."""
+    def replace_robot(self, name: str, definition: dict[str, Any], content_hash: str) -> bool:
+        """Replace the definition of the robot called exactly ``name``; False if absent."""
         with self._db() as db:
-            row = db.execute("SELECT definition FROM robots WHERE name = ?", (name,)).fetchone()
-        return None if row is None else json.loads(row[0])
+            return db.execute("UPDATE robots SET definition = ?, content_hash = ?, updated = ? "
+                              "WHERE name = ?", (_dumps(definition), content_hash, time.time(),
+                                                 name)).rowcount > 0
 
-    def robots(self) -> dict[str, dict[str, Any]]:
+    def delete_robot(self, name: str) -> bool:
+        """Remove the robot called exactly ``name`` (its plans stay); False if absent."""
         with self._db() as db:
-            rows = db.execute("SELECT name, definition FROM robots ORDER BY created").fetchall()
-        return {name: json.loads(d) for name, d in rows}
+            return db.execute("DELETE FROM robots WHERE name = ?", (name,)).rowcount > 0
+
+    def robot_named_like(self, name: str) -> str | None:
+        """The stored name equal to ``name`` ignoring case, if any."""
+        with self._db() as db:
+            row = db.execute("SELECT name FROM robots WHERE name_key = ?",
+                             (name.lower(),)).fetchone()
+        return None if row is None else str(row[0])
+
+    def robot(self, name: str) -> StoredRobot | None:
+        """One stored robot by exact name (a primary-key lookup), None if absent."""
+        with self._db() as db:
+            row = db.execute(f"SELECT {_ROBOT_COLUMNS} FROM robots WHERE name = ?",
+                             (name,)).fetchone()
+        return None if row is None else _robot(row)
+
+    def robot_names(self) -> list[str]:
+        """Every stored robot's name, oldest first (no definitions parsed)."""
+        with self._db() as db:
+            return [r[0] for r in db.execute("SELECT name FROM robots ORDER BY created")]
+
+    def robots(self) -> list[StoredRobot]:
+        """Every stored robot, oldest first."""
+        with self._db() as db:
+            rows = db.execute(f"SELECT {_ROBOT_COLUMNS} FROM robots ORDER BY created").fetchall()
+        return [_robot(r) for r in rows]
+
+
+_ROBOT_COLUMNS = "name, definition, content_hash, created, updated"
+
+
+def _robot(row: tuple[Any, ...]) -> StoredRobot:
+    name, definition, content_hash, created, updated = row
+    return StoredRobot(name=name, definition=json.loads(definition), content_hash=content_hash,
+                       created=created, updated=created if updated is None else updated)
+
+
+def _migrate(db: sqlite3.Connection) -> None:
+    """Add the columns of ``_ADDED`` missing from an older file, and the index that
+    keeps robot names unique ignoring case (not created when an old file already
+    holds two names differing only in case; add_robot still checks)."""
+    for table, column, kind in _ADDED:
+        have = {r[1] for r in db.execute(f"PRAGMA table_info({table})")}
+        if column not in have:
+            db.execute(f"ALTER TABLE {table} ADD COLUMN {column} {kind}")
+    db.execute("UPDATE robots SET name_key = lower(name) WHERE name_key IS NULL")
+    with suppress(sqlite3.IntegrityError):
+        db.execute("CREATE UNIQUE INDEX IF NOT EXISTS robots_name_key ON robots (name_key)")

@@ -1,43 +1,106 @@
-"""User robots (POST /robots): a stored definition -> a registered Arm.
+"""User robots: a stored definition -> an Arm, cached by content hash.
 
 A definition is the POST /robots body as a dict: ``{"name", "dh": {...}}`` or
-``{"name", "urdf": "<robot ...>"}``. Job worker processes re-register the
-definition before solving, so user robots work everywhere a built-in does.
+``{"name", "urdf": "<robot ...>", "base_link"?, "tool_link"?, "locked_joints"?,
+"max_acceleration"?}``. Nothing here is a registry by name: every use looks the
+definition up in the store (a primary-key query) and takes the arm from a small
+cache keyed by (name, content hash), so a PUT in any service process is seen by
+the next request and the next job in every process — none plans with the old
+definition. The job worker processes get the stored row with each job and use
+the same cache.
 """
 
 from __future__ import annotations
 
+import logging
+import threading
+from collections import OrderedDict
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from dynamics import robots
+from dynamics.errors import InvalidModel
 from dynamics.model import Arm
 from dynamics.robots import urdf, user
+from dynamics.robots.urdf_chain import Chain
+from service.schemas import MAX_DOF
+from service.store import StoredRobot
+
+log = logging.getLogger("phaseplan.service")
+URDF_OPTIONS = ("base_link", "tool_link", "locked_joints", "max_acceleration")
+CACHE_SIZE = 64
 
 
-def build(definition: dict[str, Any]) -> Arm:
-    """The Arm a definition describes (validated by the library: InvalidModel)."""
+@dataclass(frozen=True)
+class UserRobot:
+    """An arm with how it was described: the URDF chain (None for DH tables) and
+    the definition it was built from."""
+
+    arm: Arm
+    chain: Chain | None
+    definition: Mapping[str, Any]
+
+
+def build(definition: Mapping[str, Any]) -> UserRobot:
+    """The robot a definition describes, validated by the library (InvalidModel
+    naming the field); at most ``MAX_DOF`` moving joints."""
     name = str(definition["name"])
     if definition.get("urdf") is not None:
-        return urdf.arm_from_urdf_string(name, str(definition["urdf"]))
+        arm, chain = urdf.load(
+            name, str(definition["urdf"]), base_link=definition.get("base_link"),
+            tool_link=definition.get("tool_link"),
+            locked_joints=definition.get("locked_joints"),
+            accelerations=definition.get("max_acceleration"), max_dof=MAX_DOF)
+        return UserRobot(arm, chain, definition)
+    for key in URDF_OPTIONS:
+        if definition.get(key) is not None:
+            raise InvalidModel(f"{key} applies to URDF robots only", pointer=f"/{key}",
+                               field=key)
     dh = definition["dh"]
     tool = dh.get("tool")
-    return user.arm_from_dh_table(name, list(dh["rows"]),
-                                  gravity=tuple(dh.get("gravity", (0.0, 0.0, -9.81))),
-                                  tool=None if tool is None else np.asarray(tool, dtype=float),
-                                  pointer_prefix="/dh/rows")
+    arm = user.arm_from_dh_table(name, list(dh["rows"]),
+                                 gravity=tuple(dh.get("gravity", (0.0, 0.0, -9.81))),
+                                 tool=None if tool is None else np.asarray(tool, dtype=float),
+                                 pointer_prefix="/dh/rows")
+    return UserRobot(arm, None, definition)
 
 
-def register(definition: dict[str, Any]) -> Arm:
-    return robots.register(build(definition))
+_CACHE: OrderedDict[tuple[str, str], UserRobot] = OrderedDict()
+_LOCK = threading.Lock()  # sync routes run on several threads
 
 
-def resolve(name: str, definition: dict[str, Any] | None) -> Arm:
-    """The arm called ``name``, registering ``definition`` first if given."""
-    if definition is not None:
-        try:
-            return robots.get(name)
-        except Exception:
-            return register(definition)
+def cached(stored: StoredRobot) -> UserRobot:
+    """The robot of a stored row, built once per (name, content hash) in this
+    process. A row whose stored hash differs from what the library builds now
+    (an older library) is served as built: the arm's own hash is the truth."""
+    name, want = stored["name"], stored["content_hash"]
+    with _LOCK:
+        hit = _CACHE.get((name, want or ""))
+        if hit is not None and hit.definition == stored["definition"]:
+            _CACHE.move_to_end((name, want or ""))
+            return hit
+    robot = build(stored["definition"])
+    if want is not None and robot.arm.content_hash != want:
+        log.warning("robot %s: stored hash %s, built %s", name, want, robot.arm.content_hash)
+    with _LOCK:
+        for key in {(name, want or ""), (name, robot.arm.content_hash)}:
+            _CACHE[key] = robot
+        while len(_CACHE) > CACHE_SIZE:
+            _CACHE.popitem(last=False)
+    return robot
+
+
+def resolve(name: str, stored: StoredRobot | None) -> Arm:
+    """The arm called ``name``: built-in, or the stored row's; raises UnknownRobot."""
+    if stored is not None and stored["name"] == name:
+        return cached(stored).arm
     return robots.get(name)
+
+
+def clear_cache() -> None:
+    """Forget every cached user robot (tests: as a fresh process would)."""
+    with _LOCK:
+        _CACHE.clear()

@@ -9,6 +9,7 @@ from __future__ import annotations
 import html
 from typing import Any
 
+from dynamics.model import Arm
 from service import plots
 
 _CSS = """body{font-family:system-ui,sans-serif;margin:1.5em;color:#222}
@@ -28,8 +29,8 @@ def _fmt(v: Any) -> str:
     return html.escape(str(v))
 
 
-def _svg(stored: dict[str, Any], kind: str) -> str:
-    text = plots.render(stored, kind, "svg").decode()
+def _svg(stored: dict[str, Any], kind: str, arm: Arm | None) -> str:
+    text = plots.render(stored, kind, "svg", arm).decode()
     return text[text.find("<svg"):]
 
 
@@ -80,12 +81,12 @@ def _segments(method: str, p: dict[str, Any]) -> str:
             f"{len(p['segments'])} segments</summary><table>{''.join(rows)}</table></details>")
 
 
-def page(stored: dict[str, Any]) -> str:
-    """The HTML page for a stored plan response."""
+def page(stored: dict[str, Any], arm: Arm | None = None) -> str:
+    """The HTML page for a stored plan response (``arm``: its robot, for τ)."""
     has_plan = any(p["status"] == "ok" and p["segments"] for p in stored["plans"].values())
-    plots_html = ("<div class='plot' id='plot-time'>" + _svg(stored, "time") + "</div>"
+    plots_html = ("<div class='plot' id='plot-time'>" + _svg(stored, "time", arm) + "</div>"
                   "<h2>Phase planes</h2><div class='plot' id='plot-phase'>" +
-                  _svg(stored, "phase") + "</div>") if has_plan else "<p>No plan to plot.</p>"
+                  _svg(stored, "phase", arm) + "</div>") if has_plan else "<p>No plan to plot.</p>"
     segs = "".join(_segments(m, p) for m, p in stored["plans"].items() if p["segments"])
     title = f"phaseplan — {html.escape(stored['robot'])} plan {html.escape(stored['id'])}"
     return (f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>{title}</title>"

@@ -10,27 +10,37 @@ import logging
 from typing import Any
 
 from dynamics.errors import PhaseplanError
+from dynamics.model import Arm
 from planners.problem import Problem
 from planners.solve import solve
 from service import userarms
 from service.errors import library_problem, problem_body
-from service.store import new_id
+from service.store import StoredRobot, new_id
 
 log = logging.getLogger("phaseplan.worker")
 
 
-def run_request(request: dict[str, Any], robot_def: dict[str, Any] | None = None,
-                plan_id: str | None = None, problem: Problem | None = None) -> dict[str, Any]:
+def run_request(request: dict[str, Any], robot_def: StoredRobot | None = None,
+                plan_id: str | None = None, problem: Problem | None = None,
+                arm: Arm | None = None) -> dict[str, Any]:
     """Solve ``request``; never raises. Returns ``{"status": "ok", "response",
     "solves": [(method, status, seconds)]}`` or ``{"status": "error", "error":
-    problem}``. ``problem``: ``build_problem`` of this request, if the caller has it."""
+    problem}``. The robot: ``problem.arm`` (``build_problem`` of this request, if
+    the caller has it), else ``arm``, else the stored row ``robot_def`` (a user
+    robot), else the built-in named by the request. The response records the
+    robot's content hash (``robot_hash``)."""
     try:
-        arm = userarms.resolve(str(request["robot"]), robot_def)
+        if problem is not None:
+            arm = problem.arm
+        elif arm is None:
+            arm = userarms.resolve(str(request["robot"]), robot_def)
         result = solve(arm, request, problem)
         pid = plan_id or new_id()
         solves = [(m, r.plan.status, float(r.plan.compute_time))
                   for m, r in result.results.items()]
-        return {"status": "ok", "response": result.to_dict(pid), "solves": solves}
+        response = result.to_dict(pid)
+        response["robot_hash"] = arm.content_hash  # last, as in schemas.PlanResponse
+        return {"status": "ok", "response": response, "solves": solves}
     except PhaseplanError as exc:
         return {"status": "error", "error": library_problem(exc)}
     except Exception as exc:

@@ -90,7 +90,14 @@ CASES: dict[str, tuple[tuple[str, str, Any], int, str, str | None]] = {
     "negative_link_mass": (("POST", "/robots", {"name": "neg", "dh": {"rows": [
         {"a": 1.0, "mass": -1.0}]}}), 422, "invalid_model", "/dh/rows/0/mass"),
     "replace_builtin_robot": (("POST", "/robots", {"name": "puma560", "dh": {"rows": [
-        {"a": 1.0}]}}), 422, "invalid_request", "/name"),
+        {"a": 1.0}]}}), 409, "robot_exists", "/name"),
+    "builtin_robot_other_case": (("POST", "/robots", {"name": "PUMA560", "dh": {"rows": [
+        {"a": 1.0}]}}), 409, "robot_exists", "/name"),
+    "put_builtin_robot": (("PUT", "/robots/ur5", {"dh": {"rows": [{"a": 1.0}]}}), 409,
+                          "builtin_robot", None),
+    "delete_builtin_robot": (("DELETE", "/robots/panda", None), 409, "builtin_robot", None),
+    "dot_robot_name": (("POST", "/robots", {"name": "..", "dh": {"rows": [{"a": 1.0}]}}), 422,
+                       "validation_error", "/name"),
     "robot_with_two_sources": (("POST", "/robots", {"name": "two", "urdf": "<robot/>",
                                                     "dh": {"rows": [{"a": 1.0}]}}),
                                422, "validation_error", ""),

@@ -190,27 +190,34 @@ def test_user_robot_from_dh(api: TestClient) -> None:
     assert plan.status_code == 201 and plan.json()["plans"]["switching"]["status"] == "ok"
 
 
-def test_user_robot_stored_by_another_process(api: TestClient,
-                                             monkeypatch: pytest.MonkeyPatch) -> None:
-    """A robot POSTed to one service process is in the shared database only; this
-    process (its registry emptied of the robot) must still answer every route."""
+def test_user_robot_stored_by_another_process(api: TestClient) -> None:
+    """A robot stored by another service process is in the shared database only
+    (written here through a second Store on the same file, this process's cache
+    emptied): every route must still answer it."""
+    from dynamics.robots import user
+    from service import userarms
+    from service.store import Store
+
     rows = [{"a": 0.3, "mass": 1.0, "com": [-0.15, 0, 0], "inertia": [0.01, 0.02, 0.02]},
             {"a": 0.2, "mass": 0.5, "com": [-0.1, 0, 0], "inertia": [0.01, 0.01, 0.01]}]
-    assert api.post("/robots", json={"name": "elsewhere", "dh": {"rows": rows}}).status_code == 201
-    monkeypatch.delitem(robots._USER, "elsewhere")
+    mine = user.arm_from_dh_table("elsewhere", rows)
+    other = Store(api.app.state.settings.db_path)  # type: ignore[attr-defined]
+    definition = {"name": "elsewhere", "dh": {"rows": rows}}
+    assert other.add_robot("elsewhere", definition, mine.content_hash) is None
+    userarms.clear_cache()
     assert "elsewhere" in {r["name"] for r in api.get("/robots").json()}
-    monkeypatch.delitem(robots._USER, "elsewhere")
+    userarms.clear_cache()
     fk = api.post("/kinematics/forward", json={"robot": "elsewhere", "q": [0.0, np.pi / 2]})
     assert fk.status_code == 200, fk.text
     np.testing.assert_allclose(fk.json()["hand"]["position"], [0.3, 0.2, 0.0], atol=1e-12)
-    monkeypatch.delitem(robots._USER, "elsewhere")
+    userarms.clear_cache()
     q = [0.4, -0.3]
     tau = api.post("/dynamics/inverse", json={"robot": "elsewhere", "q": q, "qd": [0, 0],
                                               "qdd": [0, 0]})
     assert tau.status_code == 200, tau.text
-    ref = oracle.for_arm(robots.get("elsewhere")).rnea(np.array(q), np.zeros(2), np.zeros(2))
+    ref = oracle.for_arm(mine).rnea(np.array(q), np.zeros(2), np.zeros(2))
     np.testing.assert_allclose(tau.json()["tau"], ref, atol=1e-9)
-    monkeypatch.delitem(robots._USER, "elsewhere")
+    userarms.clear_cache()
     assert api.get("/dynamics/opcount", params={"robot": "elsewhere"}).status_code == 200
     assert api.post("/kinematics/forward",
                     json={"robot": "nowhere", "q": [0.0]}).json()["code"] == "unknown_robot"
@@ -275,7 +282,7 @@ def test_user_robot_from_urdf_matches_pinocchio(api: TestClient) -> None:
     assert r.json()["dof"] == 6 and r.json()["source"] == "urdf"
     q = [0.1, -0.5, 0.4, 0.2, -0.3, 0.6]
     fk = api.post("/kinematics/forward", json={"robot": "my_ur5", "q": q}).json()
-    mine = robots.get("my_ur5")
+    mine = urdf.arm_from_urdf_string("my_ur5", text)
     np.testing.assert_allclose(fk["transform"], oracle.for_arm(mine).hand_transform(np.array(q)),
                                atol=1e-9)
 
@@ -334,8 +341,10 @@ def test_store_threads_share_one_file(tmp_path: Path) -> None:
     with sqlite3.connect(path) as db:
         assert db.execute("SELECT COUNT(*) FROM plans").fetchone()[0] == 120
     assert other.robot("arm1") is None
-    store.save_robot("arm1", {"name": "arm1", "dh": {"rows": []}})
-    assert other.robot("arm1") == {"name": "arm1", "dh": {"rows": []}}
+    assert store.add_robot("arm1", {"name": "arm1", "dh": {"rows": []}}, "h1") is None
+    stored = other.robot("arm1")
+    assert stored is not None and stored["definition"] == {"name": "arm1", "dh": {"rows": []}}
+    assert stored["content_hash"] == "h1"
     assert other.ping()
 
 

@@ -19,15 +19,24 @@ def state(request: Request) -> Any:
 
 
 def arm(request: Request, name: str) -> Arm:
-    """The arm called ``name``: built-in, registered in this process, or stored by
-    another service process (registered here on first use). Raises UnknownRobot."""
-    try:
+    """The arm called ``name``: built-in, or the user robot stored now (any service
+    process may have stored or replaced it; built once per content hash).
+    Raises UnknownRobot."""
+    if name in robots.builtin_names():
         return robots.get(name)
-    except UnknownRobot:
-        definition = state(request).robot_defs(name)
-        if definition is None:
-            raise
-        return userarms.register(definition)
+    stored = state(request).store.robot(name)
+    if stored is None:
+        raise unknown_robot(request, name)
+    return userarms.cached(stored).arm
+
+
+def unknown_robot(request: Request, name: str, pointer: str = "/robot") -> UnknownRobot:
+    """404 ``unknown_robot`` listing the known names (and a case variant of ``name``)."""
+    known = robots.builtin_names() + state(request).store.robot_names()
+    like = [k for k in known if k.lower() == name.lower()]
+    hint = f" (did you mean {like[0]!r}?)" if like else ""
+    return UnknownRobot(f"unknown robot {name!r}{hint}; known: {', '.join(known)}",
+                        pointer=pointer, robot=name, known=known)
 
 
 def not_found(kind: str, ident: str, pointer: str = "") -> ServiceError:

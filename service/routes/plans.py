@@ -19,7 +19,8 @@ from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic_core import to_json
 
-from dynamics.errors import InvalidRequest
+from dynamics.errors import InvalidRequest, PhaseplanError
+from dynamics.model import Arm
 from planners.problem import Problem
 from planners.solve import build_problem, plan_from_dict
 from service.errors import ServiceError
@@ -91,7 +92,7 @@ def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any]) -> Response:
         return JSONResponse(err, status_code=err["status"], media_type="application/problem+json")
     resp = outcome["response"]
     body = to_json(resp)
-    st.store.save_plan(resp["id"], req["robot"], req, body)
+    st.store.save_plan(resp["id"], req["robot"], req, body, resp.get("robot_hash"))
     for method, status, seconds in outcome["solves"]:
         st.metrics.observe_solve(method, status, seconds)
     return Response(body, status_code=201, media_type="application/json",
@@ -173,12 +174,21 @@ def _cached(key: tuple[str, str, str], make: Callable[[], bytes]) -> bytes:
     return data
 
 
+def _robot(request: Request, stored: dict[str, Any]) -> Arm | None:
+    """The plan's robot as it is now, if it still exists (for τ in the plots)."""
+    try:
+        return arm_named(request, str(stored["robot"]))
+    except PhaseplanError:
+        return None
+
+
 def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
     from service import plots
 
     stored = _stored(request, plan_id)
     _method(stored, None)
-    data = _cached((plan_id, kind, fmt), lambda: plots.render(stored, kind, fmt))
+    data = _cached((plan_id, kind, fmt),
+                   lambda: plots.render(stored, kind, fmt, _robot(request, stored)))
     return Response(data, media_type="image/png" if fmt == "png" else "image/svg+xml")
 
 
@@ -204,8 +214,8 @@ def view(plan_id: str, request: Request) -> HTMLResponse:
     from service import view as view_mod
 
     stored = _stored(request, plan_id)
-    return HTMLResponse(_cached((plan_id, "view", "html"),
-                                lambda: view_mod.page(stored).encode()).decode())
+    return HTMLResponse(_cached((plan_id, "view", "html"), lambda: view_mod.page(
+        stored, _robot(request, stored)).encode()).decode())
 
 
 

@@ -6,6 +6,7 @@ from .dh_table import DHTable
 from .forward_request import ForwardRequest
 from .forward_response import ForwardResponse
 from .hand import Hand
+from .hand_frame import HandFrame
 from .hand_pose import HandPose
 from .health import Health
 from .inverse_dynamics_request import InverseDynamicsRequest
@@ -16,6 +17,7 @@ from .inverse_response import InverseResponse
 from .job_out import JobOut
 from .job_out_error_type_0 import JobOutErrorType0
 from .job_out_status import JobOutStatus
+from .joint_hard import JointHard
 from .joint_info import JointInfo
 from .joint_info_type import JointInfoType
 from .limits_in import LimitsIn
@@ -38,7 +40,14 @@ from .problem import Problem
 from .problem_errors_item import ProblemErrorsItem
 from .ready import Ready
 from .robot_create import RobotCreate
+from .robot_create_locked_joints_type_0 import RobotCreateLockedJointsType0
+from .robot_create_max_acceleration_type_1 import RobotCreateMaxAccelerationType1
 from .robot_info import RobotInfo
+from .robot_info_locked_joints import RobotInfoLockedJoints
+from .robot_info_origin import RobotInfoOrigin
+from .robot_spec import RobotSpec
+from .robot_spec_locked_joints_type_0 import RobotSpecLockedJointsType0
+from .robot_spec_max_acceleration_type_1 import RobotSpecMaxAccelerationType1
 from .segment_dynamics_out import SegmentDynamicsOut
 from .segment_out import SegmentOut
 from .torque_out import TorqueOut
@@ -54,6 +63,7 @@ __all__ = (
     "ForwardRequest",
     "ForwardResponse",
     "Hand",
+    "HandFrame",
     "HandPose",
     "Health",
     "InverseDynamicsRequest",
@@ -64,6 +74,7 @@ __all__ = (
     "JobOut",
     "JobOutErrorType0",
     "JobOutStatus",
+    "JointHard",
     "JointInfo",
     "JointInfoType",
     "LimitsIn",
@@ -86,7 +97,14 @@ __all__ = (
     "ProblemErrorsItem",
     "Ready",
     "RobotCreate",
+    "RobotCreateLockedJointsType0",
+    "RobotCreateMaxAccelerationType1",
     "RobotInfo",
+    "RobotInfoLockedJoints",
+    "RobotInfoOrigin",
+    "RobotSpec",
+    "RobotSpecLockedJointsType0",
+    "RobotSpecMaxAccelerationType1",
     "SegmentDynamicsOut",
     "SegmentOut",
     "TorqueOut",

@@ -1,12 +1,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Self, TypeVar
+from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 from ..models.joint_info_type import JointInfoType
+
+if TYPE_CHECKING:
+    from ..models.joint_hard import JointHard
+
 
 T = TypeVar("T", bound="JointInfo")
 
@@ -15,6 +19,9 @@ T = TypeVar("T", bound="JointInfo")
 class JointInfo:
     """
     Attributes:
+        continuous (bool): no position limits (URDF continuous): min/max_position is a soft box
+        hard (JointHard): Which of a joint's limits are the robot's (hard: a plan request may tighten
+            them, never widen them) and which are planning parameters (soft).
         max_acceleration (float):
         max_effort (float):
         max_position (float):
@@ -24,6 +31,8 @@ class JointInfo:
         type_ (JointInfoType):
     """
 
+    continuous: bool
+    hard: JointHard
     max_acceleration: float
     max_effort: float
     max_position: float
@@ -34,6 +43,10 @@ class JointInfo:
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        continuous = self.continuous
+
+        hard = self.hard.to_dict()
+
         max_acceleration = self.max_acceleration
 
         max_effort = self.max_effort
@@ -52,6 +65,8 @@ class JointInfo:
         field_dict.update(self.additional_properties)
         field_dict.update(
             {
+                "continuous": continuous,
+                "hard": hard,
                 "max_acceleration": max_acceleration,
                 "max_effort": max_effort,
                 "max_position": max_position,
@@ -66,7 +81,13 @@ class JointInfo:
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.joint_hard import JointHard
+
         d = dict(src_dict)
+        continuous = d.pop("continuous")
+
+        hard = JointHard.from_dict(d.pop("hard"))
+
         max_acceleration = d.pop("max_acceleration")
 
         max_effort = d.pop("max_effort")
@@ -82,6 +103,8 @@ class JointInfo:
         type_ = JointInfoType(d.pop("type"))
 
         joint_info = cls(
+            continuous=continuous,
+            hard=hard,
             max_acceleration=max_acceleration,
             max_effort=max_effort,
             max_position=max_position,

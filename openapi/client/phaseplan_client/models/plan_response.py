@@ -27,6 +27,8 @@ class PlanResponse:
         plans (PlanResponsePlans):
         robot (str):
         limits (PlanResponseLimits | Unset): the limits the plan was made under
+        robot_hash (None | str | Unset): the content hash of the robot the plan was made for (GET /robots/{name}:
+            content_hash)
     """
 
     comparison: PlanResponseComparison
@@ -35,6 +37,7 @@ class PlanResponse:
     plans: PlanResponsePlans
     robot: str
     limits: PlanResponseLimits | Unset = UNSET
+    robot_hash: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -52,6 +55,12 @@ class PlanResponse:
         if not isinstance(self.limits, Unset):
             limits = self.limits.to_dict()
 
+        robot_hash: None | str | Unset
+        if isinstance(self.robot_hash, Unset):
+            robot_hash = UNSET
+        else:
+            robot_hash = self.robot_hash
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -65,6 +74,8 @@ class PlanResponse:
         )
         if limits is not UNSET:
             field_dict["limits"] = limits
+        if robot_hash is not UNSET:
+            field_dict["robot_hash"] = robot_hash
 
         return field_dict
 
@@ -92,6 +103,15 @@ class PlanResponse:
         else:
             limits = PlanResponseLimits.from_dict(_limits)
 
+        def _parse_robot_hash(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        robot_hash = _parse_robot_hash(d.pop("robot_hash", UNSET))
+
         plan_response = cls(
             comparison=comparison,
             id=id,
@@ -99,6 +119,7 @@ class PlanResponse:
             plans=plans,
             robot=robot,
             limits=limits,
+            robot_hash=robot_hash,
         )
 
         plan_response.additional_properties = d

@@ -9,6 +9,10 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.dh_table import DHTable
+    from ..models.robot_create_locked_joints_type_0 import RobotCreateLockedJointsType0
+    from ..models.robot_create_max_acceleration_type_1 import (
+        RobotCreateMaxAccelerationType1,
+    )
 
 
 T = TypeVar("T", bound="RobotCreate")
@@ -16,22 +20,47 @@ T = TypeVar("T", bound="RobotCreate")
 
 @_attrs_define
 class RobotCreate:
-    """A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF text).
+    """POST /robots: a new user arm called ``name`` (unique ignoring case).
 
     Attributes:
         name (str):
+        base_link (None | str | Unset): urdf: the link the arm stands on; its frame is the arm's frame (hand
+            coordinates, gravity). Default: the root link
         dh (DHTable | None | Unset):
+        locked_joints (None | RobotCreateLockedJointsType0 | Unset): urdf: moving joints held at a value (rad or m),
+            e.g. fingers; a mimic joint follows its locked leader
+        max_acceleration (list[float] | None | RobotCreateMaxAccelerationType1 | Unset): urdf: rad/s² or m/s² per moving
+            joint, a list in chain order or {joint: value} (soft limits; default: velocity limit / 0.25 s)
+        tool_link (None | str | Unset): urdf: the hand frame. Default: the child link of the last moving joint
         urdf (None | str | Unset):
     """
 
     name: str
+    base_link: None | str | Unset = UNSET
     dh: DHTable | None | Unset = UNSET
+    locked_joints: None | RobotCreateLockedJointsType0 | Unset = UNSET
+    max_acceleration: list[float] | None | RobotCreateMaxAccelerationType1 | Unset = (
+        UNSET
+    )
+    tool_link: None | str | Unset = UNSET
     urdf: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.dh_table import DHTable
+        from ..models.robot_create_locked_joints_type_0 import (
+            RobotCreateLockedJointsType0,
+        )
+        from ..models.robot_create_max_acceleration_type_1 import (
+            RobotCreateMaxAccelerationType1,
+        )
 
         name = self.name
+
+        base_link: None | str | Unset
+        if isinstance(self.base_link, Unset):
+            base_link = UNSET
+        else:
+            base_link = self.base_link
 
         dh: dict[str, Any] | None | Unset
         if isinstance(self.dh, Unset):
@@ -40,6 +69,31 @@ class RobotCreate:
             dh = self.dh.to_dict()
         else:
             dh = self.dh
+
+        locked_joints: dict[str, Any] | None | Unset
+        if isinstance(self.locked_joints, Unset):
+            locked_joints = UNSET
+        elif isinstance(self.locked_joints, RobotCreateLockedJointsType0):
+            locked_joints = self.locked_joints.to_dict()
+        else:
+            locked_joints = self.locked_joints
+
+        max_acceleration: dict[str, Any] | list[float] | None | Unset
+        if isinstance(self.max_acceleration, Unset):
+            max_acceleration = UNSET
+        elif isinstance(self.max_acceleration, list):
+            max_acceleration = self.max_acceleration
+
+        elif isinstance(self.max_acceleration, RobotCreateMaxAccelerationType1):
+            max_acceleration = self.max_acceleration.to_dict()
+        else:
+            max_acceleration = self.max_acceleration
+
+        tool_link: None | str | Unset
+        if isinstance(self.tool_link, Unset):
+            tool_link = UNSET
+        else:
+            tool_link = self.tool_link
 
         urdf: None | str | Unset
         if isinstance(self.urdf, Unset):
@@ -54,8 +108,16 @@ class RobotCreate:
                 "name": name,
             }
         )
+        if base_link is not UNSET:
+            field_dict["base_link"] = base_link
         if dh is not UNSET:
             field_dict["dh"] = dh
+        if locked_joints is not UNSET:
+            field_dict["locked_joints"] = locked_joints
+        if max_acceleration is not UNSET:
+            field_dict["max_acceleration"] = max_acceleration
+        if tool_link is not UNSET:
+            field_dict["tool_link"] = tool_link
         if urdf is not UNSET:
             field_dict["urdf"] = urdf
 
@@ -64,9 +126,24 @@ class RobotCreate:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.dh_table import DHTable
+        from ..models.robot_create_locked_joints_type_0 import (
+            RobotCreateLockedJointsType0,
+        )
+        from ..models.robot_create_max_acceleration_type_1 import (
+            RobotCreateMaxAccelerationType1,
+        )
 
         d = dict(src_dict)
         name = d.pop("name")
+
+        def _parse_base_link(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        base_link = _parse_base_link(d.pop("base_link", UNSET))
 
         def _parse_dh(data: object) -> DHTable | None | Unset:
             if data is None:
@@ -85,6 +162,65 @@ class RobotCreate:
 
         dh = _parse_dh(d.pop("dh", UNSET))
 
+        def _parse_locked_joints(
+            data: object,
+        ) -> None | RobotCreateLockedJointsType0 | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                locked_joints_type_0 = RobotCreateLockedJointsType0.from_dict(data)
+
+                return locked_joints_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | RobotCreateLockedJointsType0 | Unset, data)
+
+        locked_joints = _parse_locked_joints(d.pop("locked_joints", UNSET))
+
+        def _parse_max_acceleration(
+            data: object,
+        ) -> list[float] | None | RobotCreateMaxAccelerationType1 | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                max_acceleration_type_0 = cast(list[float], data)
+
+                return max_acceleration_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                max_acceleration_type_1 = RobotCreateMaxAccelerationType1.from_dict(
+                    data
+                )
+
+                return max_acceleration_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(
+                list[float] | None | RobotCreateMaxAccelerationType1 | Unset, data
+            )
+
+        max_acceleration = _parse_max_acceleration(d.pop("max_acceleration", UNSET))
+
+        def _parse_tool_link(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        tool_link = _parse_tool_link(d.pop("tool_link", UNSET))
+
         def _parse_urdf(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -96,7 +232,11 @@ class RobotCreate:
 
         robot_create = cls(
             name=name,
+            base_link=base_link,
             dh=dh,
+            locked_joints=locked_joints,
+            max_acceleration=max_acceleration,
+            tool_link=tool_link,
             urdf=urdf,
         )
 

@@ -38,6 +38,16 @@ def _parse_response(
 
         return response_201
 
+    if response.status_code == 409:
+        response_409 = Problem.from_dict(response.json())
+
+        return response_409
+
+    if response.status_code == 413:
+        response_413 = Problem.from_dict(response.json())
+
+        return response_413
+
     if response.status_code == 422:
         response_422 = Problem.from_dict(response.json())
 
@@ -67,11 +77,12 @@ def sync_detailed(
 ) -> Response[Problem | RobotInfo]:
     """Create Robot
 
-     Register an arm from a DH table or a URDF string (validated; stored).
+     Add a user robot from a DH table or URDF (validated, then stored). A name
+    already taken, ignoring case (built-ins included), is 409 ``robot_exists``:
+    replace a user robot with PUT /robots/{name}.
 
     Args:
-        body (RobotCreate): A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF
-            text).
+        body (RobotCreate): POST /robots: a new user arm called ``name`` (unique ignoring case).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -99,11 +110,12 @@ def sync(
 ) -> Problem | RobotInfo | None:
     """Create Robot
 
-     Register an arm from a DH table or a URDF string (validated; stored).
+     Add a user robot from a DH table or URDF (validated, then stored). A name
+    already taken, ignoring case (built-ins included), is 409 ``robot_exists``:
+    replace a user robot with PUT /robots/{name}.
 
     Args:
-        body (RobotCreate): A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF
-            text).
+        body (RobotCreate): POST /robots: a new user arm called ``name`` (unique ignoring case).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -126,11 +138,12 @@ async def asyncio_detailed(
 ) -> Response[Problem | RobotInfo]:
     """Create Robot
 
-     Register an arm from a DH table or a URDF string (validated; stored).
+     Add a user robot from a DH table or URDF (validated, then stored). A name
+    already taken, ignoring case (built-ins included), is 409 ``robot_exists``:
+    replace a user robot with PUT /robots/{name}.
 
     Args:
-        body (RobotCreate): A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF
-            text).
+        body (RobotCreate): POST /robots: a new user arm called ``name`` (unique ignoring case).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -156,11 +169,12 @@ async def asyncio(
 ) -> Problem | RobotInfo | None:
     """Create Robot
 
-     Register an arm from a DH table or a URDF string (validated; stored).
+     Add a user robot from a DH table or URDF (validated, then stored). A name
+    already taken, ignoring case (built-ins included), is 409 ``robot_exists``:
+    replace a user robot with PUT /robots/{name}.
 
     Args:
-        body (RobotCreate): A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF
-            text).
+        body (RobotCreate): POST /robots: a new user arm called ``name`` (unique ignoring case).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

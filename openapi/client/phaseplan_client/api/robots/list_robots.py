@@ -55,7 +55,8 @@ def sync_detailed(
 ) -> Response[list[RobotInfo]]:
     """List Robots
 
-     Every known arm (built-in first) with its joint limits.
+     Every robot, built-in first, with its joint limits (which are hard), hand
+    frame, origin and content hash.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -80,7 +81,8 @@ def sync(
 ) -> list[RobotInfo] | None:
     """List Robots
 
-     Every known arm (built-in first) with its joint limits.
+     Every robot, built-in first, with its joint limits (which are hard), hand
+    frame, origin and content hash.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -101,7 +103,8 @@ async def asyncio_detailed(
 ) -> Response[list[RobotInfo]]:
     """List Robots
 
-     Every known arm (built-in first) with its joint limits.
+     Every robot, built-in first, with its joint limits (which are hard), hand
+    frame, origin and content hash.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -124,7 +127,8 @@ async def asyncio(
 ) -> list[RobotInfo] | None:
     """List Robots
 
-     Every known arm (built-in first) with its joint limits.
+     Every robot, built-in first, with its joint limits (which are hard), hand
+    frame, origin and content hash.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
