@@ -18,7 +18,10 @@ from pathlib import Path
 from typing import Any
 
 from service.errors import problem_body
+from service.store import StoredRobot
 from service.worker import batch_item
+
+Robots = dict[str, StoredRobot]
 
 
 def _timeout_line(line_no: int, timeout: float) -> dict[str, Any]:
@@ -33,10 +36,10 @@ def _warm() -> None:
     solve.warm_up()
 
 
-def _process(items: list[tuple[int, str]], workers: int,
-             timeout: float) -> Iterator[dict[str, Any]]:
+def _process(items: list[tuple[int, str]], workers: int, timeout: float,
+             robots: Robots) -> Iterator[dict[str, Any]]:
     with ProcessPoolExecutor(max_workers=max(1, workers), initializer=_warm) as pool:
-        futures = [pool.submit(batch_item, n, text) for n, text in items]
+        futures = [pool.submit(batch_item, n, text, robots) for n, text in items]
         for (n, _), fut in zip(items, futures, strict=True):
             try:
                 yield fut.result(timeout=timeout)
@@ -49,7 +52,7 @@ def _process(items: list[tuple[int, str]], workers: int,
 
 
 def _dask(items: list[tuple[int, str]], workers: int, address: str | None,
-          timeout: float) -> Iterator[dict[str, Any]]:
+          timeout: float, robots: Robots) -> Iterator[dict[str, Any]]:
     from dask.distributed import Client, LocalCluster
 
     cluster = None
@@ -58,7 +61,8 @@ def _dask(items: list[tuple[int, str]], workers: int, address: str | None,
                                dashboard_address=None)
     client = Client(address or cluster)
     try:
-        futures = [client.submit(batch_item, n, text, pure=False) for n, text in items]
+        futures = [client.submit(batch_item, n, text, robots, pure=False)
+                   for n, text in items]
         for (n, _), fut in zip(items, futures, strict=True):
             try:
                 yield fut.result(timeout=timeout)
@@ -75,11 +79,14 @@ def _dask(items: list[tuple[int, str]], workers: int, address: str | None,
 
 
 def run(lines: list[str], output: str | Path, *, workers: int = 2, executor: str = "process",
-        address: str | None = None, timeout: float = 300.0) -> dict[str, Any]:
-    """Plan every non-blank line; write OUT.jsonl; return ``{"total", "ok", "error"}``."""
+        address: str | None = None, timeout: float = 300.0,
+        robots: Robots | None = None) -> dict[str, Any]:
+    """Plan every non-blank line; write OUT.jsonl; return ``{"total", "ok", "error"}``.
+    ``robots``: user robots by name (stored rows, e.g. from ``--robot-file``)."""
     items = [(i + 1, text) for i, text in enumerate(lines) if text.strip()]
-    results = (_dask(items, workers, address, timeout) if executor == "dask"
-               else _process(items, workers, timeout))
+    rows = dict(robots or {})
+    results = (_dask(items, workers, address, timeout, rows) if executor == "dask"
+               else _process(items, workers, timeout, rows))
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm

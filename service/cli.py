@@ -2,10 +2,15 @@
 
     phaseplan serve [--host 127.0.0.1] [--port 8000] [--workers N]
     phaseplan plan REQUEST.json [--methods switching,optimal,topp] [--plot OUT.png]
+                    [ROBOT OPTIONS] [--url URL]
     phaseplan batch IN.jsonl -o OUT.jsonl [--workers N] [--executor process|dask]
-                    [--address ADDR] [--timeout S]
+                    [--address ADDR] [--timeout S] [ROBOT OPTIONS] [--url URL]
     phaseplan servo --url URL --robot NAME [--controller NAME] [REQUEST.json]
-                    [--compare] [--plot OUT.png]
+                    [--compare] [--plot OUT.png] [ROBOT OPTIONS]
+
+ROBOT OPTIONS (``service.robotfile``): --robot-file FILE.urdf|FILE.json
+[--robot-name NAME] [--base-link LINK] [--tool-link LINK] [--lock JOINT=VALUE]...
+[--max-acceleration JOINT=VALUE]...; ``--url``: robots stored in that service.
     phaseplan opcount [--robot NAME] [--locked 4,5]
 
 Errors are one line on stderr (``phaseplan: <code>: <message>``) and a
@@ -60,11 +65,17 @@ def _validated(data: Any, methods: str | None) -> dict[str, Any]:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from planners import solve
+    from service import robotfile
     from service.worker import run_request
 
     req = _validated(_read_json(args.request), args.methods)
+    rows = robotfile.file_rows(args)
+    if rows and req["robot"] not in rows:
+        raise CliError("invalid_request", f"the request names robot {req['robot']!r} but "
+                       f"--robot-file defines {next(iter(rows))!r} (use --robot-name)")
+    arm = robotfile.arm(req["robot"], rows, args.url)
     solve.warm_up()  # load the compiled kernels first: compute times are the planners' own
-    out = run_request(req)
+    out = run_request(req, arm=arm)
     if out["status"] != "ok":
         err = out["error"]
         ptr = (err.get("errors") or [{}])[0].get("pointer", "")
@@ -73,7 +84,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         from service import plots
 
         fmt = "svg" if args.plot.endswith(".svg") else "png"
-        Path(args.plot).write_bytes(plots.render(out["response"], args.kind, fmt))
+        Path(args.plot).write_bytes(plots.render(out["response"], args.kind, fmt, arm))
     if args.table:
         from planners.checks.compare import format_table
 
@@ -85,14 +96,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
-    from service import batch
+    from service import batch, robotfile
 
     try:
         lines = Path(args.input).read_text().splitlines()
     except OSError as exc:
         raise CliError("io_error", f"cannot read {args.input}: {exc.strerror}") from None
+    rows = robotfile.rows_for_lines(lines, robotfile.file_rows(args), args.url)
     summary = batch.run(lines, args.output, workers=args.workers, executor=args.executor,
-                        address=args.address, timeout=args.timeout)
+                        address=args.address, timeout=args.timeout, robots=rows)
     print(json.dumps(summary), file=sys.stderr)
     return 0
 
@@ -119,13 +131,19 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
 
 def cmd_servo(args: argparse.Namespace) -> int:
+    from service import robotfile
     from servo import client
 
     request = _read_json(args.request) if args.request else None
+    rows = robotfile.file_rows(args, name=args.robot)
+    for row in rows.values():  # the service plans with the file's robot: upload it
+        robotfile.upload(args.url, row)
+    arm = robotfile.arm(args.robot, rows, args.url)
     if args.compare:
-        report = client.compare(args.url, args.robot, request, plot=args.plot)
+        report = client.compare(args.url, args.robot, request, plot=args.plot, arm=arm)
     else:
-        report = client.run(args.url, args.robot, args.controller, request, plot=args.plot)
+        report = client.run(args.url, args.robot, args.controller, request, plot=args.plot,
+                            arm=arm)
     json.dump(report, sys.stdout, default=float)
     sys.stdout.write("\n")
     return 0
@@ -144,6 +162,8 @@ def cmd_opcount(args: argparse.Namespace) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
+    from service import robotfile
+
     p = argparse.ArgumentParser(prog="phaseplan", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("serve", help="run the HTTP service")
@@ -159,6 +179,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--kind", default="time", choices=["time", "phase"])
     s.add_argument("--table", action="store_true",
                    help="print the methods' comparison table instead of the JSON")
+    robotfile.add_arguments(s)
     s.set_defaults(func=cmd_plan)
     s = sub.add_parser("batch", help="plan every line of a JSONL file")
     s.add_argument("input")
@@ -167,6 +188,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--executor", choices=["process", "dask"], default="process")
     s.add_argument("--address", default=None, help="dask scheduler address")
     s.add_argument("--timeout", type=float, default=300.0, help="s per item")
+    robotfile.add_arguments(s)
     s.set_defaults(func=cmd_batch)
     s = sub.add_parser("servo", help="simulate a servo tracking a plan from a server")
     s.add_argument("--url", required=True)
@@ -175,6 +197,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--compare", action="store_true", help="every controller side by side")
     s.add_argument("--plot", default=None)
     s.add_argument("request", nargs="?", default=None)
+    robotfile.add_arguments(s, name_option=False, url_option=False)  # the name: --robot
     s.set_defaults(func=cmd_servo)
     s = sub.add_parser("opcount", help="operation counts: recurrence vs Lagrange")
     s.add_argument("--robot", default="puma560")

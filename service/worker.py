@@ -7,6 +7,7 @@ workers (which import functions by module path, so this must stay a module).
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from typing import Any
 
 from dynamics.errors import PhaseplanError
@@ -49,8 +50,10 @@ def run_request(request: dict[str, Any], robot_def: StoredRobot | None = None,
                 "error": problem_body("internal_error", f"{type(exc).__name__}: {exc}")}
 
 
-def batch_item(line_no: int, text: str) -> dict[str, Any]:
-    """One JSONL line -> one result line (for ``phaseplan batch``)."""
+def batch_item(line_no: int, text: str,
+               robots: Mapping[str, StoredRobot] | None = None) -> dict[str, Any]:
+    """One JSONL line -> one result line (for ``phaseplan batch``); ``robots``:
+    user robots by name (built once per process, cached by content hash)."""
     from pydantic import ValidationError
 
     from service.errors import validation_errors
@@ -68,6 +71,7 @@ def batch_item(line_no: int, text: str) -> dict[str, Any]:
 
     # the id is a digest of the line, so every executor gives identical results
     out = run_request(req.model_dump(mode="json", exclude_none=True),
+                      (robots or {}).get(req.robot),
                       plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
     out.pop("solves", None)
     return {"line": line_no, **out}

@@ -41,9 +41,10 @@ def plan_from_json(body: dict[str, Any], method: str) -> Plan:
 
 
 def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,
-               dynamics: bool) -> tuple[Plan, str]:
-    """POST the request, GET it back by id; the first "ok" plan and the id."""
-    arm = robots.get(robot)
+               dynamics: bool, arm: Arm | None = None) -> tuple[Plan, str]:
+    """POST the request, GET it back by id; the first "ok" plan and the id.
+    ``arm``: the robot (default: the built-in called ``robot``)."""
+    arm = arm or robots.get(robot)
     req = dict(request) if request is not None else default_request(arm)
     req["robot"] = robot
     if dynamics:
@@ -74,11 +75,12 @@ def execute(arm: Arm, plan: Plan, names: list[str]) -> list[simulate.Log]:
 
 
 def run(url: str, robot: str, controller: str, request: dict[str, Any] | None = None, *,
-        plot: str | None = None) -> dict[str, Any]:
-    """Fetch a plan, execute it with ``controller``, return the JSON report."""
+        plot: str | None = None, arm: Arm | None = None) -> dict[str, Any]:
+    """Fetch a plan, execute it with ``controller``, return the JSON report.
+    ``arm``: the robot called ``robot`` on the service (default: the built-in)."""
     needs = methods.controller_class(controller).needs_dynamics  # before any request
-    arm = robots.get(robot)
-    plan, plan_id = fetch_plan(url, robot, request, needs)
+    arm = arm or robots.get(robot)
+    plan, plan_id = fetch_plan(url, robot, request, needs, arm)
     (log,) = execute(arm, plan, [controller])
     out = {"robot": robot, "plan": _plan_info(plan, plan_id), "report": report.summarize(log)}
     if plot:
@@ -87,10 +89,10 @@ def run(url: str, robot: str, controller: str, request: dict[str, Any] | None = 
 
 
 def compare(url: str, robot: str, request: dict[str, Any] | None = None, *,
-            plot: str | None = None) -> dict[str, Any]:
+            plot: str | None = None, arm: Arm | None = None) -> dict[str, Any]:
     """Every controller on the same plan: rows and the markdown table."""
-    arm = robots.get(robot)
-    plan, plan_id = fetch_plan(url, robot, request, True)
+    arm = arm or robots.get(robot)
+    plan, plan_id = fetch_plan(url, robot, request, True, arm)
     names = [n for n in methods.names() if methods.available(n)]
     logs = execute(arm, plan, names)
     rows = [report.summarize(log) for log in logs]
