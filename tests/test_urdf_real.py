@@ -56,7 +56,8 @@ CASES = {
     "my_ur5_gripper": Case("ur5_gripper.urdf", "world", "tool0", base_link="base_link",
                            extra={"max_acceleration": {"shoulder_pan_joint": 4.0}}),
     # finger 2 mimics finger 1: locking finger 1 holds both (Pinocchio locks both)
-    "my_panda": Case("panda.urdf", "panda_link0", "panda_hand_tcp", locked={"panda_finger_joint1": 0.02},
+    "my_panda": Case("panda.urdf", "panda_link0", "panda_hand_tcp",
+                     locked={"panda_finger_joint1": 0.02},
                      held={"panda_finger_joint1": 0.02, "panda_finger_joint2": 0.02}),
 }
 

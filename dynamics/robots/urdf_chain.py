@@ -111,12 +111,12 @@ def _default_tool(tree: Tree, base: str, held: Mapping[str, float]) -> str:
 
 
 def _check_above_base(tree: Tree, base: str, held: Mapping[str, float]) -> None:
-    for j in tree.path(tree.root, base) or []:
-        if _moving(tree, j, held):
-            raise InvalidModel(
-                f"joint {j!r} between the root link {tree.root!r} and base_link {base!r} "
-                "moves: lock it (locked_joints) so that the base is fixed",
-                pointer=f"/locked_joints/{j}", joint=j, base_link=base)
+    free = [j for j in tree.path(tree.root, base) or [] if _moving(tree, j, held)]
+    if free:
+        raise InvalidModel(
+            f"joints {free} between the root link {tree.root!r} and base_link {base!r} "
+            "move: lock them (locked_joints) so that the base is fixed",
+            pointer=f"/locked_joints/{free[0]}", joints=free, base_link=base)
 
 
 def _refuse_mimic(tree: Tree, joint: str, held: Mapping[str, float]) -> None:
@@ -133,7 +133,8 @@ def choose(tree: Tree, base_link: str | None = None, tool_link: str | None = Non
     """The chain from ``base_link`` to ``tool_link`` (see the module doc); raises
     InvalidModel for unknown links or joints, a tool link not below the base, no
     moving joint, more than ``max_dof`` moving joints, and unlocked mimic joints."""
-    held = _follow_mimics(tree, _check_locks(tree, locked or {}))
+    explicit = _check_locks(tree, locked or {})
+    held = _follow_mimics(tree, dict(explicit))
     base = tree.root if base_link is None else base_link
     if base not in tree.links:
         raise InvalidModel(f"unknown base link {base!r}", pointer="/base_link", link=base)
@@ -154,6 +155,12 @@ def choose(tree: Tree, base_link: str | None = None, tool_link: str | None = Non
                   f"more than the limit {max_dof}", "", dof=len(moving), limit=max_dof)
     for j in moving:
         _refuse_mimic(tree, j, held)
+    for j in explicit:
+        rule = tree.mimic(j)
+        if rule is not None and rule[0] in moving:
+            raise InvalidModel(f"locked joint {j!r} mimics {rule[0]!r}, a moving joint of the "
+                               f"chain: it cannot be held while {rule[0]!r} moves; lock both",
+                               pointer=f"/locked_joints/{j}", joint=j, leader=rule[0])
     _check_above_base(tree, base, held)
     return Chain(base, tool, tuple(path), moving, held)
 
