@@ -216,6 +216,14 @@ class Store:
                              (name,)).fetchone()
         return None if row is None else _robot(row)
 
+    def robot_version(self, name: str) -> tuple[str | None, float] | None:
+        """(content hash, updated) of the robot called ``name`` without its definition
+        (a cheap check that a cached arm is current), None if absent."""
+        with self._db() as db:
+            row = db.execute("SELECT content_hash, COALESCE(updated, created) FROM robots "
+                             "WHERE name = ?", (name,)).fetchone()
+        return None if row is None else (row[0], float(row[1]))
+
     def robot_names(self) -> list[str]:
         """Every stored robot's name, oldest first (no definitions parsed)."""
         with self._db() as db:

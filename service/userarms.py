@@ -68,26 +68,39 @@ def build(definition: Mapping[str, Any]) -> UserRobot:
     return UserRobot(arm, None, definition)
 
 
-_CACHE: OrderedDict[tuple[str, str], UserRobot] = OrderedDict()
+Key = tuple[str, str, float]  # (name, content hash as stored, updated)
+_CACHE: OrderedDict[Key, UserRobot] = OrderedDict()
 _LOCK = threading.Lock()  # sync routes run on several threads
 
 
+def _key(stored: StoredRobot) -> Key:
+    return (stored["name"], stored["content_hash"] or "", float(stored["updated"]))
+
+
+def lookup(name: str, content_hash: str | None, updated: float) -> UserRobot | None:
+    """The cached robot of that stored version (``Store.robot_version``), if any."""
+    key = (name, content_hash or "", float(updated))
+    with _LOCK:
+        hit = _CACHE.get(key)
+        if hit is not None:
+            _CACHE.move_to_end(key)
+        return hit
+
+
 def cached(stored: StoredRobot) -> UserRobot:
-    """The robot of a stored row, built once per (name, content hash) in this
-    process. A row whose stored hash differs from what the library builds now
-    (an older library) is served as built: the arm's own hash is the truth."""
-    name, want = stored["name"], stored["content_hash"]
-    with _LOCK:
-        hit = _CACHE.get((name, want or ""))
-        if hit is not None and hit.definition == stored["definition"]:
-            _CACHE.move_to_end((name, want or ""))
-            return hit
+    """The robot of a stored row, built once per (name, content hash, update time)
+    in this process. A row whose stored hash differs from what the library builds
+    now (an older library) is served as built: the arm's own hash is the truth."""
+    key = _key(stored)
+    hit = lookup(*key)
+    if hit is not None:
+        return hit
     robot = build(stored["definition"])
-    if want is not None and robot.arm.content_hash != want:
-        log.warning("robot %s: stored hash %s, built %s", name, want, robot.arm.content_hash)
+    if stored["content_hash"] not in (None, robot.arm.content_hash):
+        log.warning("robot %s: stored hash %s, built %s", stored["name"],
+                    stored["content_hash"], robot.arm.content_hash)
     with _LOCK:
-        for key in {(name, want or ""), (name, robot.arm.content_hash)}:
-            _CACHE[key] = robot
+        _CACHE[key] = robot
         while len(_CACHE) > CACHE_SIZE:
             _CACHE.popitem(last=False)
     return robot

@@ -142,6 +142,26 @@ def test_delete_keeps_plans_readable(api: TestClient) -> None:
     assert api.get("/robots/gone").json()["content_hash"] != plan["robot_hash"]
 
 
+def _plot_rows(api: TestClient, plan_id: str) -> int:
+    """Rows of the time plot (q, q̇, q̈, and τ when drawn): its height is 2.1 rows + 0.6 in."""
+    import re
+
+    svg = api.get(f"/plans/{plan_id}/plot.svg").text
+    height = float(re.search(r'<svg[^>]* height="([0-9.]+)pt"', svg).group(1))  # type: ignore[union-attr]
+    return round((height / 72 - 0.6) / 2.1)
+
+
+def test_plots_draw_torques_only_for_the_robot_the_plan_was_made_for(api: TestClient) -> None:
+    assert api.post("/robots", json={"name": "arm", **two_link()}).status_code == 201
+    dyn = {"robot": "arm", **PLAN, "options": {"dynamics": True}}
+    now, later = api.post("/plans", json=dyn).json(), api.post("/plans", json=dyn).json()
+    assert _plot_rows(api, now["id"]) == 4  # q, q̇, q̈, τ
+    assert api.put("/robots/arm", json=two_link(0.7, 0.3)).status_code == 200
+    assert _plot_rows(api, later["id"]) == 3  # the arm changed: no τ from the wrong arm
+    plain = api.post("/plans", json={"robot": "arm", **PLAN}).json()
+    assert _plot_rows(api, plain["id"]) == 3
+
+
 def test_an_old_database_file_is_migrated(tmp_path: Path) -> None:
     """A file written before robot_hash and the robot columns existed: its robot
     loads, its names still clash ignoring case, new plans record hashes."""

@@ -24,7 +24,12 @@ def arm(request: Request, name: str) -> Arm:
     Raises UnknownRobot."""
     if name in robots.builtin_names():
         return robots.get(name)
-    stored = state(request).store.robot(name)
+    store = state(request).store
+    version = store.robot_version(name)
+    hit = None if version is None else userarms.lookup(name, *version)
+    if hit is not None:
+        return hit.arm
+    stored = store.robot(name)
     if stored is None:
         raise unknown_robot(request, name)
     return userarms.cached(stored).arm
