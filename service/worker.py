@@ -12,34 +12,39 @@ from typing import Any
 
 from dynamics.errors import PhaseplanError
 from dynamics.model import Arm
-from planners.problem import Problem
-from planners.solve import solve
-from service import userarms
+from planners import pipeline
+from planners.problem import PlanOptions, Problem
+from service import codec, convert, userarms
 from service.errors import library_problem, problem_body
+from service.schemas import PlanRequest
 from service.store import StoredRobot, new_id
 
 log = logging.getLogger("phaseplan.worker")
 
 
-def run_request(request: dict[str, Any], robot_def: StoredRobot | None = None,
-                plan_id: str | None = None, problem: Problem | None = None,
+def run_request(request: PlanRequest | dict[str, Any],
+                robot_def: StoredRobot | None = None, plan_id: str | None = None,
+                problem: tuple[Problem, PlanOptions] | None = None,
                 arm: Arm | None = None) -> dict[str, Any]:
-    """Solve ``request``; never raises. Returns ``{"status": "ok", "response",
-    "solves": [(method, status, seconds)]}`` or ``{"status": "error", "error":
-    problem}``. The robot: ``problem.arm`` (``build_problem`` of this request, if
-    the caller has it), else ``arm``, else the stored row ``robot_def`` (a user
-    robot), else the built-in named by the request. The response records the
-    robot's content hash (``robot_hash``)."""
+    """Solve ``request`` (a validated PlanRequest, or its JSON dict as stored for a
+    job); never raises. Returns ``{"status": "ok", "response", "solves": [(method,
+    status, seconds)]}`` or ``{"status": "error", "error": problem}``. The robot:
+    ``arm``, else the stored row ``robot_def`` (a user robot), else the built-in
+    the request names. ``problem``: ``convert.problem`` of this request on that
+    arm, if the caller has built it. The response records the robot's content
+    hash (``robot_hash``; the robot as stored, without a request's payload)."""
     try:
-        if problem is not None:
-            arm = problem.arm
-        elif arm is None:
-            arm = userarms.resolve(str(request["robot"]), robot_def)
-        result = solve(arm, request, problem)
-        pid = plan_id or new_id()
+        body = request if isinstance(request, PlanRequest) else PlanRequest.model_validate(
+            request)
+        if arm is None:
+            arm = userarms.resolve(body.robot, robot_def)
+        if problem is None:
+            problem = convert.problem(arm, body)
+        prob, opts = problem
+        result = pipeline.run(prob, body.methods, opts)
         solves = [(m, r.plan.status, float(r.plan.compute_time))
                   for m, r in result.results.items()]
-        response = result.to_dict(pid)
+        response = codec.plan_response(result, plan_id or new_id())
         response["robot_hash"] = arm.content_hash  # last, as in schemas.PlanResponse
         return {"status": "ok", "response": response, "solves": solves}
     except PhaseplanError as exc:
@@ -70,8 +75,7 @@ def batch_item(line_no: int, text: str,
     import hashlib
 
     # the id is a digest of the line, so every executor gives identical results
-    out = run_request(req.model_dump(mode="json", exclude_none=True),
-                      (robots or {}).get(req.robot),
+    out = run_request(req, (robots or {}).get(req.robot),
                       plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
     out.pop("solves", None)
     return {"line": line_no, **out}

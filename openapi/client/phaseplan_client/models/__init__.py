@@ -36,8 +36,8 @@ from .plan_response_limits import PlanResponseLimits
 from .plan_response_plans import PlanResponsePlans
 from .plot_png_kind import PlotPngKind
 from .plot_svg_kind import PlotSvgKind
-from .problem import Problem
-from .problem_errors_item import ProblemErrorsItem
+from .problem_details import ProblemDetails
+from .problem_details_errors_item import ProblemDetailsErrorsItem
 from .ready import Ready
 from .robot_create import RobotCreate
 from .robot_create_locked_joints_type_0 import RobotCreateLockedJointsType0
@@ -93,8 +93,8 @@ __all__ = (
     "PlanResponsePlans",
     "PlotPngKind",
     "PlotSvgKind",
-    "Problem",
-    "ProblemErrorsItem",
+    "ProblemDetails",
+    "ProblemDetailsErrorsItem",
     "Ready",
     "RobotCreate",
     "RobotCreateLockedJointsType0",

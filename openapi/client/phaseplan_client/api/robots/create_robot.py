@@ -5,7 +5,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...models.robot_create import RobotCreate
 from ...models.robot_info import RobotInfo
 from ...types import Response
@@ -32,24 +32,24 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     if response.status_code == 201:
         response_201 = RobotInfo.from_dict(response.json())
 
         return response_201
 
     if response.status_code == 409:
-        response_409 = Problem.from_dict(response.json())
+        response_409 = ProblemDetails.from_dict(response.json())
 
         return response_409
 
     if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
+        response_413 = ProblemDetails.from_dict(response.json())
 
         return response_413
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -61,7 +61,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -74,7 +74,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     """Create Robot
 
      Add a user robot from a DH table or URDF (validated, then stored). A name
@@ -89,7 +89,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotInfo]
+        Response[ProblemDetails | RobotInfo]
     """
 
     kwargs = _get_kwargs(
@@ -107,7 +107,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     """Create Robot
 
      Add a user robot from a DH table or URDF (validated, then stored). A name
@@ -122,7 +122,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotInfo
+        ProblemDetails | RobotInfo
     """
 
     return sync_detailed(
@@ -135,7 +135,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     """Create Robot
 
      Add a user robot from a DH table or URDF (validated, then stored). A name
@@ -150,7 +150,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotInfo]
+        Response[ProblemDetails | RobotInfo]
     """
 
     kwargs = _get_kwargs(
@@ -166,7 +166,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     body: RobotCreate,
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     """Create Robot
 
      Add a user robot from a DH table or URDF (validated, then stored). A name
@@ -181,7 +181,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotInfo
+        ProblemDetails | RobotInfo
     """
 
     return (

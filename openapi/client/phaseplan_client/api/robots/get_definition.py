@@ -6,7 +6,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...models.robot_create import RobotCreate
 from ...types import Response
 
@@ -27,19 +27,19 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | RobotCreate | None:
+) -> ProblemDetails | RobotCreate | None:
     if response.status_code == 200:
         response_200 = RobotCreate.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -51,7 +51,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | RobotCreate]:
+) -> Response[ProblemDetails | RobotCreate]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -64,7 +64,7 @@ def sync_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | RobotCreate]:
+) -> Response[ProblemDetails | RobotCreate]:
     """Get Definition
 
      A user robot's definition as stored (the POST /robots body), e.g. for
@@ -78,7 +78,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotCreate]
+        Response[ProblemDetails | RobotCreate]
     """
 
     kwargs = _get_kwargs(
@@ -96,7 +96,7 @@ def sync(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | RobotCreate | None:
+) -> ProblemDetails | RobotCreate | None:
     """Get Definition
 
      A user robot's definition as stored (the POST /robots body), e.g. for
@@ -110,7 +110,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotCreate
+        ProblemDetails | RobotCreate
     """
 
     return sync_detailed(
@@ -123,7 +123,7 @@ async def asyncio_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | RobotCreate]:
+) -> Response[ProblemDetails | RobotCreate]:
     """Get Definition
 
      A user robot's definition as stored (the POST /robots body), e.g. for
@@ -137,7 +137,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotCreate]
+        Response[ProblemDetails | RobotCreate]
     """
 
     kwargs = _get_kwargs(
@@ -153,7 +153,7 @@ async def asyncio(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | RobotCreate | None:
+) -> ProblemDetails | RobotCreate | None:
     """Get Definition
 
      A user robot's definition as stored (the POST /robots body), e.g. for
@@ -167,7 +167,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotCreate
+        ProblemDetails | RobotCreate
     """
 
     return (

@@ -6,7 +6,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
+from ...models.problem_details import ProblemDetails
 from ...models.robot_info import RobotInfo
 from ...models.robot_spec import RobotSpec
 from ...types import Response
@@ -36,29 +36,29 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     if response.status_code == 200:
         response_200 = RobotInfo.from_dict(response.json())
 
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
+        response_404 = ProblemDetails.from_dict(response.json())
 
         return response_404
 
     if response.status_code == 409:
-        response_409 = Problem.from_dict(response.json())
+        response_409 = ProblemDetails.from_dict(response.json())
 
         return response_409
 
     if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
+        response_413 = ProblemDetails.from_dict(response.json())
 
         return response_413
 
     if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -70,7 +70,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -84,7 +84,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: RobotSpec,
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     """Replace Robot
 
      Replace a user robot's definition deliberately. Plans made before keep the
@@ -101,7 +101,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotInfo]
+        Response[ProblemDetails | RobotInfo]
     """
 
     kwargs = _get_kwargs(
@@ -121,7 +121,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     body: RobotSpec,
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     """Replace Robot
 
      Replace a user robot's definition deliberately. Plans made before keep the
@@ -138,7 +138,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotInfo
+        ProblemDetails | RobotInfo
     """
 
     return sync_detailed(
@@ -153,7 +153,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: RobotSpec,
-) -> Response[Problem | RobotInfo]:
+) -> Response[ProblemDetails | RobotInfo]:
     """Replace Robot
 
      Replace a user robot's definition deliberately. Plans made before keep the
@@ -170,7 +170,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | RobotInfo]
+        Response[ProblemDetails | RobotInfo]
     """
 
     kwargs = _get_kwargs(
@@ -188,7 +188,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     body: RobotSpec,
-) -> Problem | RobotInfo | None:
+) -> ProblemDetails | RobotInfo | None:
     """Replace Robot
 
      Replace a user robot's definition deliberately. Plans made before keep the
@@ -205,7 +205,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | RobotInfo
+        ProblemDetails | RobotInfo
     """
 
     return (
