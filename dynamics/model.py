@@ -16,14 +16,26 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
 from dynamics.body import Body
 from dynamics.errors import InvalidModel
-from dynamics.joint import JOINT_KINDS, Drive, Joint, JointKind, JointLimits, finite, skew
+from dynamics.joint import (
+    HARD_LIMITS,
+    JOINT_KINDS,
+    SOFT_LIMITS,
+    Drive,
+    Joint,
+    JointKind,
+    JointLimits,
+    finite,
+    skew,
+)
 
-__all__ = ["JOINT_KINDS", "Arm", "Body", "Drive", "Joint", "JointKind", "JointLimits", "skew"]
+__all__ = ["HARD_LIMITS", "JOINT_KINDS", "SOFT_LIMITS", "Arm", "Body", "Drive", "Joint",
+           "JointKind", "JointLimits", "skew"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,10 +130,11 @@ class Arm:
         """The same arm with other joint limits: keyword arrays (n,) named as
         :class:`JointLimits` fields (min_position, max_position, max_velocity,
         max_acceleration, max_effort); those not given stay."""
-        joints = tuple(
-            replace(j, limits=replace(j.limits, **{k: float(np.asarray(v, float)[i])
-                                                   for k, v in limits.items()}))
-            for i, j in enumerate(self.joints))
+        def changed(i: int) -> dict[str, Any]:  # the continuous flag stays
+            return {k: float(np.asarray(v, float)[i]) for k, v in limits.items()}
+
+        joints = tuple(replace(j, limits=replace(j.limits, **changed(i)))
+                       for i, j in enumerate(self.joints))
         return Arm(self.name, joints, self.bodies, self.gravity, self.base, self.tool,
                    self.source, self.spherical_wrist)
 
@@ -142,7 +155,8 @@ class Arm:
 
 def _content_hash(arm: Arm) -> str:
     """24 hex digits of sha256 over the arm's joints (name, kind, placement, axis,
-    after, limits, drive), links (mass, com, inertia), gravity, base and tool."""
+    after, limits with the continuous flag, drive), links (mass, com, inertia),
+    gravity, base and tool."""
     h = hashlib.sha256(b"arm-v1")
 
     def put(*arrays: object) -> None:
@@ -154,7 +168,7 @@ def _content_hash(arm: Arm) -> str:
         lim, drv = j.limits, j.drive
         put(j.placement, j.axis, j.after,
             [lim.min_position, lim.max_position, lim.max_velocity, lim.max_acceleration,
-             lim.max_effort],
+             lim.max_effort, float(lim.continuous)],
             [drv.motor_inertia, drv.gear_ratio, drv.viscous, drv.coulomb_positive,
              drv.coulomb_negative])
     for b in arm.bodies:

@@ -7,37 +7,46 @@ workers (which import functions by module path, so this must stay a module).
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from typing import Any
 
 from dynamics.errors import PhaseplanError
+from dynamics.model import Arm
 from planners import pipeline
 from planners.problem import PlanOptions, Problem
 from service import codec, convert, userarms
 from service.errors import library_problem, problem_body
 from service.schemas import PlanRequest
-from service.store import new_id
+from service.store import StoredRobot, new_id
 
 log = logging.getLogger("phaseplan.worker")
 
 
 def run_request(request: PlanRequest | dict[str, Any],
-                robot_def: dict[str, Any] | None = None, plan_id: str | None = None,
-                problem: tuple[Problem, PlanOptions] | None = None) -> dict[str, Any]:
+                robot_def: StoredRobot | None = None, plan_id: str | None = None,
+                problem: tuple[Problem, PlanOptions] | None = None,
+                arm: Arm | None = None) -> dict[str, Any]:
     """Solve ``request`` (a validated PlanRequest, or its JSON dict as stored for a
     job); never raises. Returns ``{"status": "ok", "response", "solves": [(method,
-    status, seconds)]}`` or ``{"status": "error", "error": problem}``. ``problem``:
-    ``convert.problem`` of this request, if the caller has built it."""
+    status, seconds)]}`` or ``{"status": "error", "error": problem}``. The robot:
+    ``arm``, else the stored row ``robot_def`` (a user robot), else the built-in
+    the request names. ``problem``: ``convert.problem`` of this request on that
+    arm, if the caller has built it. The response records the robot's content
+    hash (``robot_hash``; the robot as stored, without a request's payload)."""
     try:
         body = request if isinstance(request, PlanRequest) else PlanRequest.model_validate(
             request)
+        if arm is None:
+            arm = userarms.resolve(body.robot, robot_def)
         if problem is None:
-            problem = convert.problem(userarms.resolve(body.robot, robot_def), body)
+            problem = convert.problem(arm, body)
         prob, opts = problem
         result = pipeline.run(prob, body.methods, opts)
         solves = [(m, r.plan.status, float(r.plan.compute_time))
                   for m, r in result.results.items()]
-        return {"status": "ok", "response": codec.plan_response(result, plan_id or new_id()),
-                "solves": solves}
+        response = codec.plan_response(result, plan_id or new_id())
+        response["robot_hash"] = arm.content_hash  # last, as in schemas.PlanResponse
+        return {"status": "ok", "response": response, "solves": solves}
     except PhaseplanError as exc:
         return {"status": "error", "error": library_problem(exc)}
     except Exception as exc:
@@ -46,8 +55,10 @@ def run_request(request: PlanRequest | dict[str, Any],
                 "error": problem_body("internal_error", f"{type(exc).__name__}: {exc}")}
 
 
-def batch_item(line_no: int, text: str) -> dict[str, Any]:
-    """One JSONL line -> one result line (for ``phaseplan batch``)."""
+def batch_item(line_no: int, text: str,
+               robots: Mapping[str, StoredRobot] | None = None) -> dict[str, Any]:
+    """One JSONL line -> one result line (for ``phaseplan batch``); ``robots``:
+    user robots by name (built once per process, cached by content hash)."""
     from pydantic import ValidationError
 
     from service.errors import validation_errors
@@ -64,6 +75,7 @@ def batch_item(line_no: int, text: str) -> dict[str, Any]:
     import hashlib
 
     # the id is a digest of the line, so every executor gives identical results
-    out = run_request(req, plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
+    out = run_request(req, (robots or {}).get(req.robot),
+                      plan_id=hashlib.sha256(text.encode()).hexdigest()[:32])
     out.pop("solves", None)
     return {"line": line_no, **out}

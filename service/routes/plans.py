@@ -19,7 +19,8 @@ from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic_core import to_json
 
-from dynamics.errors import InvalidRequest
+from dynamics.errors import InvalidRequest, PhaseplanError
+from dynamics.model import Arm
 from planners import methods as plan_methods
 from planners.problem import PlanOptions, Problem
 from service import convert
@@ -41,20 +42,22 @@ def _request_dict(body: PlanRequest) -> dict[str, Any]:
     return body.model_dump(mode="json", exclude_none=True)
 
 
-def _build(request: Request, body: PlanRequest) -> tuple[Problem, PlanOptions]:
-    """The validated problem (IK included); a stored user robot costs a query once."""
-    return convert.problem(arm_named(request, body.robot), body)
+def _build(request: Request, body: PlanRequest) -> tuple[Arm, tuple[Problem, PlanOptions]]:
+    """The robot and the validated problem (IK included); a stored user robot costs a
+    primary-key query (its version) and is built once per version."""
+    arm = arm_named(request, body.robot)
+    return arm, convert.problem(arm, body)
 
 
 def _solve_switching(st: Any, request: Request, body: PlanRequest,
                      req: dict[str, Any]) -> Response:
     """A switching plan, solved in the request: wait up to ``sync_wait`` s for a slot."""
-    prob = _build(request, body)
+    arm, prob = _build(request, body)
     if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
         raise ServiceError("busy", "too many plans are being solved",
                            headers={"Retry-After": str(st.settings.retry_after)})
     try:
-        outcome = run_request(body, None, problem=prob)
+        outcome = run_request(body, None, problem=prob, arm=arm)
     finally:
         st.sync_slots.release()
     return _finish(st, req, outcome)
@@ -93,7 +96,7 @@ def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any]) -> Response:
         return JSONResponse(err, status_code=err["status"], media_type="application/problem+json")
     resp = outcome["response"]
     body = to_json(resp)
-    st.store.save_plan(resp["id"], req["robot"], req, body)
+    st.store.save_plan(resp["id"], req["robot"], req, body, resp.get("robot_hash"))
     for method, status, seconds in outcome["solves"]:
         st.metrics.observe_solve(method, status, seconds)
     return Response(body, status_code=201, media_type="application/json",
@@ -175,12 +178,21 @@ def _cached(key: tuple[str, str, str], make: Callable[[], bytes]) -> bytes:
     return data
 
 
+def _robot(request: Request, stored: dict[str, Any]) -> Arm | None:
+    """The plan's robot as it is now, if it still exists (for τ in the plots)."""
+    try:
+        return arm_named(request, str(stored["robot"]))
+    except PhaseplanError:
+        return None
+
+
 def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
     from service import plots
 
     stored = _stored(request, plan_id)
     _method(stored, None)
-    data = _cached((plan_id, kind, fmt), lambda: plots.render(stored, kind, fmt))
+    data = _cached((plan_id, kind, fmt),
+                   lambda: plots.render(stored, kind, fmt, _robot(request, stored)))
     return Response(data, media_type="image/png" if fmt == "png" else "image/svg+xml")
 
 
@@ -206,8 +218,8 @@ def view(plan_id: str, request: Request) -> HTMLResponse:
     from service import view as view_mod
 
     stored = _stored(request, plan_id)
-    return HTMLResponse(_cached((plan_id, "view", "html"),
-                                lambda: view_mod.page(stored).encode()).decode())
+    return HTMLResponse(_cached((plan_id, "view", "html"), lambda: view_mod.page(
+        stored, _robot(request, stored)).encode()).decode())
 
 
 
