@@ -22,7 +22,7 @@ import numpy as np
 
 from dynamics.errors import InfeasibleProblem, InvalidRequest, LimitsExceedRobot
 from dynamics.model import Arm
-from planners.problem import HARD_LIMITS, Limits, Waypoint, velocity_window
+from planners.problem import LIMIT_KIND, Limits, Waypoint, velocity_window
 
 #: Relative slack for limit checks on user input (rounding of JSON numbers).
 INPUT_TOL = 1e-12
@@ -40,16 +40,20 @@ def _check_lengths(given: dict[str, np.ndarray], n: int) -> None:
 
 
 def _check_hard(arm: Arm, given: dict[str, np.ndarray]) -> None:
-    """Every given hard limit within the robot's (INPUT_TOL relative slack)."""
+    """Every given limit the arm's joints call hard (``JointLimits.hard()``:
+    position unless continuous, velocity, effort) within the robot's (INPUT_TOL
+    relative slack)."""
     robot = {"min_position": arm.min_position, "max_position": arm.max_position,
              "min_velocity": -arm.max_velocity, "max_velocity": arm.max_velocity,
              "max_effort": arm.max_effort}
-    for key in HARD_LIMITS:
+    hard = [j.limits.hard() for j in arm.joints]
+    for key, have in robot.items():
         if key not in given:
             continue
-        want, have = given[key], robot[key]
+        want = given[key]
         slack = INPUT_TOL * np.maximum(1.0, np.abs(have))
         wider = want < have - slack if key.startswith("min") else want > have + slack
+        wider &= np.array([h[LIMIT_KIND[key]] for h in hard])
         if wider.any():
             j = _first(wider)
             raise LimitsExceedRobot(

@@ -52,8 +52,12 @@ class Limits:
 
 
 LIMIT_KEYS = tuple(f.name for f in fields(Limits))
-#: The limits a request may tighten but never exceed: the arm's hardware.
-HARD_LIMITS = ("min_position", "max_position", "min_velocity", "max_velocity", "max_effort")
+#: The kind of each request limit, as ``JointLimits.hard()`` names them (which kinds
+#: are the hardware's, per joint, is the arm's to say).
+LIMIT_KIND = {"min_position": "position", "max_position": "position",
+              "min_velocity": "velocity", "max_velocity": "velocity",
+              "min_acceleration": "acceleration", "max_acceleration": "acceleration",
+              "max_effort": "effort"}
 
 
 @dataclass(frozen=True, eq=False)

@@ -216,3 +216,24 @@ def test_acceleration_limits_are_free_planning_parameters() -> None:
     prob = request.build(ARM, _wps(), {"max_acceleration": fast})
     assert np.allclose(prob.limits.max_acceleration, 4.0 * ARM.max_acceleration)
     assert np.allclose(prob.limits.min_acceleration, -4.0 * ARM.max_acceleration)
+
+
+def test_a_continuous_joints_position_box_is_soft() -> None:
+    """A continuous joint (URDF 'continuous': no position limits) has a nominal ±2π
+    box that a request may widen; its velocity stays hard, and the other joints'
+    positions too."""
+    from dataclasses import replace
+
+    from dynamics.errors import LimitsExceedRobot
+
+    j = ARM.joints[5]
+    joints = (*ARM.joints[:5], replace(j, limits=replace(j.limits, continuous=True)))
+    arm = replace(ARM, joints=joints)
+    wide = ARM.max_position.copy()
+    wide[5] += 10.0
+    prob = request.build(arm, _wps(), {"max_position": wide.tolist()})
+    assert prob.limits.max_position[5] == wide[5]
+    wide[4] += 0.1
+    with pytest.raises(LimitsExceedRobot) as exc:
+        request.build(arm, _wps(), {"max_position": wide.tolist()})
+    assert exc.value.pointer == "/limits/max_position/4"
