@@ -173,6 +173,11 @@ class Compiled:
         """τ (..., n) in N·m / N for states (..., n)."""
         if self._lib is None:
             return np.asarray(recurrence.torques(self.arm, q, qd, qdd))
+        if _batch(q, qd, qdd, self.n):  # the planner's hot path: no copies, no checks
+            out = np.empty(q.shape)
+            self._tau_fn(q.shape[0], q.ctypes.data, qd.ctypes.data, qdd.ctypes.data,
+                         out.ctypes.data)
+            return out
         q = np.asarray(q, dtype=float)
         if q.shape == (self.n,):
             b = self._buf
@@ -202,6 +207,15 @@ class Compiled:
         self._terms_fn(count, args[0].ctypes.data, args[1].ctypes.data, d.ctypes.data,
                        e.ctypes.data)
         return d, e
+
+
+def _batch(q: Any, qd: Any, qdd: Any, n: int) -> bool:
+    """Whether q, qd, qdd are already one C-contiguous float64 batch (m, n) of finite
+    numbers, to be passed as they are."""
+    return (type(q) is np.ndarray and type(qd) is np.ndarray and type(qdd) is np.ndarray
+            and q.ndim == 2 and q.shape[1] == n and q.shape == qd.shape == qdd.shape
+            and all(a.dtype == np.float64 and a.flags.c_contiguous for a in (q, qd, qdd))
+            and bool(np.isfinite(q).all()))
 
 
 @arm_cache(64)

@@ -64,7 +64,10 @@ class JointLimits:
 
     ``continuous``: a revolute joint without position limits (URDF
     ``continuous``); ``min_position``/``max_position`` are then a finite box
-    chosen by phaseplan, not limits of the robot, so they are not hard."""
+    chosen by phaseplan, not limits of the robot, so they are not hard.
+    ``effort_known``: False when the description gave no effort limit (a DH row
+    without ``max_effort``): ``max_effort`` is then a nominal value for reports,
+    not the robot's, and torque-limited plans need the request to give one."""
 
     min_position: float
     max_position: float
@@ -72,13 +75,15 @@ class JointLimits:
     max_acceleration: float
     max_effort: float
     continuous: bool = False
+    effort_known: bool = True
 
     def hard(self) -> dict[str, bool]:
         """Which limits are the robot's (hard: a request may only tighten them) and
         which are planning parameters (soft): ``{position, velocity, acceleration,
-        effort}``. Position is soft only for a continuous joint."""
+        effort}``. Position is soft only for a continuous joint, effort where the
+        description gave none."""
         return {"position": not self.continuous, "velocity": True, "acceleration": False,
-                "effort": True}
+                "effort": self.effort_known}
 
     def validate(self, where: str) -> None:
         for fld in ("min_position", "max_position", "max_velocity", "max_acceleration",

@@ -168,7 +168,7 @@ def _content_hash(arm: Arm) -> str:
         lim, drv = j.limits, j.drive
         put(j.placement, j.axis, j.after,
             [lim.min_position, lim.max_position, lim.max_velocity, lim.max_acceleration,
-             lim.max_effort, float(lim.continuous)],
+             lim.max_effort, float(lim.continuous), float(lim.effort_known)],
             [drv.motor_inertia, drv.gear_ratio, drv.viscous, drv.coulomb_positive,
              drv.coulomb_negative])
     for b in arm.bodies:

@@ -22,7 +22,7 @@ import numpy as np
 
 from dynamics.errors import InfeasibleProblem, InvalidRequest, LimitsExceedRobot
 from dynamics.model import Arm
-from planners.problem import LIMIT_KIND, Limits, Waypoint, velocity_window
+from planners.problem import LIMIT_KIND, Limits, Problem, Waypoint, velocity_window
 
 #: Relative slack for limit checks on user input (rounding of JSON numbers).
 INPUT_TOL = 1e-12
@@ -108,6 +108,36 @@ def resolve_limits(arm: Arm, given: dict[str, np.ndarray], velocity_scaling: flo
     return Limits(out["min_position"], out["max_position"], out["min_velocity"] * vs,
                   out["max_velocity"] * vs, out["min_acceleration"] * acs,
                   out["max_acceleration"] * acs, out["max_effort"])
+
+
+def check_effort(problem: Problem, given: bool) -> None:
+    """For a torque-limited problem: every joint has an effort limit (the robot's,
+    or ``given`` in the request), and gravity alone does not exceed the allowed
+    effort at any waypoint whose position is fully given (InfeasibleProblem naming
+    the waypoint, the joint, the gravity torque and the limit)."""
+    from dynamics import recurrence
+
+    arm = problem.arm
+    unknown = [j for j, jt in enumerate(arm.joints) if not jt.limits.effort_known]
+    if unknown and not given:
+        raise InvalidRequest(f"torque_limits needs effort limits, and {arm.name} has none for "
+                             f"joints {unknown}: give limits.max_effort",
+                             pointer="/limits/max_effort", joints=unknown)
+    q = problem.positions()
+    full = np.flatnonzero(~np.isnan(q).any(axis=1))
+    if not full.size:
+        return
+    zero = np.zeros((full.size, arm.dof))
+    g = np.asarray(recurrence.torques(arm, q[full], zero, zero))
+    over = np.abs(g) > problem.effort
+    if over.any():
+        r, j = (int(x) for x in np.argwhere(over)[0])
+        i = int(full[r])
+        raise InfeasibleProblem(
+            f"waypoint {i} joint {j}: gravity alone needs {g[r, j]:.6g} there, beyond the "
+            f"allowed effort {problem.effort[j]:.6g} (effort_scaling x max_effort): no "
+            f"torque-limited plan can hold that pose", pointer=f"/waypoints/{i}", waypoint=i,
+            joint=j, gravity=float(g[r, j]), limit=float(problem.effort[j]))
 
 
 def _clip(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

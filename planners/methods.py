@@ -32,12 +32,17 @@ class Capabilities:
     ``free_vias``: chooses free via components itself (otherwise it takes them from
     the reference plan); ``in_request``: cheap and thread-safe, so it may run in a
     service request (otherwise in a job worker process); ``uses_reference``: is
-    given the switching plan (a warm start, or the free via values)."""
+    given the switching plan (a warm start, or the free via values).
+    ``tolerance``: the verifier's relative tolerance on kinematic limits,
+    continuity and waypoints, and ``torque_tolerance`` on the effort (relative),
+    under which the method's plans are "ok" (docs/service.md lists them)."""
 
     torque_limits: bool
     free_vias: bool
     in_request: bool
     uses_reference: bool
+    tolerance: float = 1e-9
+    torque_tolerance: float = 1e-6
 
 
 @dataclass(frozen=True, eq=False)

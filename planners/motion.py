@@ -151,6 +151,13 @@ class Plan:
                                 self.qd, self.qdd, self.waypoint_times, self.compute_time,
                                 self.reason, self.info, terms)
 
+    def with_status(self, status: Status, reason: str) -> Plan:
+        """The same motion with another status and reason (e.g. a plan that failed
+        its check, kept for inspection)."""
+        return Plan.from_arrays(self.method, status, self.starts, self.durations, self.q,
+                                self.qd, self.qdd, self.waypoint_times, self.compute_time,
+                                reason, self.info, self.terms)
+
     def with_info(self, **info: Any) -> Plan:
         """The same plan with ``info`` entries added (or replaced)."""
         return Plan.from_arrays(self.method, self.status, self.starts, self.durations, self.q,

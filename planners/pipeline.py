@@ -138,7 +138,11 @@ def run(problem: Problem, names: Sequence[str] = ("switching",),
         if not (p.ok and p.segment_count):
             results[m] = MethodResult(p)
             continue
-        reports[m] = verify(p, problem)
+        caps = methods.get(m).capabilities
+        reports[m] = verify(p, problem, caps.tolerance, caps.torque_tolerance)
+        if not reports[m].ok:  # "ok" means verified: the plan is kept, for inspection
+            p = p.with_status("failed", "the independent check failed: "
+                              + "; ".join(reports[m].violations[:3]))
         torque = None
         if opts.dynamics:
             p, torque = attach_dynamics(problem, p)

@@ -24,7 +24,7 @@ import numpy as np
 
 from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.model import Arm
-from planners.limits import check_waypoints, resolve_limits
+from planners.limits import check_effort, check_waypoints, resolve_limits
 from planners.problem import LIMIT_KEYS, PlanOptions, Problem, Waypoint
 
 WAYPOINT_KEYS = ("q", "qd", "hand")
@@ -257,4 +257,7 @@ def build(arm: Arm, waypoints: Sequence[WaypointSpec | Mapping[str, Any]],
     # within the limits (the input tolerance allows rounding past them); NaN stays
     out = tuple(Waypoint(_clip(w.q, lim.min_position, lim.max_position),
                          _clip(w.qd, lim.min_velocity, lim.max_velocity)) for w in raw)
-    return Problem(arm, out, lim, opts.torque_limits, opts.effort_scaling)
+    problem = Problem(arm, out, lim, opts.torque_limits, opts.effort_scaling)
+    if opts.torque_limits:
+        check_effort(problem, "max_effort" in spec.given())
+    return problem

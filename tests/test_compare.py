@@ -12,7 +12,7 @@ import pytest
 from dynamics import robots
 from dynamics.kinematics import hand_state
 from planners import optimal, switching, topp
-from planners.checks import compare, torque
+from planners.checks import compare
 from planners.checks.verify import verify
 from planners.motion import Plan, Segment
 from planners.problem import Limits, Problem, Waypoint
@@ -96,7 +96,12 @@ def test_hand_deviation_of_a_known_detour() -> None:
     assert hand_dev == pytest.approx(fine, abs=1e-5)
 
 
-def test_torque_violation_against_pinocchio() -> None:
+def test_torque_ratio_against_pinocchio() -> None:
+    """The verifier's max_torque_ratio under torque limits (33 samples per segment plus
+    the bound between them) is at least Pinocchio's largest |tau| / effort on 65 points
+    per segment and within 1e-4 of it (without torque limits: 5 samples, within 1 %);
+    under torque limits a plan over the effort is not ok, within it is; comparison
+    rows carry the ratio."""
     from dataclasses import replace
 
     from dynamics import oracle
@@ -104,20 +109,25 @@ def test_torque_violation_against_pinocchio() -> None:
     prob = _problem()
     sw = switching.plan(prob)
     orc = oracle.for_arm(ARM)
-    taus = []
+    peak = np.zeros(6)
     for s in sw.segments:
-        for frac in torque.TORQUE_FRACTIONS:
+        for frac in np.linspace(0.0, 1.0, 65):
             q, qd = s.state_at(frac * s.duration)
-            taus.append(np.abs(orc.rnea(q, qd, s.qdd)))
-    peak = np.max(taus, axis=0)
-    limits = replace(LIM, max_effort=peak / 1.25)  # the switching plan exceeds by 25%
-    tight = replace(prob, limits=limits, torque_limits=True)
-    assert torque.torque_violation(ARM, sw, tight.effort) == pytest.approx(0.25, rel=1e-9)
-    row = compare.compare({"switching": sw}, tight).rows[0]
-    assert row.torque_violation == pytest.approx(0.25, rel=1e-9)
+            peak = np.maximum(peak, np.abs(orc.rnea(q, qd, s.qdd)))
+    want = float(np.max(peak / LIM.max_effort))
+    dense = verify(sw, replace(prob, torque_limits=True))  # dense under torque limits
+    assert want <= dense.max_torque_ratio <= want * (1 + 1e-4), (dense.max_torque_ratio, want)
+    sparse = verify(sw, prob)  # informational without them: 5 samples and the bound
+    assert want <= sparse.max_torque_ratio <= want * 1.01, (sparse.max_torque_ratio, want)
+    tight = replace(prob, limits=replace(LIM, max_effort=peak / 1.25), torque_limits=True)
+    bad = verify(sw, tight)
+    assert not bad.ok and bad.max_torque_ratio == pytest.approx(1.25, rel=2e-4)
+    assert any("torque of joint" in v for v in bad.violations), bad.violations
     loose = replace(tight, limits=replace(LIM, max_effort=2 * peak))
-    assert torque.torque_violation(ARM, sw, loose.effort) == 0
-    assert "torque viol" in compare.format_table(compare.compare({"switching": sw}, tight))
+    assert verify(sw, loose).ok
+    row = compare.compare({"switching": sw}, tight).rows[0]
+    assert row.torque_ratio == pytest.approx(1.25, rel=2e-4)
+    assert "torque ratio" in compare.format_table(compare.compare({"switching": sw}, tight))
 
 
 def _slow_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:

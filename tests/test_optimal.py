@@ -105,12 +105,12 @@ def test_torque_limited_node_torques_within_limits_by_pinocchio() -> None:
     sw = switching.plan(kin)
     limits = replace(LIM, max_effort=_tight_effort(kin, sw))
     prob = replace(kin, limits=limits, torque_limits=True)
-    op = optimal.plan(prob, warm_start=sw)
+    op = optimal.plan(prob, warm_start=sw, time_limit=120.0)  # the build: seconds
     assert op.ok, op.reason
-    assert op.info["kinematic_lower_bound"] == pytest.approx(sw.duration)
+    assert op.info["warm_start_duration"] == pytest.approx(sw.duration)
     # The limit binds: the dynamically feasible optimum is slower than the kinematic one.
     assert op.duration > sw.duration * 1.001
-    rep = verify(op, prob)
+    rep = verify(op, prob, torque_tol=optimal.TORQUE_TOLERANCE)  # its checks: 5 per piece
     assert rep.ok, rep.violations
     orc = oracle.for_arm(ARM)
     worst = 0.0

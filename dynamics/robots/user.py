@@ -17,7 +17,9 @@ Each row (one joint and the link it moves), standard DH
 ``max_position``   rad / m, default +π (revolute) or 1 m (prismatic)
 ``max_velocity``   rad/s or m/s, default 2 / 0.5 (nominal)
 ``max_acceleration`` rad/s² or m/s², default 5 / 2 (nominal)
-``max_effort``     N·m or N, default 100 / 500 (nominal)
+``max_effort``     N·m or N, default 100 / 500 (nominal, for reports only: the
+                   joint's effort is then unknown and torque-limited plans need
+                   the request's ``limits.max_effort``)
 ``name``           joint name, default ``joint<i+1>``
 =================  ==========================================================
 
@@ -95,7 +97,8 @@ def _row(raw: object, i: int, prefix: str) -> DHLink:
         raise InvalidModel("name must be a non-empty string (<= 100 chars)",
                            pointer=f"{ptr}/name", field="name")
     limits = JointLimits(vals["min_position"], vals["max_position"], vals["max_velocity"],
-                         vals["max_acceleration"], vals["max_effort"])
+                         vals["max_acceleration"], vals["max_effort"],
+                         effort_known="max_effort" in raw)
     return DHLink(kind, vals["a"], vals["d"], vals["alpha"], vals["theta"], vals["mass"],
                   tuple(com.tolist()), tuple(inertia.ravel().tolist()), limits, name=name)
 

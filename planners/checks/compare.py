@@ -16,9 +16,9 @@ uniformly spaced times plus every segment start:
   ``hand_state(...).position``) from the hand's path along
   that joint polyline, sampled at ``HAND_PATH_SAMPLES`` points per piece.
 
-With ``problem.torque_limits`` each row also has ``torque_violation`` (relative
-excess over the allowed effort at the quarter points of every segment, 0 within).
-The result is a typed :class:`Comparison` of :class:`ComparisonRow` s.
+Each row also has ``torque_ratio``: the verifier's largest |tau| / max_effort
+(dense under torque limits). The result is a typed :class:`Comparison` of
+:class:`ComparisonRow` s.
 """
 
 from __future__ import annotations
@@ -29,7 +29,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from planners.checks import deviation
-from planners.checks.torque import torque_violation
 from planners.checks.verify import VerifyReport, verify
 from planners.motion import Plan
 from planners.problem import Problem
@@ -56,7 +55,7 @@ class ComparisonRow:
     continuity_error: float | None = None
     waypoint_error: float | None = None
     violations: tuple[str, ...] = ()
-    torque_violation: float | None = None
+    torque_ratio: float | None = None
 
 
 @dataclass(frozen=True)
@@ -91,16 +90,14 @@ def deviations(plan: Plan, problem: Problem) -> tuple[float, float]:
 
 def _row(name: str, plan: Plan, problem: Problem,
          report: VerifyReport | None = None) -> ComparisonRow:
-    if not plan.ok or not plan.segment_count:
+    if not plan.segment_count:
         return ComparisonRow(name, plan.status, plan.reason, compute_time=plan.compute_time)
     rep = report if report is not None else verify(plan, problem)
     joint, hand = deviations(plan, problem)
-    torque = (torque_violation(problem.arm, plan, problem.effort) if problem.torque_limits
-              else None)
     return ComparisonRow(name, plan.status, plan.reason, plan.duration, plan.compute_time,
                          float(rep.max_violation), bool(rep.ok), joint, hand, None,
                          float(rep.continuity_error), float(rep.waypoint_error),
-                         tuple(rep.violations), torque)
+                         tuple(rep.violations), rep.max_torque_ratio)
 
 
 def compare(plans: dict[str, Plan], problem: Problem,
@@ -109,7 +106,7 @@ def compare(plans: dict[str, Plan], problem: Problem,
     ``reports``: ``verify(plan, problem)`` already computed per method (reused)."""
     reports = reports or {}
     rows = [_row(name, plan, problem, reports.get(name)) for name, plan in plans.items()]
-    done = [r for r in rows if r.duration is not None]
+    done = [r for r in rows if r.duration is not None and r.status == "ok"]
     best = min(done, key=lambda r: r.duration or 0.0) if done else None
     if best is not None:
         top = best.duration or 0.0
@@ -129,16 +126,16 @@ def _fmt(value: float | None, spec: str) -> str:
 
 def format_table(comparison: Comparison) -> str:
     """The comparison as a fixed-width text table (what the CLI prints)."""
-    torque = any(r.torque_violation is not None for r in comparison.rows)
+    torque = any(r.torque_ratio is not None for r in comparison.rows)
     head = ("method", "status", "duration s", "ratio", "compute ms", "max violation",
-            "joint dev rad", "hand dev mm") + (("torque viol",) if torque else ())
+            "joint dev rad", "hand dev mm") + (("torque ratio",) if torque else ())
     lines = [head]
     for r in comparison.rows:
         hand = None if r.hand_deviation is None else r.hand_deviation * 1e3
         cells = (r.method, r.status, _fmt(r.duration, ".4f"), _fmt(r.duration_ratio, ".4f"),
                  _fmt(r.compute_time * 1e3, ".1f"), _fmt(r.max_violation, ".2e"),
                  _fmt(r.joint_deviation, ".4f"), _fmt(hand, ".1f"))
-        lines.append(cells + ((_fmt(r.torque_violation, ".2e"),) if torque else ()))
+        lines.append(cells + ((_fmt(r.torque_ratio, ".4f"),) if torque else ()))
     widths = [max(len(line[i]) for line in lines) for i in range(len(head))]
     out = ["  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip()
            for line in lines]

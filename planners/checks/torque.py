@@ -1,43 +1,56 @@
-"""Joint forces along a plan: the recurrence evaluated at fractions of every segment.
+"""Joint forces along a plan, for the checks: the paper's recurrence (compiled,
+``dynamics.fast``) at evenly spaced fractions of every segment, and the largest
+|tau| / effort with a bound for what lies between the samples.
 
-Units: N·m (revolute) or N (prismatic); states by exact integration of each segment.
+On a segment of constant acceleration tau(t) is smooth; on samples h apart the
+piecewise-linear interpolant misses its maximum by at most h²/8 max|tau''|, and
+|tau''| h² is estimated by the largest second difference of the samples. The
+checked ratio adds that bound (a margin of ~1e-6 relative at 33 samples on the
+built-in arms' plans).
+
+Units: N·m (revolute) or N (prismatic); states by exact integration.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from dynamics import recurrence
+from dynamics import fast
 from dynamics.model import Arm
 from planners.motion import Plan
 
-#: Where torques are checked on each segment by the comparison (fractions of its
-#: duration): quarter points, so that a method constraining only ends and middles is
-#: still tested between.
+#: Where the comparison's peak torques are read (fractions of each segment).
 TORQUE_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
+#: Samples per segment of the verifier's dense check (with torque limits), and of
+#: its informational ratio (without).
+DENSE = 33
+SPARSE = 5
 
 
 def states_at(plan: Plan, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, qd, qdd), each (S * F, n), at ``fractions`` (F,) of every segment's
-    duration (segment-major), each with that segment's q̈."""
+    """(q, qd, qdd), each (S * F, n) C-contiguous, at ``fractions`` (F,) of every
+    segment's duration (segment-major), each with that segment's q̈."""
     tau = plan.durations[:, None] * np.asarray(fractions, float)[None, :]  # (S, F)
     t = tau[..., None]
     q = plan.q[:, None, :] + plan.qd[:, None, :] * t + 0.5 * plan.qdd[:, None, :] * t * t
     qd = plan.qd[:, None, :] + plan.qdd[:, None, :] * t
     qdd = np.broadcast_to(plan.qdd[:, None, :], q.shape)
     n = plan.dof
-    return q.reshape(-1, n), qd.reshape(-1, n), qdd.reshape(-1, n)
+    return tuple(np.ascontiguousarray(a.reshape(-1, n), dtype=float)  # type: ignore[return-value]
+                 for a in (q, qd, qdd))
 
 
 def sampled_torques(arm: Arm, plan: Plan,
                     fractions: tuple[float, ...] = TORQUE_FRACTIONS) -> np.ndarray:
-    """Joint forces τ (S * F, n) (the paper's recurrence, one batched call) at
-    ``fractions`` of every segment's duration, each with that segment's q̈."""
-    return np.asarray(recurrence.torques(arm, *states_at(plan, np.asarray(fractions))))
+    """Joint forces τ (S * F, n) at ``fractions`` of every segment's duration."""
+    return np.asarray(fast.compiled(arm).torques(*states_at(plan, np.asarray(fractions))))
 
 
-def torque_violation(arm: Arm, plan: Plan, effort: np.ndarray) -> float:
-    """Largest relative excess max(0, |τ|/effort - 1) at ``TORQUE_FRACTIONS`` of
-    every segment (``effort`` (n,)); 0 within the limits."""
-    tau = sampled_torques(arm, plan)
-    return float(max(0.0, np.max(np.abs(tau) / effort) - 1.0))
+def peak_ratio(arm: Arm, plan: Plan, effort: np.ndarray, samples: int = DENSE) -> np.ndarray:
+    """Per joint (n,): the largest (|tau| + the bound between samples) / effort
+    over ``samples`` evenly spaced points of every segment (ends included)."""
+    f = np.linspace(0.0, 1.0, samples)
+    tau = sampled_torques(arm, plan, tuple(f)).reshape(plan.segment_count, samples, plan.dof)
+    bend = (np.abs(tau[:, 2:] - 2.0 * tau[:, 1:-1] + tau[:, :-2]).max(axis=1) / 8.0
+            if samples >= 3 else 0.0)
+    return np.asarray((np.abs(tau).max(axis=1) + bend).max(axis=0) / effort)

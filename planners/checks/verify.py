@@ -21,17 +21,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planners.checks.torque import DENSE, SPARSE, peak_ratio
 from planners.motion import Plan
 from planners.problem import Limits, Problem
 
 
 @dataclass
 class VerifyReport:
+    """``max_torque_ratio``: the largest |tau_j| / max_effort_j along the plan (dense
+    samples with a bound between them under torque limits, ``checks.torque``);
+    with torque limits ``ok`` needs it within ``effort_scaling`` (+ the tolerance)."""
+
     ok: bool
     max_violation: float
     continuity_error: float
     waypoint_error: float
     violations: list[str] = field(default_factory=list)
+    max_torque_ratio: float | None = None
 
 
 def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
@@ -55,10 +61,13 @@ def _states(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: 
     return q[k] + qd[k] * tau + 0.5 * qdd[k] * tau * tau, qd[k] + qdd[k] * tau
 
 
-def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
+def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
+           torque_tol: float = 1e-6) -> VerifyReport:
     """Check ``plan`` against ``problem``; ``ok`` when every relative error is
-    at most ``tol``. Returns the worst limit violation, the worst continuity
-    error and the worst waypoint error, and readable descriptions."""
+    at most ``tol`` and, with ``problem.torque_limits``, every joint's torque
+    within ``effort_scaling`` x max_effort x (1 + ``torque_tol``). Returns the
+    worst limit violation, the worst continuity error, the worst waypoint error,
+    the largest torque ratio and readable descriptions."""
     msgs: list[str] = []
     if not plan.ok or not plan.segment_count:
         return VerifyReport(False, np.inf, np.inf, np.inf, [f"no plan: {plan.reason}"])
@@ -78,7 +87,23 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9) -> VerifyReport:
     continuity = _continuity(arrays, pos_scale, vel_scale, tol, msgs)
     wp_err = _waypoints(plan, problem, arrays, pos_scale, vel_scale, tol, msgs)
     bad = max(worst, continuity, wp_err)
-    return VerifyReport(bool(bad <= tol), worst, continuity, wp_err, msgs)
+    ratio, torque_ok = _torques(plan, problem, torque_tol, msgs)
+    return VerifyReport(bool(bad <= tol) and torque_ok, worst, continuity, wp_err, msgs, ratio)
+
+
+def _torques(plan: Plan, problem: Problem, tol: float, msgs: list[str]) -> tuple[float, bool]:
+    """The largest |tau| / max_effort (dense under torque limits) and whether it is
+    within the allowed share of the effort (always, without torque limits)."""
+    per = peak_ratio(problem.arm, plan, problem.limits.max_effort,
+                     DENSE if problem.torque_limits else SPARSE)
+    top = float(per.max())
+    allowed = problem.effort_scaling * (1.0 + tol)
+    if problem.torque_limits and not top <= allowed:
+        j = int(np.argmax(per))
+        msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort, above the "
+                    f"allowed {problem.effort_scaling:.9g} (effort_scaling)")
+        return top, False
+    return top, True
 
 
 def _ends(arrays: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:

@@ -21,6 +21,7 @@ from planners.optimal.planner import METHOD as NAME
 from planners.optimal.planner import (
     TORQUE_BETWEEN_CHECKS,
     TORQUE_BETWEEN_CHECKS_MAX,
+    TORQUE_TOLERANCE,
     check_time_limit,
     plan,
 )
@@ -29,10 +30,26 @@ from planners.optimal.process import plan_in_subprocess
 from planners.optimal.solver import WALL_BUCKETS, prebuild, solve_once, wall_bucket
 from planners.problem import Problem
 
-__all__ = ["IPOPT_OPTIONS", "KINEMATIC_OPTIONS", "METHOD", "TORQUE_BETWEEN_CHECKS",
-           "TORQUE_BETWEEN_CHECKS_MAX", "TORQUE_FRACTIONS", "TORQUE_HULL", "TORQUE_SEGMENTS",
-           "WALL_BUCKETS", "Layout", "check_time_limit", "plan", "plan_in_subprocess", "polish",
-           "prebuild", "solve_once", "wall_bucket"]
+__all__ = [
+    "IPOPT_OPTIONS",
+    "KINEMATIC_OPTIONS",
+    "METHOD",
+    "TORQUE_BETWEEN_CHECKS",
+    "TORQUE_BETWEEN_CHECKS_MAX",
+    "TORQUE_FRACTIONS",
+    "TORQUE_HULL",
+    "TORQUE_SEGMENTS",
+    "TORQUE_TOLERANCE",
+    "WALL_BUCKETS",
+    "Layout",
+    "check_time_limit",
+    "plan",
+    "plan_in_subprocess",
+    "polish",
+    "prebuild",
+    "solve_once",
+    "wall_bucket",
+]
 
 
 def _run(problem: Problem, context: Context) -> Plan:
@@ -42,4 +59,4 @@ def _run(problem: Problem, context: Context) -> Plan:
 METHOD = Method(NAME, "the exact time-optimal baseline: a free-time NLP solved by "
                 "CasADi + IPOPT, warm-started from the switching plan", Capabilities(
                     torque_limits=True, free_vias=True, in_request=False,
-                    uses_reference=True), _run)
+                    uses_reference=True, torque_tolerance=TORQUE_TOLERANCE), _run)

@@ -54,6 +54,9 @@ TORQUE_BETWEEN_CHECKS = ("|τ| may exceed max_effort between the check points: m
                          "65 Pinocchio points per segment)")
 #: The worst measured excess between check points, as a fraction of max_effort.
 TORQUE_BETWEEN_CHECKS_MAX = 0.0024
+#: The verifier's tolerance on this method's torques (relative): the checks hold the
+#: effort at 5 points of every piece, and between them it was measured up to +0.24 %.
+TORQUE_TOLERANCE = 0.003
 
 
 def check_time_limit(time_limit: float) -> float:
@@ -85,11 +88,12 @@ def _warm_start(problem: Problem, warm_start: Plan | None, deadline: float,
         info.update(warm_start=None, warm_start_ignored="it does not match the problem's "
                     "waypoints or joints")
         warm = None
-    if problem.torque_limits:
-        if warm is None:
-            warm = _kinematic_first(problem, deadline - time.perf_counter())
-            info["warm_start"] = "optimal_kinematic" if warm is not None else None
+    if problem.torque_limits and warm is None:
+        warm = _kinematic_first(problem, deadline - time.perf_counter())
+        info["warm_start"] = "optimal_kinematic" if warm is not None else None
         info["kinematic_lower_bound"] = warm.duration if warm is not None else None
+    if warm is not None:
+        info["warm_start_duration"] = warm.duration
     return warm
 
 
@@ -97,11 +101,13 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
          extra_starts: int = 0, segments: int | None = None, graph: str = "sx") -> Plan:
     """Minimum-time plan by IPOPT, in this process (not thread-safe: use processes).
 
-    ``warm_start``: a plan of the same problem (normally the switching plan) used as
-    the first initial point; with torque limits its duration is reported as
-    ``info["kinematic_lower_bound"]``. ``time_limit`` (s) bounds build plus solves
-    (IPOPT ``max_wall_time`` and an iteration callback); ``extra_starts`` more initial
-    points are tried and the best is kept. ``segments``: pieces per interval (default:
+    ``warm_start``: a plan of the same problem (normally the switching plan, torque
+    limited when the problem is) used as the first initial point (its duration in
+    ``info["warm_start_duration"]``); without one under torque limits, the kinematic
+    optimum is the start and its duration ``info["kinematic_lower_bound"]``.
+    ``time_limit`` (s) bounds build plus solves (IPOPT ``max_wall_time`` and an
+    iteration callback); ``extra_starts`` more initial points are tried and the best
+    is kept. ``segments``: pieces per interval (default:
     from the warm start; ``TORQUE_SEGMENTS`` with torque limits). ``graph``: "mx" or
     "sx" for the torque-limited NLP (see ``planners.optimal.nlp.build``).
     Returns a Plan with method "optimal"; status "timeout" if the limit was reached

@@ -23,5 +23,5 @@ def _run(problem: Problem, context: Context) -> Plan:
 
 METHOD = Method("switching", "the paper's phase-plane planner: bang-bang profiles, all "
                 "joints synchronised, free vias chosen", Capabilities(
-                    torque_limits=False, free_vias=True, in_request=True,
+                    torque_limits=True, free_vias=True, in_request=True,
                     uses_reference=False), _run)

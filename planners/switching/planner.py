@@ -34,10 +34,11 @@ import time
 
 import numpy as np
 
+from dynamics import fast
 from planners import jit
 from planners.motion import Plan
 from planners.problem import Problem
-from planners.switching import freevia, segments
+from planners.switching import effort, freevia, segments
 
 #: Switching times closer than this (relative to the segment duration) merge.
 MERGE_TOL = segments.MERGE_TOL
@@ -51,13 +52,16 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     ``info``: ``search`` (free-via search facts: levels, sweeps, the
     stop-at-every-via duration ``stop_duration`` when there are free vias),
     ``path_deviation`` (largest joint-space distance from the polyline through
-    the waypoint positions, rad or m, and relative to that segment's length),
-    and a note when torque limits were requested (this method ignores them).
+    the waypoint positions, rad or m, and relative to that segment's length).
     ``levels``: refinement levels of the free-via search (each about a third
     of the cost; beyond 3 the grid restarts wide, which finds better vias on
     hard problems with free positions).
+    With ``problem.torque_limits`` the plan keeps every joint's torque within
+    ``problem.effort`` at every instant (``planners.switching.effort``).
     A validated problem always has a plan; anything else is reported as
     status "failed" with the reason, never raised."""
+    if problem.torque_limits:
+        return effort.plan(problem, fast.compiled(problem.arm), levels=levels)
     start = time.perf_counter()
     acc = freevia.kinematic_bounds(problem)
     try:
@@ -65,10 +69,7 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)
-    info: dict[str, object] = {"search": search}
-    if problem.torque_limits:
-        info["note"] = "torque limits are not enforced by the switching planner"
-    return assemble(problem, q, v, acc, start, info)
+    return assemble(problem, q, v, acc, start, {"search": search})
 
 
 def assemble(problem: Problem, q: np.ndarray, v: np.ndarray, acc: np.ndarray, start: float,

@@ -1,0 +1,105 @@
+"""Effort-limited switching plans: the fastest motion the arm can make, every
+joint within ``effort_scaling`` x ``max_effort`` at every instant, in the
+switching plan's form (constant joint accelerations per segment, waypoints met
+exactly, every kinematic limit kept).
+
+The method, in rounds (``ROUNDS``):
+
+1. capacities (``capacity``): how fast each joint may accelerate on each
+   waypoint segment, each way, within its effort — first at rest at the
+   waypoints, then from the previous round's plan (its velocities, the coupling
+   of the joints, the configurations it visits);
+2. the free vias chosen for those capacities (the kinematic free-via search with
+   the capacities as per-segment acceleration bounds);
+3. every segment's shortest torque-feasible duration with the vias fixed
+   (``timing.shortest``): every joint runs its gentlest profile of that duration
+   (the least acceleration that arrives in time, so the least torque and
+   coupling), the critical joint at its capacity; the torques of the full
+   recurrence (inertia coupling, Coriolis/centrifugal, gravity) at samples of
+   every constant-acceleration piece decide.
+
+The shortest plan of the rounds is certified on ``timing.DENSE`` samples per
+piece with a bound for the torque between them; a segment that fails is
+lengthened until it passes. Torques come from the ``dynamics`` object
+(``dynamics.fast.compiled(arm)``: the paper's recurrence compiled, its torques
+and Paul's D and E). Measured against IPOPT with torque limits in
+``benchmarks/bench_effort.py``; docs/effort.md explains the method.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from planners.motion import Plan
+from planners.problem import Problem
+from planners.switching import freevia
+from planners.switching.effort import capacity, timing
+from planners.switching.effort.timing import Dynamics
+from planners.switching.segments import path_deviation_arrays
+
+ROUNDS = 3
+#: Rounds stop when one gains less than this (relative) on the round before.
+GAIN = 1e-3
+DEVIATION_SAMPLES = 16
+#: A round's result: its evaluation, via states q, v (W, n), search facts, capacities.
+Best = tuple[timing.Evaluation, np.ndarray, np.ndarray, dict[str, Any], np.ndarray]
+
+
+def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
+         rounds: int = ROUNDS) -> Plan:
+    """The effort-limited switching plan (method "switching" with torque limits).
+    ``info["effort"]``: the rounds' durations, the certified max |tau| / effort
+    and the effort scaling; status "infeasible" (with the reason) when no segment
+    timing keeps the torques within the effort."""
+    start = time.perf_counter()
+    lim = np.stack((problem.limits.min_position, problem.limits.max_position,
+                    problem.limits.min_velocity, problem.limits.max_velocity))
+    kin = freevia.kinematic_bounds(problem)
+    cap = capacity.static(problem, dynamics.terms, kin)
+    best: Best | None = None
+    durations: list[float] = []
+    for _ in range(rounds):
+        q, v, search = freevia.choose(problem, cap, levels=levels)
+        ev = timing.shortest(q, v, lim, cap, dynamics, problem.effort)
+        if ev is None:
+            break
+        durations.append(float(ev.T.sum()))
+        if best is None or ev.T.sum() < best[0].T.sum():
+            best = (ev, q, v, search, cap)
+        if len(durations) > 1 and durations[-2] - durations[-1] < GAIN * durations[-1]:
+            break
+        d, _ = dynamics.terms(ev.xs, ev.vs)
+        cap = capacity.refined(cap, kin, ev.segment, ev.qdd, d, ev.tau, problem.effort)
+    if best is None:
+        return Plan.failed("switching", "infeasible", "no timing of the segments keeps the "
+                           "joint torques within the effort", time.perf_counter() - start)
+    return _certified(problem, dynamics, lim, best, durations, start)
+
+
+def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,
+               durations: list[float], start: float) -> Plan:
+    """The best round's plan, checked densely; a segment over its effort between
+    the search's samples is lengthened (the torques scale about as 1/T²)."""
+    ev, q, v, search, cap = best
+    for _ in range(8):
+        dense = timing.evaluate(ev.T, q, v, lim, cap, dynamics, problem.effort,
+                                count=timing.DENSE, curvature=True)
+        if dense.rho.max() <= 1.0:
+            break
+        grow = np.where(dense.rho > 1.0, np.sqrt(dense.rho) * (1 + 1e-6), 1.0)
+        ev = timing.evaluate(ev.T * grow, q, v, lim, cap, dynamics, problem.effort)
+    else:
+        return Plan.failed("switching", "infeasible", "the plan's torques exceed the effort "
+                           "between samples", time.perf_counter() - start)
+    worst, rel = path_deviation_arrays(q, v, dense.T, dense.prof, DEVIATION_SAMPLES)
+    info: dict[str, Any] = {
+        "search": search, "path_deviation": {"max": worst, "relative": rel},
+        "effort": {"rounds": durations, "max_torque_ratio": float(dense.rho.max()),
+                   "effort_scaling": problem.effort_scaling}}
+    td, states = dense.td, dense.states
+    return Plan.from_arrays("switching", "ok", td[0], td[1], states[0], states[1], states[2],
+                            dense.times, time.perf_counter() - start, "", info)
+
