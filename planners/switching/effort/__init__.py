@@ -87,9 +87,9 @@ def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best
     for _ in range(8):
         dense = timing.evaluate(ev.T, q, v, lim, cap, dynamics, problem.effort,
                                 count=timing.DENSE, curvature=True)
-        if dense.rho.max() <= 1.0:
+        if dense.rho.max() <= 1.0 + timing.ROUNDING:
             break
-        grow = np.where(dense.rho > 1.0, np.sqrt(dense.rho) * (1 + 1e-6), 1.0)
+        grow = np.where(dense.rho > 1.0 + timing.ROUNDING, np.sqrt(dense.rho) * (1 + 1e-6), 1.0)
         ev = timing.evaluate(ev.T * grow, q, v, lim, cap, dynamics, problem.effort)
     else:
         return Plan.failed("switching", "infeasible", "the plan's torques exceed the effort "

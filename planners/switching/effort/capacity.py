@@ -28,7 +28,7 @@ from planners.problem import Problem
 #: (q, qd) (m, n) -> (D (m, n, n) kg·m², E (m, n) N·m): Paul's terms.
 Terms = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 #: Least capacity, as a share of the acceleration limit.
-FLOOR = 1e-3
+FLOOR = 1e-6
 
 
 def clip(cap: np.ndarray, kin: np.ndarray) -> np.ndarray:

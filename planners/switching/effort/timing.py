@@ -34,8 +34,10 @@ from planners.switching.segments import segment_arrays
 #: Samples per plan piece while searching, and for the certificate.
 SAMPLES = 3
 DENSE = 17
-#: The search aims this far below the effort (relative); the certificate allows none.
+#: The search aims this far below the effort (relative); the capacities' own
+#: minimum times and the certificate may reach it to rounding (ROUNDING relative).
 TARGET = 1.0 - 2e-4
+ROUNDING = 1e-9
 #: Relative precision of every segment's duration, and the search's step budget.
 PRECISION = 1e-4
 STEPS = 12
@@ -159,15 +161,20 @@ def shortest(q: np.ndarray, v: np.ndarray, lim: np.ndarray, cap: np.ndarray,
              dynamics: Dynamics, effort: np.ndarray) -> Evaluation | None:
     """The shortest torque-feasible durations (to PRECISION) with every joint's
     gentlest profile; None when some segment has none within STEPS steps."""
-    t = segment_times(q, v, lim, cap) * (1.0 + 1e-9)  # the capacities' minimum times
+    t = segment_times(q, v, lim, cap) * (1.0 + 1e-12)  # the capacities' minimum times
     K = t.shape[0]
     bt, br, gt, gr = (np.full(K, np.nan) for _ in range(4))
     todo = np.ones(K, dtype=np.bool_)
+    ev = evaluate(t, q, v, lim, cap, dynamics, effort, todo)
+    at_capacity = ev.rho <= 1.0 + ROUNDING  # the capacities themselves fit: no search
+    gt[at_capacity], gr[at_capacity] = t[at_capacity], ev.rho[at_capacity]
+    todo &= ~at_capacity
+    t = _step(t, ev.rho, todo, bt, br, gt, gr, TARGET, PRECISION)
     for _ in range(STEPS):
-        ev = evaluate(t, q, v, lim, cap, dynamics, effort, todo)
-        t = _step(t, ev.rho, todo, bt, br, gt, gr, TARGET, PRECISION)
         if not todo.any():
             break
+        ev = evaluate(t, q, v, lim, cap, dynamics, effort, todo)
+        t = _step(t, ev.rho, todo, bt, br, gt, gr, TARGET, PRECISION)
     if np.isnan(gt).any():
         return None
     return evaluate(gt, q, v, lim, cap, dynamics, effort)

@@ -1,0 +1,173 @@
+"""Effort-limited switching plans against independent answers: the closed form of
+a vertical prismatic joint lifting a mass, Pinocchio's torques (built independently
+from the same parameters) densely along seeded random plans of every built-in arm
+and the real URDF arms, the kinematic verifier, IPOPT's torque-limited optimum, and
+the bad inputs of torque-limited requests."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from dynamics import oracle, robots
+from dynamics.errors import InfeasibleProblem, InvalidRequest
+from dynamics.model import Arm
+from dynamics.robots import urdf, user
+from planners import optimal, request, switching
+from planners.checks.verify import verify
+from planners.motion import Plan
+
+G = 9.81
+URDF = Path(__file__).parent / "data" / "urdf"
+
+
+def _lifter(mass: float, force: float) -> Arm:
+    """One vertical prismatic joint (DH: along z0, gravity -z) carrying ``mass``."""
+    return user.arm_from_dh_table("lifter", [{
+        "type": "prismatic", "mass": mass, "max_effort": force, "max_velocity": 1e3,
+        "max_acceleration": 1e4, "min_position": 0.0, "max_position": 5.0}])
+
+
+@pytest.mark.parametrize(("start", "goal"), [(0.5, 2.0), (2.0, 0.5)])
+def test_vertical_lift_matches_the_closed_form(start: float, goal: float) -> None:
+    """Rest to rest under |F| <= F_max: upward, accelerate at (F - m g)/m and brake at
+    (F + m g)/m; downward, the mirror. T = v/a1 + v/a3 with v² = 2 L a1 a3/(a1 + a3)."""
+    m, f = 3.0, 50.0
+    arm = _lifter(m, f)
+    prob = request.build(arm, [{"q": [start]}, {"q": [goal]}], torque_limits=True)
+    plan = switching.plan(prob)
+    assert plan.ok, plan.reason
+    up, down = (f - m * G) / m, (f + m * G) / m
+    a1, a3 = (up, down) if goal > start else (down, up)
+    length = abs(goal - start)
+    v = math.sqrt(2.0 * length * a1 * a3 / (a1 + a3))
+    assert plan.duration == pytest.approx(v / a1 + v / a3, rel=1e-9)
+    first, last = plan.segments[0], plan.segments[-1]
+    assert abs(first.qdd[0]) == pytest.approx(a1, rel=1e-9)
+    assert abs(last.qdd[0]) == pytest.approx(a3, rel=1e-9)
+    assert verify(plan, prob).ok
+
+
+def _pinocchio_ratio(arm: Arm, plan: Plan, effort: np.ndarray, per: int = 101) -> float:
+    """max |tau| / effort by Pinocchio's RNEA at ``per`` points of every segment."""
+    orc = oracle.for_arm(arm)
+    worst = 0.0
+    for s in plan.segments:
+        for tau in np.linspace(0.0, s.duration, per):
+            q, qd = s.state_at(tau)
+            worst = max(worst, float(np.max(np.abs(orc.rnea(q, qd, s.qdd)) / effort)))
+    return worst
+
+
+def _random_problem(arm: Arm, rng: np.random.Generator, waypoints: int,
+                    scaling: float = 1.0) -> dict[str, Any]:
+    lo, hi = arm.min_position, arm.max_position
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    wps = [{"q": (mid + rng.uniform(-0.6, 0.6, arm.dof) * half).tolist()}
+           for _ in range(waypoints)]
+    return {"waypoints": wps, "limits": {"max_acceleration": (10 * arm.max_acceleration).tolist()},
+            "effort_scaling": scaling}
+
+
+def _arms() -> list[Arm]:
+    arms = [robots.get(n) for n in ("puma560", "stanford", "ur5", "panda")]
+    arms.append(urdf.arm_from_urdf_file("ur5_gripper", URDF / "ur5_gripper.urdf"))
+    return arms
+
+
+@pytest.mark.parametrize("arm", _arms(), ids=lambda a: a.name)
+def test_random_plans_keep_every_torque_by_pinocchio(arm: Arm) -> None:
+    """Seeded 2-5 waypoint moves (free vias, acceleration limits widened tenfold so
+    that the effort binds, effort_scaling 1 and 0.9): every plan verifies, and
+    Pinocchio's torques at 101 points per segment stay within effort_scaling x
+    max_effort to 1e-6; the effort binds on some of them (others are velocity
+    limited)."""
+    rng = np.random.default_rng([77, arm.dof])
+    used = []
+    for k in range(4):
+        req = _random_problem(arm, rng, 2 + k, scaling=(1.0, 0.9)[k % 2])
+        prob = request.build(arm, req["waypoints"], req["limits"], torque_limits=True,
+                             effort_scaling=req["effort_scaling"])
+        plan = switching.plan(prob)
+        where = f"{arm.name} case {k}: {req}"
+        assert plan.ok, (where, plan.reason)
+        rep = verify(plan, prob)
+        assert rep.ok, (where, rep.violations)
+        ratio = _pinocchio_ratio(arm, plan, prob.limits.max_effort)
+        assert ratio <= prob.effort_scaling * (1 + 1e-6), (where, ratio)
+        used.append(ratio / prob.effort_scaling)
+    assert max(used) >= 0.999, used  # the effort binds somewhere: the test can fail
+
+
+def test_default_limits_keep_the_panda_and_stanford_within_effort() -> None:
+    """With their default limits the kinematic plans of the Panda and the Stanford
+    arm exceed their effort on some seeded moves; with torque_limits none does."""
+    for name in ("panda", "stanford"):
+        arm = robots.get(name)
+        rng = np.random.default_rng(5)
+        over = 0
+        for _ in range(6):
+            wps = _random_problem(arm, rng, 4)["waypoints"]
+            kin = request.build(arm, wps)
+            over += _pinocchio_ratio(arm, switching.plan(kin), arm.max_effort, 21) > 1.0
+            prob = request.build(arm, wps, torque_limits=True)
+            plan = switching.plan(prob)
+            assert plan.ok and verify(plan, prob).ok, (name, wps)
+            assert _pinocchio_ratio(arm, plan, arm.max_effort) <= 1 + 1e-6, (name, wps)
+        assert over > 0, name  # the kinematic plans did exceed: the test can fail
+
+
+@pytest.mark.parametrize("seed", [3])
+def test_never_shorter_than_the_ipopt_optimum(seed: int) -> None:
+    """IPOPT with torque limits, warm-started from the switching plan (which it may
+    only improve), is at most as long; the switching plan is within 5 % of it."""
+    arm = robots.get("puma560")
+    req = _random_problem(arm, np.random.default_rng(seed), 3)
+    prob = request.build(arm, req["waypoints"], req["limits"], torque_limits=True)
+    ours = switching.plan(prob)
+    best = optimal.plan(prob, warm_start=ours, time_limit=120.0)
+    assert best.ok, best.reason
+    assert best.duration <= ours.duration * (1 + 1e-6)
+    assert ours.duration <= 1.05 * best.duration, (ours.duration, best.duration)
+
+
+def test_gravity_beyond_the_effort_at_a_waypoint_is_infeasible() -> None:
+    arm = _lifter(10.0, 50.0)  # gravity needs 98.1 N > 50 N
+    with pytest.raises(InfeasibleProblem) as exc:
+        request.build(arm, [{"q": [0.5]}, {"q": [1.0]}], torque_limits=True)
+    e = exc.value
+    assert e.pointer == "/waypoints/0" and e.values["joint"] == 0
+    assert e.values["gravity"] == pytest.approx(10.0 * G) and e.values["limit"] == 50.0
+    request.build(arm, [{"q": [0.5]}, {"q": [1.0]}])  # without torque limits: fine
+
+
+def test_effort_scaling_counts_against_gravity() -> None:
+    arm = _lifter(4.0, 50.0)  # gravity 39.2 N: within 50, not within 0.7 x 50
+    request.build(arm, [{"q": [0.5]}, {"q": [1.0]}], torque_limits=True)
+    with pytest.raises(InfeasibleProblem):
+        request.build(arm, [{"q": [0.5]}, {"q": [1.0]}], torque_limits=True,
+                      effort_scaling=0.7)
+
+
+def test_a_robot_without_effort_limits_needs_them_in_the_request() -> None:
+    arm = user.arm_from_dh_table("vague", [{"a": 0.3, "mass": 1.0}, {"a": 0.2, "mass": 0.5}])
+    wps = [{"q": [0.0, 0.0]}, {"q": [0.5, 0.5]}]
+    with pytest.raises(InvalidRequest) as exc:
+        request.build(arm, wps, torque_limits=True)
+    assert exc.value.pointer == "/limits/max_effort" and exc.value.values["joints"] == [0, 1]
+    prob = request.build(arm, wps, {"max_effort": [5.0, 2.0]}, torque_limits=True)
+    plan = switching.plan(prob)
+    assert plan.ok and verify(plan, prob).ok
+    assert not arm.joints[0].limits.hard()["effort"]
+
+
+@pytest.mark.parametrize("value", [0.0, -0.5, 1.5, float("nan")])
+def test_effort_scaling_outside_zero_one_is_refused(value: float) -> None:
+    with pytest.raises(InvalidRequest) as exc:
+        request.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.1] * 6}],
+                      torque_limits=True, effort_scaling=value)
+    assert exc.value.pointer == "/options/effort_scaling"
