@@ -5,10 +5,10 @@ with and without torque limits.
 
 Torque limits at the arm's nominal effort never bind with the nominal
 acceleration limits, so the torque-limited set uses effort limits at half the
-switching plan's peak node torques (at least 1.3x the gravity torque along it and
-5% of the nominal effort):
-then the switching plan is a kinematic lower bound, and the IPOPT and TOPP
-plans are dynamically feasible (at nodes / gridpoints).
+kinematic switching plan's peak node torques (at least 1.3x the gravity torque
+along it and 5% of the nominal effort); every method then plans under them (the
+switching plan is effort-limited too, and warm-starts IPOPT and gives TOPP its
+vias). benchmarks/bench_effort.py measures the effort-limited plans on all arms.
 
 Between the check points (IPOPT: ``optimal.TORQUE_FRACTIONS`` of each segment;
 TOPP: gridpoints) the torque is also measured densely with Pinocchio (65 points per
@@ -30,7 +30,7 @@ import numpy as np
 
 from dynamics import oracle, robots
 from planners import optimal, switching, topp
-from planners.checks import compare
+from planners.checks.torque import TORQUE_FRACTIONS, sampled_torques
 from planners.checks.verify import verify
 from planners.motion import Plan
 from planners.problem import Limits, Problem, Waypoint
@@ -107,8 +107,9 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool,
     for seed in SEEDS:
         prob = _problem(arm, lim, seed, points, free_positions)
         sw = switching.plan(prob)
-        if torque:
+        if torque:  # effort limits that bind; switching honours them too
             prob = _tight(prob, sw)
+            sw = switching.plan(prob)
         plans = _run(prob, sw)
         row: dict[str, Any] = {"plans": plans,
                                "verified": {k: verify(p, prob).ok for k, p in plans.items()},
@@ -117,12 +118,18 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool,
         if torque:
             row["sw_torque"] = _node_torque_ratio(sw, prob)
             row["op_torque"] = _node_torque_ratio(plans["optimal"], prob)
-            row["mid_torque"] = {k: compare.torque_violation(p, prob)
-                                 for k, p in plans.items() if p.ok}
+            row["mid_torque"] = {k: _quarter_excess(p, prob) for k, p in plans.items() if p.ok}
             row["dense_torque"] = {k: dense_torque_excess(p, prob)
                                    for k, p in plans.items() if p.ok}
         rows.append(row)
     return {"points": points, "torque": torque, "free_positions": free_positions, "rows": rows}
+
+
+def _quarter_excess(plan: Plan, prob: Problem) -> float:
+    """Largest relative excess of |tau| over the effort at the quarter points of every
+    segment (0 within)."""
+    tau = sampled_torques(prob.arm, plan, TORQUE_FRACTIONS)
+    return float(max(0.0, np.max(np.abs(tau) / prob.effort) - 1.0))
 
 
 def _med(values: list[float]) -> float:
@@ -202,8 +209,8 @@ def main() -> str:
              "switching plan plus one extra start (three-phase profile; torque-limited: the "
              "switching plan slowed until its node torques fit, no extra start); TOPP uses 100 "
              "gridpoints per waypoint interval with free vias fixed to the switching plan's "
-             "values. With torque limits the switching duration is the kinematic lower "
-             "bound (the switching planner ignores torques).", "",
+             "values. With torque limits every method plans under them (the switching "
+             "plan is effort-limited).", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(_summary(c)) + " |" for c in cats]
     lines += ["", *_details(cats), "",
@@ -233,7 +240,7 @@ def between_checks(seeds: range = SEEDS) -> str:
             dense = dense_torque_excess(op, prob)
             worst = max(worst, dense)
             lines.append(f"| {points}-point seed {seed} | {op.duration / sw.duration:.5f} | "
-                         f"{100 * compare.torque_violation(op, prob):.2f}% | {100 * dense:+.2f}% | "
+                         f"{100 * _quarter_excess(op, prob):.2f}% | {100 * dense:+.2f}% | "
                          f"{op.info['build_time']:.2f} | {op.info['solve_time']:.2f} | "
                          f"{op.info['iterations']} |")
     lines += ["", f"Worst excess between check points: {100 * worst:+.2f}%."]

@@ -253,3 +253,24 @@ def casadi_terms_function(arm: Arm) -> Any:
 
 def _safe(name: str) -> str:
     return "".join(ch if ch.isalnum() else "_" for ch in name)
+
+
+#: Configurations sampled (seeded, uniform in the position limits) by :func:`peak_acceleration`.
+PEAK_SAMPLES = 512
+
+
+@arm_cache(64)
+def peak_acceleration(arm: Arm) -> np.ndarray:
+    """An upper estimate of each joint's acceleration under its effort (n,), /s²:
+    (max_effort + the largest |gravity torque|) / the least D_jj, over
+    ``PEAK_SAMPLES`` seeded configurations within the position limits (the
+    acceleration the whole effort, helped by gravity, could give the joint alone;
+    coupling ignored), doubled. The acceleration box of torque-limited plans when
+    the request sets none: wide enough that the effort, not the box, binds."""
+    rng = np.random.default_rng(1973)
+    lo, hi = arm.min_position, arm.max_position
+    q = lo + (hi - lo) * rng.random((PEAK_SAMPLES, arm.dof))
+    d, g = terms(arm, q, np.zeros_like(q))
+    diag = np.einsum("mjj->mj", np.asarray(d))
+    least = np.maximum(diag.min(axis=0), 1e-12)
+    return np.asarray(2.0 * (arm.max_effort + np.abs(np.asarray(g)).max(axis=0)) / least)

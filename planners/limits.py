@@ -90,13 +90,20 @@ def _check_signs(out: dict[str, np.ndarray]) -> None:
 
 
 def resolve_limits(arm: Arm, given: dict[str, np.ndarray], velocity_scaling: float = 1.0,
-                   acceleration_scaling: float = 1.0) -> Limits:
+                   acceleration_scaling: float = 1.0, torque_limits: bool = False) -> Limits:
     """The arm's limits overridden by ``given`` (arrays (n,) by LIMIT_KEYS name;
-    min_* default to -max_*), then velocity/acceleration scaled. Raises
+    min_* default to -max_*), then velocity/acceleration scaled. Under
+    ``torque_limits`` the acceleration limits not given default to
+    ``recurrence.peak_acceleration`` (the effort binds, not a nominal box). Raises
     InvalidRequest or LimitsExceedRobot (a hard limit wider than the robot's)."""
     _check_lengths(given, arm.dof)
     vmax = given.get("max_velocity", arm.max_velocity)
-    amax = given.get("max_acceleration", arm.max_acceleration)
+    nominal = arm.max_acceleration
+    if torque_limits:
+        from dynamics import recurrence
+
+        nominal = np.maximum(nominal, recurrence.peak_acceleration(arm))
+    amax = given.get("max_acceleration", nominal)
     out = {"min_position": given.get("min_position", arm.min_position),
            "max_position": given.get("max_position", arm.max_position),
            "max_velocity": vmax, "min_velocity": given.get("min_velocity", -vmax),

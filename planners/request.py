@@ -230,7 +230,8 @@ def build(arm: Arm, waypoints: Sequence[WaypointSpec | Mapping[str, Any]],
         arm = arm.with_payload(payload.from_inertia(p.mass, p.com, p.inertia,
                                                     pointer="/options/payload"))
     spec = limits if isinstance(limits, LimitSpec) else limits_from_mapping(limits)
-    lim = resolve_limits(arm, spec.given(), opts.velocity_scaling, opts.acceleration_scaling)
+    lim = resolve_limits(arm, spec.given(), opts.velocity_scaling, opts.acceleration_scaling,
+                         opts.torque_limits)
     if not isinstance(waypoints, list | tuple) or len(waypoints) < 2:
         raise InvalidRequest("at least two waypoints (start and goal) are needed",
                              pointer="/waypoints", got=len(waypoints)
