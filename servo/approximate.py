@@ -61,7 +61,7 @@ class Paul(Controller):
     needs_dynamics = True
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence", interval: float | None = None) -> None:
+                 backend: Backend = "fast", interval: float | None = None) -> None:
         self.interval = interval
         super().__init__(arm, ref, gains=gains, backend=backend)
 
@@ -95,7 +95,7 @@ class PaulInterval(Paul):
     name = "paul-interval"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence", interval: float | None = 0.01) -> None:
+                 backend: Backend = "fast", interval: float | None = 0.01) -> None:
         super().__init__(arm, ref, gains=gains, backend=backend, interval=interval)
 
 
@@ -128,7 +128,7 @@ class PredictorCorrector(_PathTracker):
     name = "predictor-corrector"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence", threshold: float = 2e-3,
+                 backend: Backend = "fast", threshold: float = 2e-3,
                  cooldown: int = 1) -> None:
         self.threshold = threshold
         self.cooldown = cooldown
@@ -176,7 +176,7 @@ class PathExtrapolation(_PathTracker):
     name = "extrapolation"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence", every: int = 10) -> None:
+                 backend: Backend = "fast", every: int = 10) -> None:
         self.every = every
         super().__init__(arm, ref, gains=gains, backend=backend)
 

@@ -21,6 +21,13 @@ extrapolation) are in :mod:`servo.approximate`.
 
 ``evaluations`` counts full dynamics evaluations made inside the servo loop;
 ``precomputed`` counts those made beforehand from the plan.
+
+Backend: every controller evaluates the recurrence compiled to C
+(:mod:`dynamics.fast`, ``backend="fast"``; it falls back to the numpy recurrence,
+with a warning, where no C compiler is found) except the named references
+:class:`ExactInterpreted` (the numpy recurrence) and :class:`FixedPoint`.
+The joint-locking controller's locked evaluations use the numpy recurrence
+(the compiled code has no zero flags).
 """
 
 from __future__ import annotations
@@ -60,7 +67,7 @@ class Controller:
     needs_dynamics: ClassVar[bool] = False
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence") -> None:
+                 backend: Backend = "fast") -> None:
         self.arm = arm
         self.ref = ref
         self.gains = gains or Gains.critical(arm.dof)
@@ -94,7 +101,8 @@ class Controller:
 
 
 class Exact(Controller):
-    """Computed torque with the full recurrence at every control step."""
+    """Computed torque with the full recurrence at every control step, compiled
+    to C (:mod:`dynamics.fast`): the default controller."""
 
     name = "exact"
     locked_default: Sequence[int] = ()
@@ -103,13 +111,15 @@ class Exact(Controller):
         return self.dyn.torques(q, qd, qdd)
 
 
-class ExactFast(Exact):
-    """The exact controller on the compiled recurrence (:mod:`dynamics.fast`)."""
+class ExactInterpreted(Exact):
+    """The reference: the exact controller on the interpreted numpy recurrence
+    (:mod:`dynamics.recurrence`), ~25x slower than :class:`Exact`, same torques
+    to rounding."""
 
-    name = "exact-fast"
+    name = "exact-interpreted"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "fast") -> None:
+                 backend: Backend = "recurrence") -> None:
         super().__init__(arm, ref, gains=gains, backend=backend)
 
 

@@ -1,4 +1,8 @@
-"""The controllers by name (the CLI's ``--controller`` values)."""
+"""The controllers by name (the CLI's ``--controller`` values).
+
+``exact-fast`` is an alias of ``exact`` (which is compiled since issue 16); it is
+accepted but not listed, so comparisons do not run the same controller twice.
+"""
 
 from __future__ import annotations
 
@@ -10,29 +14,43 @@ from servo.approximate import OpenLoop, PathExtrapolation, Paul, PaulInterval, P
 from servo.controllers import (
     Controller,
     Exact,
-    ExactFast,
+    ExactInterpreted,
     FixedPoint,
     JointLocking,
     Linearised,
     PDGravity,
 )
 from servo.reference import Reference
+from servo.typical import TypicalController
 
 CONTROLLERS: dict[str, type[Controller]] = {
-    c.name: c for c in (Exact, ExactFast, Paul, PaulInterval, PredictorCorrector,
-                        PathExtrapolation, PDGravity, Linearised, FixedPoint, JointLocking,
-                        OpenLoop)
+    c.name: c for c in (Exact, ExactInterpreted, TypicalController, Paul, PaulInterval,
+                        PredictorCorrector, PathExtrapolation, PDGravity, Linearised, FixedPoint,
+                        JointLocking, OpenLoop)
 }
+#: Old names still accepted.
+ALIASES: dict[str, str] = {"exact-fast": "exact"}
 
 
 def names() -> list[str]:
+    """Every controller name (aliases excluded), in the order of the tables."""
     return list(CONTROLLERS)
+
+
+def describe() -> str:
+    """One line per controller: its name and the first line of its docstring."""
+    lines = []
+    for name, cls in CONTROLLERS.items():
+        doc = (cls.__doc__ or "").strip().split("\n\n")[0]
+        lines.append(f"  {name:<20} {' '.join(doc.split())}")
+    lines += [f"  {old:<20} alias of {new}" for old, new in ALIASES.items()]
+    return "\n".join(lines)
 
 
 def controller_class(name: str) -> type[Controller]:
     """The controller class called ``name``; raises InvalidRequest naming the known ones."""
     try:
-        return CONTROLLERS[name]
+        return CONTROLLERS[ALIASES.get(name, name)]
     except KeyError:
         raise InvalidRequest(f"unknown controller {name!r}; known: {', '.join(CONTROLLERS)}",
                              pointer="/controller", controller=name,
@@ -45,10 +63,6 @@ def make(name: str, arm: Arm, ref: Reference, **options: Any) -> Controller:
 
 
 def available(name: str) -> bool:
-    """Whether the controller can run here: ``exact-fast`` needs the C build
-    of :mod:`dynamics.fast` (a C compiler); the others always can."""
-    if name != "exact-fast":
-        return name in CONTROLLERS
-    from dynamics import fast, robots
-
-    return fast.compiled(robots.get("puma560")).backend == "c"
+    """Whether ``name`` is a known controller (every one can run here: the compiled
+    recurrence falls back to numpy where no C compiler is found)."""
+    return ALIASES.get(name, name) in CONTROLLERS

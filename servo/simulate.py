@@ -66,8 +66,12 @@ def run(arm_true_plant: Plant, controller: Controller,
         plant.step(tau, dt)
         sat[k] = plant.saturated
     wall = clock() - start
-    extra = {key: float(getattr(controller, key)) for key in ("recomputes", "locked_ticks")
-             if hasattr(controller, key)}
+    extra = {key: float(getattr(controller, key))
+             for key in ("recomputes", "locked_ticks", "fallbacks") if hasattr(controller, key)}
+    distances = getattr(controller, "distances", None)
+    if distances:  # the typical controller: state distance to its nearest knot
+        extra["distance_median"] = float(np.median(distances))
+        extra["distance_max"] = float(np.max(distances))
     return Log(controller.name, ref.times.copy(), qs, qds, ref.q, taus, sat, ctl, wall,
                controller.evaluations, controller.precomputed, float(ref.times[-1] + dt), extra)
 

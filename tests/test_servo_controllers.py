@@ -83,8 +83,18 @@ def test_fixed_point_and_compiled_match_exact(puma_runs: dict[str, dict]) -> Non
     err = {bits: np.abs(simulate.simulate(arm, methods.make(
         "fixed-point", arm, ref, frac_bits=bits)).error).max() for bits in (16, 24)}
     assert err[24] < 2.0**-7 * err[16], err
-    if "exact-fast" in r:
-        assert r["exact-fast"]["max_error"] == pytest.approx(r["exact"]["max_error"], rel=1e-6)
+    # The default (compiled) exact controller and the interpreted reference agree.
+    assert r["exact-interpreted"]["max_error"] == pytest.approx(r["exact"]["max_error"],
+                                                               rel=1e-6)
+
+
+def test_exact_is_compiled_and_the_old_name_still_works() -> None:
+    arm = robots.get("puma560")
+    ref = sample(sw.random_plan(arm, seed=3, n_points=2), hold=0.05)
+    assert methods.make("exact", arm, ref).dyn.backend == "fast"
+    assert methods.make("exact-interpreted", arm, ref).dyn.backend == "recurrence"
+    assert type(methods.make("exact-fast", arm, ref)) is type(methods.make("exact", arm, ref))
+    assert "exact-fast" not in methods.names()
 
 
 def test_joint_locking_brakes_still_hand_joints() -> None:
