@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import robots
-from dynamics.errors import PhaseplanError
+from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.model import Arm
 from planners.motion import Plan, PlanTerms
 from servo import methods, report, simulate
@@ -24,8 +24,15 @@ from servo.transport import Transport
 METHOD_PREFERENCE = ("switching", "topp", "optimal")
 
 
+#: What the servo runs when no request is given (also in ``phaseplan servo --help``).
+DEFAULT_MOTION = ("a seeded (seed 0) rest-to-rest switching plan between two points: the "
+                  "start q0 = middle of each joint range + U(-0.2, 0.2) x half the range, "
+                  "the goal q0 + U(-0.5, 0.5) rad (or m) per joint, clipped to the limits")
+
+
 def default_request(arm: Arm, seed: int = 0) -> dict[str, Any]:
-    """A seeded rest-to-rest request around the middle of the joint ranges."""
+    """A seeded rest-to-rest request around the middle of the joint ranges
+    (:data:`DEFAULT_MOTION`)."""
     rng = np.random.default_rng(seed)
     mid = 0.5 * (arm.min_position + arm.max_position)
     half = 0.5 * (arm.max_position - arm.min_position)
@@ -58,7 +65,10 @@ def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,
     ``arm``: the robot (default: the built-in called ``robot``)."""
     arm = arm or robots.get(robot)
     req = dict(request) if request is not None else default_request(arm)
-    req["robot"] = robot
+    named = req.setdefault("robot", robot)
+    if named != robot:
+        raise InvalidRequest(f"the request is for robot {named!r} but the servo was asked "
+                             f"to run {robot!r}", pointer="/robot", request=named, robot=robot)
     if dynamics:
         req["options"] = {**req.get("options", {}), "dynamics": True}
     with Transport(url) as http:
