@@ -2,7 +2,7 @@
 
 Plans: the product's own switching plans (``planners.problem.build`` then
 ``planners.switching.plan``, D/E per segment from
-``planners.solve.attach_dynamics``, as the service returns them with
+``planners.pipeline`` (options.dynamics), as the service returns them with
 ``options.dynamics``), built by ``servo.switching_plans.random_plan``: seeds
 0..2, five waypoints rest to rest, the arm stopping at waypoint 1 (where the
 payload is picked up) and waypoint 3 (the last move keeps the hand still, for

@@ -33,7 +33,7 @@ were chosen from the measurements in ``benchmarks/bench_servo.py`` (section
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -51,6 +51,10 @@ RADIUS_QD = 1.0
 #: Most knots stored for one trajectory (a 40 s motion at the default spacing).
 MAX_KNOTS = 2000
 FIELDS = ("times", "q", "qd", "D", "E", "dD_dq", "dE_dq", "dE_dqd")
+#: The fields' names in stored documents (JSON): Paul's D is the joint-space
+#: inertia, E the bias forces (velocity and gravity terms).
+STORED = {"times": "times", "q": "q", "qd": "qd", "D": "inertia", "E": "bias",
+          "dD_dq": "inertia_dq", "dE_dq": "bias_dq", "dE_dqd": "bias_dqd"}
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,8 +101,9 @@ class TypicalTerms:
         return d @ qdd + self.E[k] + self.dE_dq[k] @ dq + self.dE_dqd[k] @ dv
 
     def to_arrays(self) -> dict[str, Any]:
-        """Every field as plain values (arrays as nested lists), for storage."""
-        out: dict[str, Any] = {f: getattr(self, f).tolist() for f in FIELDS}
+        """Every field as plain values (arrays as nested lists) under its
+        :data:`STORED` name, for storage."""
+        out: dict[str, Any] = {STORED[f]: getattr(self, f).tolist() for f in FIELDS}
         out.update(spacing=self.spacing, arm_hash=self.arm_hash, radius_q=self.radius_q,
                    radius_qd=self.radius_qd, knots=self.knots, dof=self.dof)
         return out
@@ -107,14 +112,15 @@ class TypicalTerms:
 def from_arrays(data: Mapping[str, Any]) -> TypicalTerms:
     """A :class:`TypicalTerms` from :meth:`TypicalTerms.to_arrays`'s fields
     (shapes checked; raises InvalidRequest naming the field)."""
-    arrays = {f: np.asarray(data[f], dtype=float) for f in FIELDS}
+    arrays = {f: np.asarray(data[STORED[f]], dtype=float) for f in FIELDS}
     k, n = arrays["q"].shape if arrays["q"].ndim == 2 else (0, 0)
     shapes = {"times": (k,), "q": (k, n), "qd": (k, n), "D": (k, n, n), "E": (k, n),
               "dD_dq": (k, n, n, n), "dE_dq": (k, n, n), "dE_dqd": (k, n, n)}
     for f, shape in shapes.items():
         if arrays[f].shape != shape or k == 0:
-            raise InvalidRequest(f"typical terms: {f} has shape {list(arrays[f].shape)}, "
-                                 f"expected {list(shape)}", pointer=f"/{f}")
+            raise InvalidRequest(f"typical terms: {STORED[f]} has shape "
+                                 f"{list(arrays[f].shape)}, expected {list(shape)}",
+                                 pointer=f"/{STORED[f]}")
     return TypicalTerms(**arrays, spacing=float(data["spacing"]), arm_hash=str(data["arm_hash"]),
                         radius_q=float(data.get("radius_q", RADIUS_Q)),
                         radius_qd=float(data.get("radius_qd", RADIUS_QD)))
@@ -178,3 +184,14 @@ def build(arm: Arm, times: np.ndarray, q: np.ndarray, qd: np.ndarray,
     d, e, dd, de_q, de_qd = partials(arm, q, qd)
     return TypicalTerms(np.asarray(times, float), np.asarray(q, float), np.asarray(qd, float),
                         d, e, dd, de_q, de_qd, float(spacing), arm.content_hash)
+
+
+def along(arm: Arm, duration: float, state_at: Callable[[np.ndarray], tuple[Any, Any]],
+          spacing: float = SPACING) -> TypicalTerms:
+    """The typical terms of a motion of ``duration`` s whose state (q, q̇), each
+    (K, n), at times (K,) is ``state_at(times)``: knots ``spacing`` s apart
+    (:func:`knot_times`), the last one at rest (q̇ = 0, as the motion ends)."""
+    times = knot_times(duration, spacing)
+    q, qd = (np.array(x, dtype=float) for x in state_at(times))
+    qd[-1] = 0.0
+    return build(arm, times, q, qd, spacing)

@@ -23,7 +23,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from service import docs, errors, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
-from service.routes import dynamics, jobs, kinematics, plans, robots
+from service.routes import dynamics, jobs, kernel, kinematics, plans, robots, typical
 from service.schemas import Health, Ready
 from service.settings import Settings
 from service.store import Store, StoredRobot
@@ -251,7 +251,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]
-    for r in (robots, kinematics, dynamics, plans, jobs):
+    for r in (robots, kernel, kinematics, dynamics, plans, typical, jobs):
         app.include_router(r.router)
     _meta_routes(app)
     docs.install(app)

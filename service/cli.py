@@ -5,8 +5,10 @@
                     [ROBOT OPTIONS] [--url URL]
     phaseplan batch IN.jsonl -o OUT.jsonl [--workers N] [--executor process|dask]
                     [--address ADDR] [--timeout S] [ROBOT OPTIONS] [--url URL]
-    phaseplan servo --url URL --robot NAME [--controller NAME] [REQUEST.json]
-                    [--compare] [--plot OUT.png] [ROBOT OPTIONS]
+    phaseplan servo --url URL [--robot NAME] [--controller NAME] [REQUEST.json]
+                    [--compare] [--typical-plan ID] [--json] [--plot OUT.png] [ROBOT OPTIONS]
+    phaseplan kernel ROBOT [--format float64|float32|fixed] [--header] [-o OUT.c]
+                    [ROBOT OPTIONS] [--url URL]
 
 ROBOT OPTIONS (``service.robotfile``): --robot-file FILE.urdf|FILE.json
 [--robot-name NAME] [--base-link LINK] [--tool-link LINK] [--lock JOINT=VALUE]...
@@ -141,19 +143,55 @@ def cmd_serve(args: argparse.Namespace) -> int:
 def cmd_servo(args: argparse.Namespace) -> int:
     from service import robotfile
     from servo import client
+    from servo import report as servo_report
 
     request = _read_json(args.request) if args.request else None
-    rows = robotfile.file_rows(args, name=args.robot)
+    robot = args.robot or (request.get("robot") if isinstance(request, dict) else None)
+    if not robot:
+        raise CliError("invalid_request", "--robot is required when the request names no robot")
+    rows = robotfile.file_rows(args, name=robot)
     for row in rows.values():  # the service plans with the file's robot: upload it
         robotfile.upload(args.url, row)
-    arm = robotfile.arm(args.robot, rows, args.url)
+    arm = robotfile.arm(robot, rows, args.url)
     if args.compare:
-        report = client.compare(args.url, args.robot, request, plot=args.plot, arm=arm)
+        report = client.compare(args.url, robot, request, plot=args.plot,
+                                typical_plan=args.typical_plan, arm=arm)
     else:
-        report = client.run(args.url, args.robot, args.controller, request, plot=args.plot,
-                            arm=arm)
-    json.dump(report, sys.stdout, default=float)
-    sys.stdout.write("\n")
+        report = client.run(args.url, robot, args.controller, request, plot=args.plot,
+                            typical_plan=args.typical_plan, arm=arm)
+    if args.json:
+        json.dump(report, sys.stdout, default=float)
+        sys.stdout.write("\n")
+        return 0
+    plan = report["plan"]
+    print(f"{robot}: plan {plan['id']} ({plan['method']}, {plan['duration']:.3f} s, "
+          f"{plan['segments']} segments), 1 kHz servo on the Pinocchio plant")
+    if "typical" in report:
+        t = report["typical"]
+        print(f"typical trajectory: plan {t['plan_id']}, {t['knots']} knots {t['spacing']} s "
+              f"apart, nearby = within {t['radius_q']} rad and {t['radius_qd']} rad/s")
+    print(servo_report.text_table(report.get("controllers") or [report["report"]]))
+    if args.plot:
+        print(f"plot: {report['plot']}")
+    return 0
+
+
+def cmd_kernel(args: argparse.Namespace) -> int:
+    from dynamics import kernel
+    from service import robotfile
+
+    arm = robotfile.arm(args.robot, robotfile.file_rows(args, name=args.robot), args.url)
+    text = kernel.header(arm, args.format) if args.header else kernel.source(arm, args.format)
+    if args.output is None:
+        sys.stdout.write(text)
+        return 0
+    out = Path(args.output)
+    try:
+        out.write_text(kernel.source(arm, args.format))
+        out.with_suffix(".h").write_text(kernel.header(arm, args.format))
+    except OSError as exc:
+        raise CliError("io_error", f"cannot write {out}: {exc.strerror}") from None
+    print(f"wrote {out} and {out.with_suffix('.h')}", file=sys.stderr)
     return 0
 
 
@@ -167,6 +205,30 @@ def cmd_opcount(args: argparse.Namespace) -> int:
                        f"got {args.locked!r}") from None
     print(opcount.format_table(opcount.counts(robots.get(args.robot), locked=locked)))
     return 0
+
+
+def _servo_parser(sub: Any) -> None:
+    from service import robotfile
+    from servo import catalog
+
+    epilog = (f"controllers (--controller):\n{catalog.describe()}\n\n"
+              f"default motion (no REQUEST.json): {catalog.DEFAULT_MOTION}.\n"
+              "Output: a table (worst joint per column); --json for the full report.")
+    s = sub.add_parser("servo", help="simulate a servo tracking a plan from a server",
+                       epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
+    s.add_argument("--url", required=True)
+    s.add_argument("--robot", default=None,
+                   help="the robot (must match the request's; default: the request's)")
+    s.add_argument("--controller", default="exact", help="see the list below (default: exact)")
+    s.add_argument("--compare", action="store_true", help="every controller side by side")
+    s.add_argument("--typical-plan", default=None, metavar="ID",
+                   help="the typical controller uses plan ID's stored typical trajectory "
+                        "(default: the followed plan, stored with options.typical)")
+    s.add_argument("--json", action="store_true", help="print the JSON report")
+    s.add_argument("--plot", default=None)
+    s.add_argument("request", nargs="?", default=None)
+    robotfile.add_arguments(s, name_option=False, url_option=False)  # the name: --robot
+    s.set_defaults(func=cmd_servo)
 
 
 def parser() -> argparse.ArgumentParser:
@@ -199,15 +261,15 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--timeout", type=float, default=300.0, help="s per item")
     robotfile.add_arguments(s)
     s.set_defaults(func=cmd_batch)
-    s = sub.add_parser("servo", help="simulate a servo tracking a plan from a server")
-    s.add_argument("--url", required=True)
-    s.add_argument("--robot", required=True)
-    s.add_argument("--controller", default="paul")
-    s.add_argument("--compare", action="store_true", help="every controller side by side")
-    s.add_argument("--plot", default=None)
-    s.add_argument("request", nargs="?", default=None)
-    robotfile.add_arguments(s, name_option=False, url_option=False)  # the name: --robot
-    s.set_defaults(func=cmd_servo)
+    _servo_parser(sub)
+    s = sub.add_parser("kernel", help="the exported servo kernel: C for the arm's torques")
+    s.add_argument("robot", help="a robot name (built-in, --robot-file's or --url's)")
+    s.add_argument("--format", choices=["float64", "float32", "fixed"], default="float64")
+    s.add_argument("--header", action="store_true", help="print the header instead")
+    s.add_argument("-o", "--output", default=None,
+                   help="write OUT.c and OUT.h (default: the source to stdout)")
+    robotfile.add_arguments(s, name_option=False)  # the name: ROBOT
+    s.set_defaults(func=cmd_kernel)
     s = sub.add_parser("opcount", help="operation counts: recurrence vs Lagrange")
     s.add_argument("--robot", default="puma560")
     s.add_argument("--locked", default="", help="comma-separated locked joint indices")

@@ -30,7 +30,7 @@ def limits(lim: schemas.LimitsIn | None) -> LimitSpec:
 
 
 def options(opts: schemas.PlanOptions) -> PlanOptions:
-    values = opts.model_dump(exclude={"payload"})
+    values = opts.model_dump(exclude={"payload", "typical"})  # typical: the service's
     p = opts.payload
     payload = None if p is None else Payload(p.mass, tuple(p.com), tuple(p.inertia))
     return PlanOptions(**values, payload=payload)

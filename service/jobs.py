@@ -186,6 +186,8 @@ class JobRunner:
             response = outcome["response"]
             self.store.save_plan(job_id, str(request["robot"]), request, response,
                                  response.get("robot_hash"))
+            if outcome.get("typical") is not None:  # options.typical
+                self.store.save_typical(job_id, outcome["typical"])
             self.on_solves(outcome.get("solves", []))
             self.store.update_job(job_id, "succeeded", plan_id=job_id, only_if=("running",))
         elif kind == "done":

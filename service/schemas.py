@@ -143,6 +143,9 @@ class PlanOptions(Strict_):
     velocity_scaling: Finite = _option("velocity_scaling")
     acceleration_scaling: Finite = _option("acceleration_scaling")
     torque_limits: Bool = _option("torque_limits")
+    typical: Bool = Field(default=False, description="service: also store the plan as a "
+                          "typical trajectory (D, E and their partials every 20 ms: GET "
+                          "/plans/{id}/typical); not a planning option")
     effort_scaling: Finite = _option("effort_scaling")
     payload: Payload | None = _option("payload")
     topp_path: Literal["linear", "spline"] = _option("topp_path")

@@ -31,6 +31,8 @@ CREATE TABLE IF NOT EXISTS jobs (
     request TEXT NOT NULL, plan_id TEXT, error TEXT, owner INTEGER);
 CREATE TABLE IF NOT EXISTS robots (
     name TEXT PRIMARY KEY, created REAL NOT NULL, definition TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS typicals (
+    plan_id TEXT PRIMARY KEY, created REAL NOT NULL, terms TEXT NOT NULL);
 """
 # Columns added after the first release: (table, column, type). Added to old files on open.
 _ADDED = (("plans", "robot_hash", "TEXT"), ("robots", "name_key", "TEXT"),
@@ -234,6 +236,20 @@ class Store:
         with self._db() as db:
             rows = db.execute(f"SELECT {_ROBOT_COLUMNS} FROM robots ORDER BY created").fetchall()
         return [_robot(r) for r in rows]
+
+    # typical trajectories (service/typicals.py) ------------------------------------------
+    def save_typical(self, plan_id: str, terms: bytes) -> None:
+        """Store a plan's typical trajectory (its JSON), replacing an older one."""
+        with self._db() as db:
+            db.execute("INSERT OR REPLACE INTO typicals VALUES (?, ?, ?)",
+                       (plan_id, time.time(), terms.decode()))
+
+    def get_typical(self, plan_id: str) -> bytes | None:
+        """A plan's typical trajectory as stored (JSON bytes), None if absent."""
+        with self._db() as db:
+            row = db.execute("SELECT terms FROM typicals WHERE plan_id = ?",
+                             (plan_id,)).fetchone()
+        return None if row is None else str(row[0]).encode()
 
 
 _ROBOT_COLUMNS = "name, definition, content_hash, created, updated"

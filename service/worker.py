@@ -14,7 +14,7 @@ from dynamics.errors import PhaseplanError
 from dynamics.model import Arm
 from planners import pipeline
 from planners.problem import PlanOptions, Problem
-from service import codec, convert, userarms
+from service import codec, convert, typicals, userarms
 from service.errors import library_problem, problem_body
 from service.schemas import PlanRequest
 from service.store import StoredRobot, new_id
@@ -46,7 +46,8 @@ def run_request(request: PlanRequest | dict[str, Any],
                   for m, r in result.results.items()]
         response = codec.plan_response(result, plan_id or new_id())
         response["robot_hash"] = arm.content_hash  # last, as in schemas.PlanResponse
-        return {"status": "ok", "response": response, "solves": solves}
+        return {"status": "ok", "response": response, "solves": solves,
+                "typical": typicals.for_request(prob.arm, body.options.typical, response)}
     except PhaseplanError as exc:
         return {"status": "error", "error": library_problem(exc)}
     except Exception as exc:

@@ -13,21 +13,19 @@ from typing import Any
 
 import numpy as np
 
-from dynamics import robots
+from dynamics import robots, typical
 from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.model import Arm
+from dynamics.typical import TypicalTerms
 from planners.motion import Plan, PlanTerms
-from servo import methods, report, simulate
+from servo import audit, catalog, methods, report, simulate
 from servo.reference import sample
 from servo.transport import Transport
 
 METHOD_PREFERENCE = ("switching", "topp", "optimal")
 
 
-#: What the servo runs when no request is given (also in ``phaseplan servo --help``).
-DEFAULT_MOTION = ("a seeded (seed 0) rest-to-rest switching plan between two points: the "
-                  "start q0 = middle of each joint range + U(-0.2, 0.2) x half the range, "
-                  "the goal q0 + U(-0.5, 0.5) rad (or m) per joint, clipped to the limits")
+DEFAULT_MOTION = catalog.DEFAULT_MOTION
 
 
 def default_request(arm: Arm, seed: int = 0) -> dict[str, Any]:
@@ -60,17 +58,20 @@ def plan_from_json(body: dict[str, Any], method: str) -> Plan:
 
 
 def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,
-               dynamics: bool, arm: Arm | None = None) -> tuple[Plan, str]:
-    """POST the request, GET it back by id; the first "ok" plan and the id.
-    ``arm``: the robot (default: the built-in called ``robot``)."""
+               dynamics: bool, store_typical: bool = False,
+               arm: Arm | None = None) -> tuple[Plan, str]:
+    """POST the request (with ``options.dynamics`` / ``options.typical`` if asked),
+    GET it back by id; the first "ok" plan and the id. ``arm``: the robot
+    (default: the built-in called ``robot``)."""
     arm = arm or robots.get(robot)
     req = dict(request) if request is not None else default_request(arm)
     named = req.setdefault("robot", robot)
     if named != robot:
         raise InvalidRequest(f"the request is for robot {named!r} but the servo was asked "
                              f"to run {robot!r}", pointer="/robot", request=named, robot=robot)
-    if dynamics:
-        req["options"] = {**req.get("options", {}), "dynamics": True}
+    for option, wanted in (("dynamics", dynamics), ("typical", store_typical)):
+        if wanted:
+            req["options"] = {**req.get("options", {}), option: True}
     with Transport(url) as http:
         plan_id = str(http.post_plan(req)["id"])
         stored = http.get_plan(plan_id)
@@ -84,42 +85,76 @@ def fetch_plan(url: str, robot: str, request: dict[str, Any] | None,
                          statuses={k: v.get("status") for k, v in plans.items()})
 
 
+def fetch_typical(url: str, plan_id: str) -> TypicalTerms:
+    """The typical trajectory stored for plan ``plan_id`` (GET /plans/{id}/typical)."""
+    with Transport(url) as http:
+        return typical.from_arrays(http.get_typical(plan_id))
+
+
 def _plan_info(plan: Plan, plan_id: str) -> dict[str, Any]:
     return {"id": plan_id, "method": plan.method, "duration": plan.duration,
             "segments": len(plan.segments),
             "has_dynamics": all(s.dynamics is not None for s in plan.segments)}
 
 
-def execute(arm: Arm, plan: Plan, names: list[str]) -> list[simulate.Log]:
-    """Run each named controller on the perfect plant along ``plan``."""
+def execute(arm: Arm, plan: Plan, names: list[str],
+            terms: TypicalTerms | None = None) -> list[tuple[simulate.Log, dict[str, Any]]]:
+    """Run each named controller on the perfect plant along ``plan``; each log
+    with its torque error against the exact recurrence (:mod:`servo.audit`).
+    ``terms``: the stored typical trajectory for the typical controller."""
     ref = sample(plan)
-    return [simulate.simulate(arm, methods.make(n, arm, ref)) for n in names]
+    out = []
+    for name in names:
+        options = {"typical": terms} if methods.controller_class(name).needs_typical else {}
+        ctl = methods.make(name, arm, ref, **options)
+        rec = audit.audited(ctl)
+        log = simulate.simulate(arm, ctl)
+        out.append((log, audit.torque_error(ctl, rec)))
+    return out
+
+
+def _typical_info(terms: TypicalTerms, plan_id: str) -> dict[str, Any]:
+    return {"plan_id": plan_id, "knots": terms.knots, "spacing": terms.spacing,
+            "radius_q": terms.radius_q, "radius_qd": terms.radius_qd}
 
 
 def run(url: str, robot: str, controller: str, request: dict[str, Any] | None = None, *,
-        plot: str | None = None, arm: Arm | None = None) -> dict[str, Any]:
-    """Fetch a plan, execute it with ``controller``, return the JSON report.
+        plot: str | None = None, typical_plan: str | None = None,
+        arm: Arm | None = None) -> dict[str, Any]:
+    """Fetch a plan, execute it with ``controller``, return the JSON report. The
+    ``typical`` controller uses the typical trajectory stored for plan
+    ``typical_plan`` (default: the plan itself, stored with ``options.typical``).
     ``arm``: the robot called ``robot`` on the service (default: the built-in)."""
-    needs = methods.controller_class(controller).needs_dynamics  # before any request
+    cls = methods.controller_class(controller)  # before any request
     arm = arm or robots.get(robot)
-    plan, plan_id = fetch_plan(url, robot, request, needs, arm)
-    (log,) = execute(arm, plan, [controller])
-    out = {"robot": robot, "plan": _plan_info(plan, plan_id), "report": report.summarize(log)}
+    own = cls.needs_typical and typical_plan is None
+    plan, plan_id = fetch_plan(url, robot, request, cls.needs_dynamics, store_typical=own,
+                               arm=arm)
+    terms = fetch_typical(url, typical_plan or plan_id) if cls.needs_typical else None
+    ((log, terr),) = execute(arm, plan, [controller], terms)
+    out: dict[str, Any] = {"robot": robot, "plan": _plan_info(plan, plan_id),
+                           "report": {**report.summarize(log), **terr}}
+    if terms is not None:
+        out["typical"] = _typical_info(terms, typical_plan or plan_id)
     if plot:
         out["plot"] = report.plot([log], plot)
     return out
 
 
 def compare(url: str, robot: str, request: dict[str, Any] | None = None, *,
-            plot: str | None = None, arm: Arm | None = None) -> dict[str, Any]:
+            plot: str | None = None, typical_plan: str | None = None,
+            arm: Arm | None = None) -> dict[str, Any]:
     """Every controller on the same plan: rows and the markdown table."""
     arm = arm or robots.get(robot)
-    plan, plan_id = fetch_plan(url, robot, request, True, arm)
+    plan, plan_id = fetch_plan(url, robot, request, True,
+                               store_typical=typical_plan is None, arm=arm)
+    terms = fetch_typical(url, typical_plan or plan_id)
     names = [n for n in methods.names() if methods.available(n)]
-    logs = execute(arm, plan, names)
-    rows = [report.summarize(log) for log in logs]
+    runs = execute(arm, plan, names, terms)
+    rows = [{**report.summarize(log), **terr} for log, terr in runs]
     out = {"robot": robot, "plan": _plan_info(plan, plan_id), "controllers": rows,
+           "typical": _typical_info(terms, typical_plan or plan_id),
            "table": report.table(rows)}
     if plot:
-        out["plot"] = report.plot(logs, plot)
+        out["plot"] = report.plot([log for log, _ in runs], plot)
     return out

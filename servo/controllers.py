@@ -65,6 +65,8 @@ class Controller:
     name: ClassVar[str] = ""
     #: Whether the plan should carry Paul's D/E (request ``options.dynamics``).
     needs_dynamics: ClassVar[bool] = False
+    #: Whether it takes a stored typical trajectory (``typical=``, servo.typical).
+    needs_typical: ClassVar[bool] = False
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
                  backend: Backend = "fast") -> None:

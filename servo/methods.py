@@ -10,6 +10,7 @@ from typing import Any
 
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
+from servo import catalog
 from servo.approximate import OpenLoop, PathExtrapolation, Paul, PaulInterval, PredictorCorrector
 from servo.controllers import (
     Controller,
@@ -28,23 +29,12 @@ CONTROLLERS: dict[str, type[Controller]] = {
                         PredictorCorrector, PathExtrapolation, PDGravity, Linearised, FixedPoint,
                         JointLocking, OpenLoop)
 }
-#: Old names still accepted.
-ALIASES: dict[str, str] = {"exact-fast": "exact"}
+ALIASES = catalog.ALIASES  # old names still accepted
 
 
 def names() -> list[str]:
     """Every controller name (aliases excluded), in the order of the tables."""
     return list(CONTROLLERS)
-
-
-def describe() -> str:
-    """One line per controller: its name and the first line of its docstring."""
-    lines = []
-    for name, cls in CONTROLLERS.items():
-        doc = (cls.__doc__ or "").strip().split("\n\n")[0]
-        lines.append(f"  {name:<20} {' '.join(doc.split())}")
-    lines += [f"  {old:<20} alias of {new}" for old, new in ALIASES.items()]
-    return "\n".join(lines)
 
 
 def controller_class(name: str) -> type[Controller]:

@@ -73,6 +73,38 @@ def table(rows: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+TEXT_COLUMNS = (("controller", "controller", "s"), ("max err rad", "max_error", "e"),
+                ("rms err", "rms_error", "e"), ("final err", "final_error", "e"),
+                ("max |dtau| N.m", "torque_error_max", "e"),
+                ("evals/s", "evaluations_per_second", "g"), ("precomp", "precomputed_evaluations",
+                                                             "g"),
+                ("us/step", "mean_step_us", "g"), ("RTF", "real_time_factor", "g"))
+
+
+def _cell(row: dict[str, Any], key: str, kind: str) -> str:
+    value = row.get(key)
+    if value is None:
+        return "-"
+    if isinstance(value, list):
+        value = max(value)
+    if kind == "s":
+        return str(value)
+    return f"{value:.2e}" if kind == "e" else f"{value:.4g}"
+
+
+def text_table(rows: Sequence[dict[str, Any]]) -> str:
+    """An aligned plain-text table of :func:`summarize` results (the CLI's default
+    output): per controller the worst joint's errors, the torque error against
+    the exact recurrence (``-`` for controllers that do not approximate it),
+    evaluations, controller time per step and the real-time factor."""
+    cells = [[head for head, _, _ in TEXT_COLUMNS]]
+    cells += [[_cell(r, key, kind) for _, key, kind in TEXT_COLUMNS] for r in rows]
+    widths = [max(len(c[i]) for c in cells) for i in range(len(TEXT_COLUMNS))]
+    return "\n".join("  ".join(c.ljust(w) if i == 0 else c.rjust(w)
+                               for i, (c, w) in enumerate(zip(line, widths, strict=True)))
+                     for line in cells)
+
+
 def _curves(source: Sequence[Log] | dict[str, Any]) -> list[tuple[str, Any, Any]]:
     if isinstance(source, dict):  # a client.run or client.compare report
         rows = source.get("controllers") or [source["report"]]

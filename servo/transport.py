@@ -18,7 +18,8 @@ import httpx
 from phaseplan_client import Client
 from phaseplan_client.api.jobs import get_job
 from phaseplan_client.api.plans import create_plan, get_plan
-from phaseplan_client.models import JobOut, PlanRequest, PlanResponse, ProblemDetails
+from phaseplan_client.api.servo import get_typical
+from phaseplan_client.models import JobOut, PlanRequest, PlanResponse, ProblemDetails, TypicalTerms
 
 from dynamics.errors import InvalidRequest, PhaseplanError
 
@@ -82,4 +83,11 @@ class Transport:
         parsed = self._check(self._call(get_plan.sync_detailed, plan_id), "GET /plans")
         if not isinstance(parsed, PlanResponse):
             raise PhaseplanError("GET /plans answered no plan", plan_id=plan_id)
+        return dict(parsed.to_dict())
+
+    def get_typical(self, plan_id: str) -> dict[str, Any]:
+        """GET /plans/{id}/typical: the stored typical trajectory as a dict."""
+        parsed = self._check(self._call(get_typical.sync_detailed, plan_id), "GET /typical")
+        if not isinstance(parsed, TypicalTerms):
+            raise PhaseplanError("GET /plans/{id}/typical answered no terms", plan_id=plan_id)
         return dict(parsed.to_dict())

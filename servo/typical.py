@@ -25,7 +25,7 @@ import numpy as np
 from dynamics import typical
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
-from planners.plan import Plan
+from planners.motion import Plan
 from servo.controllers import Controller, Gains
 from servo.dyn import Backend
 from servo.reference import Reference
@@ -37,9 +37,8 @@ WINDOW = 8
 def terms_for_plan(arm: Arm, plan: Plan, spacing: float = typical.SPACING,
                    ) -> typical.TypicalTerms:
     """The typical terms of ``plan`` at knots ``spacing`` s apart (the end at rest)."""
-    times = typical.knot_times(plan.duration, spacing)
-    q, qd, _ = plan.trajectory().at_time(times)
-    return typical.build(arm, times, q, qd, spacing)
+    traj = plan.trajectory()
+    return typical.along(arm, plan.duration, lambda t: traj.at_time(t)[:2], spacing)
 
 
 class TypicalController(Controller):
@@ -48,6 +47,7 @@ class TypicalController(Controller):
     stored terms; ``order``: 1 or 0)."""
 
     name = "typical"
+    needs_typical = True
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
                  backend: Backend = "fast", typical: typical.TypicalTerms | None = None,

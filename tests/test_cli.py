@@ -124,12 +124,42 @@ def test_opcount_table() -> None:
 def test_servo_against_server(server: Server, tmp_path: Path) -> None:
     req = tmp_path / "req.json"
     req.write_text(json.dumps(cases.switching()))
-    out = _cli("servo", "--url", server.url, "--robot", "puma560", str(req))
+    out = _cli("servo", "--url", server.url, "--robot", "puma560", "--json", str(req))
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
     assert report["robot"] == "puma560" and report["plan"]["segments"] > 0
     bad = _cli("servo", "--url", server.url, "--robot", "puma560", "--controller", "nope")
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_kernel_to_stdout_and_files(tmp_path: Path) -> None:
+    from dynamics import kernel, robots
+
+    arm = robots.get("ur5")
+    out = _cli("kernel", "ur5", "--format", "float32")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == kernel.source(arm, "float32")
+    head = _cli("kernel", "ur5", "--header")
+    assert head.stdout == kernel.header(arm, "float64")
+    target = tmp_path / "ur5_fixed.c"
+    written = _cli("kernel", "ur5", "--format", "fixed", "-o", str(target))
+    assert written.returncode == 0, written.stderr
+    assert target.read_text() == kernel.source(arm, "fixed")
+    assert "PHASEPLAN_DOF 6" in target.with_suffix(".h").read_text()
+    bad = _cli("kernel", "ur5", "--format", "float16")
+    assert bad.returncode == 2 and "invalid choice" in bad.stderr
+    unknown = _cli("kernel", "nobody")
+    assert unknown.returncode == 2 and unknown.stderr.startswith("phaseplan: unknown_robot:")
+
+
+def test_servo_help_lists_every_controller() -> None:
+    from servo import catalog, methods
+
+    assert list(catalog.SUMMARY) == methods.names()
+    out = _cli("servo", "--help")
+    for name in methods.names():
+        assert f"  {name} " in out.stdout, name
+    assert "default motion" in out.stdout
 
 
 def test_batch_bar_on_a_terminal(tmp_path: Path) -> None:

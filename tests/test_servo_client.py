@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -73,10 +74,56 @@ def test_cli_servo_prints_a_json_report_and_plots(server: str, tmp_path: Path) -
     png = tmp_path / "cli.png"
     done = subprocess.run([str(Path(sys.executable).parent / "phaseplan"), "servo", "--url",
                            server, "--robot", "puma560", "--controller", "predictor-corrector",
-                           "--plot", str(png), str(req)], capture_output=True, text=True,
+                           "--json", "--plot", str(png), str(req)], capture_output=True, text=True,
                           timeout=120, cwd=ROOT)
     assert done.returncode == 0, done.stderr[-2000:]
     out = json.loads(done.stdout)
     assert out["report"]["controller"] == "predictor-corrector"
     assert out["report"]["max_error_overall"] < 1e-2
     assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_typical_controller_through_the_service(server: str) -> None:
+    arm = robots.get("puma560")
+    request = client.default_request(arm, seed=6)
+    own = client.run(server, "puma560", "typical", request)  # stored with options.typical
+    assert own["typical"]["plan_id"] == own["plan"]["id"]
+    assert own["report"]["evaluations_per_second"] == 0 and own["report"]["fallbacks"] == 0
+    assert max(own["report"]["torque_error_max"]) < 0.05  # N·m, knot offsets only
+    nearby = {**request, "waypoints": [{"q": (np.array(w["q"]) + 0.01).tolist()}
+                                       for w in request["waypoints"]]}
+    other = client.run(server, "puma560", "typical", nearby, typical_plan=own["plan"]["id"])
+    assert other["plan"]["id"] != own["plan"]["id"]
+    assert other["typical"]["plan_id"] == own["plan"]["id"]
+    assert other["report"]["fallbacks"] == 0
+    assert max(other["report"]["torque_error_max"]) > max(own["report"]["torque_error_max"])
+    assert other["report"]["max_error_overall"] < 1e-3
+    with pytest.raises(PhaseplanError):  # a plan without a stored typical trajectory
+        client.run(server, "puma560", "typical", nearby, typical_plan=other["plan"]["id"])
+
+
+def test_robot_disagreeing_with_the_request_is_an_error(server: str) -> None:
+    request = client.default_request(robots.get("stanford"))
+    with pytest.raises(InvalidRequest) as exc:
+        client.run(server, "puma560", "exact", request)
+    assert exc.value.pointer == "/robot"
+
+
+def test_cli_servo_prints_a_table_by_default(server: str, tmp_path: Path) -> None:
+    exe = str(Path(sys.executable).parent / "phaseplan")
+    done = subprocess.run([exe, "servo", "--url", server, "--robot", "stanford"],
+                          capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("stanford: plan ")
+    assert lines[1].split()[:3] == ["controller", "max", "err"]
+    assert lines[2].split()[0] == "exact" and len(lines) == 3
+    req = tmp_path / "r.json"
+    req.write_text(json.dumps(client.default_request(robots.get("stanford"))))
+    bad = subprocess.run([exe, "servo", "--url", server, "--robot", "puma560", str(req)],
+                         capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1, bad.stderr
+    assert bad.stderr.startswith("phaseplan: invalid_request:") and "/robot" in bad.stderr
+    implied = subprocess.run([exe, "servo", "--url", server, "--json", str(req)],
+                             capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert implied.returncode == 0 and json.loads(implied.stdout)["robot"] == "stanford"

@@ -1,5 +1,5 @@
 """The controllers on the product's switching plans (``planners.switching``,
-D/E from ``planners.solve.attach_dynamics``), measured on the Pinocchio plant.
+D/E from ``planners.pipeline`` (options.dynamics)), measured on the Pinocchio plant.
 One closed-form case (a hand-built trapezoid) checks the reference's
 feed-forward across a switching point inside a control period."""
 

@@ -75,10 +75,10 @@ def test_terms_round_trip_and_shapes_are_checked() -> None:
     back = typical.from_arrays(terms.to_arrays())
     for f in typical.FIELDS:
         np.testing.assert_array_equal(getattr(back, f), getattr(terms, f))
-    bad = {**terms.to_arrays(), "dE_dq": [[0.0]]}
+    bad = {**terms.to_arrays(), "bias_dq": [[0.0]]}
     with pytest.raises(InvalidRequest) as exc:
         typical.from_arrays(bad)
-    assert exc.value.pointer == "/dE_dq"
+    assert exc.value.pointer == "/bias_dq"
     with pytest.raises(InvalidRequest):
         typical.knot_times(100.0, 1e-4)
 

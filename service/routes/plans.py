@@ -97,10 +97,13 @@ def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any]) -> Response:
     resp = outcome["response"]
     body = to_json(resp)
     st.store.save_plan(resp["id"], req["robot"], req, body, resp.get("robot_hash"))
+    headers = {"Location": f"/plans/{resp['id']}"}
+    if outcome.get("typical") is not None:  # options.typical
+        st.store.save_typical(resp["id"], outcome["typical"])
+        headers["Link"] = f"</plans/{resp['id']}/typical>; rel=\"typical\""
     for method, status, seconds in outcome["solves"]:
         st.metrics.observe_solve(method, status, seconds)
-    return Response(body, status_code=201, media_type="application/json",
-                    headers={"Location": f"/plans/{resp['id']}"})
+    return Response(body, status_code=201, media_type="application/json", headers=headers)
 
 
 def _stored(request: Request, plan_id: str) -> dict[str, Any]:

@@ -20,6 +20,8 @@ from .job_out_status import JobOutStatus
 from .joint_hard import JointHard
 from .joint_info import JointInfo
 from .joint_info_type import JointInfoType
+from .kernel_header_format import KernelHeaderFormat
+from .kernel_source_format import KernelSourceFormat
 from .limits_in import LimitsIn
 from .method_plan import MethodPlan
 from .method_plan_info import MethodPlanInfo
@@ -50,10 +52,13 @@ from .robot_spec_locked_joints_type_0 import RobotSpecLockedJointsType0
 from .robot_spec_max_acceleration_type_1 import RobotSpecMaxAccelerationType1
 from .segment_dynamics_out import SegmentDynamicsOut
 from .segment_out import SegmentOut
+from .store_typical_method_type_0 import StoreTypicalMethodType0
 from .torque_out import TorqueOut
 from .trajectory_method_type_0 import TrajectoryMethodType0
 from .trajectory_point import TrajectoryPoint
 from .trajectory_response import TrajectoryResponse
+from .typical_summary import TypicalSummary
+from .typical_terms import TypicalTerms
 from .waypoint_in import WaypointIn
 
 __all__ = (
@@ -77,6 +82,8 @@ __all__ = (
     "JointHard",
     "JointInfo",
     "JointInfoType",
+    "KernelHeaderFormat",
+    "KernelSourceFormat",
     "LimitsIn",
     "MethodPlan",
     "MethodPlanInfo",
@@ -107,9 +114,12 @@ __all__ = (
     "RobotSpecMaxAccelerationType1",
     "SegmentDynamicsOut",
     "SegmentOut",
+    "StoreTypicalMethodType0",
     "TorqueOut",
     "TrajectoryMethodType0",
     "TrajectoryPoint",
     "TrajectoryResponse",
+    "TypicalSummary",
+    "TypicalTerms",
     "WaypointIn",
 )

@@ -30,6 +30,8 @@ class PlanOptions:
             PlanOptionsToppPath.LINEAR.
         torque_limits (bool | Unset): keep |tau| <= effort_scaling x max_effort at every instant, in every method that
             can Default: False.
+        typical (bool | Unset): service: also store the plan as a typical trajectory (D, E and their partials every 20
+            ms: GET /plans/{id}/typical); not a planning option Default: False.
         velocity_scaling (float | Unset): share of the velocity limits to use Default: 1.0.
     """
 
@@ -41,6 +43,7 @@ class PlanOptions:
     topp_gridpoints: int | Unset = 100
     topp_path: PlanOptionsToppPath | Unset = PlanOptionsToppPath.LINEAR
     torque_limits: bool | Unset = False
+    typical: bool | Unset = False
     velocity_scaling: float | Unset = 1.0
 
     def to_dict(self) -> dict[str, Any]:
@@ -70,6 +73,8 @@ class PlanOptions:
 
         torque_limits = self.torque_limits
 
+        typical = self.typical
+
         velocity_scaling = self.velocity_scaling
 
         field_dict: dict[str, Any] = {}
@@ -91,6 +96,8 @@ class PlanOptions:
             field_dict["topp_path"] = topp_path
         if torque_limits is not UNSET:
             field_dict["torque_limits"] = torque_limits
+        if typical is not UNSET:
+            field_dict["typical"] = typical
         if velocity_scaling is not UNSET:
             field_dict["velocity_scaling"] = velocity_scaling
 
@@ -137,6 +144,8 @@ class PlanOptions:
 
         torque_limits = d.pop("torque_limits", UNSET)
 
+        typical = d.pop("typical", UNSET)
+
         velocity_scaling = d.pop("velocity_scaling", UNSET)
 
         plan_options = cls(
@@ -148,6 +157,7 @@ class PlanOptions:
             topp_gridpoints=topp_gridpoints,
             topp_path=topp_path,
             torque_limits=torque_limits,
+            typical=typical,
             velocity_scaling=velocity_scaling,
         )
 

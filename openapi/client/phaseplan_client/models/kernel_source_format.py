@@ -1,0 +1,10 @@
+from enum import StrEnum
+
+
+class KernelSourceFormat(StrEnum):
+    FIXED = "fixed"
+    FLOAT32 = "float32"
+    FLOAT64 = "float64"
+
+    def __str__(self) -> str:
+        return str(self.value)
