@@ -19,8 +19,8 @@ Number formats (``fmt``)
     accumulator whose format is chosen per statement so that no sum can
     overflow (every term below 2^62 / number of terms) and that has up to
     ``GUARD`` bits more than the result; the accumulator is rounded (half up) to
-    the result's format and saturated to int32, setting the overflow flag the
-    entry point returns when it does not fit. Constants get their own 30-bit
+    the result's format; a result outside ±(2^31 − 1) sets the overflow flag
+    the entry point returns (checked without branches). Constants get their own 30-bit
     formats. sin and cos are computed in double at the boundary and rounded to
     Q1.30. Arithmetic right shifts of negative integers are assumed (checked at
     compile time in the generated file).

@@ -8,8 +8,8 @@ wraps the statements in one function, the same entry point for every format:
                           double *tau);
 
 (arrays of the arm's dof, SI units: rad or m, /s, /s²; τ in N·m or N). It
-returns 0, or non-zero when a fixed-point range overflowed (then τ is computed
-with the saturated values and must not be used). The float formats convert
+returns 0, or non-zero when a fixed-point range overflowed (then τ must not be
+used). The float formats convert
 the double arguments to their type at the boundary and never fail. The file
 needs only ``<math.h>``, ``<stdint.h>`` and libm; ``header(arm, fmt)`` is the
 matching ``.h``.
@@ -53,11 +53,10 @@ static inline int32_t pp_q(int64_t acc, int shift, int *ovf) {
     r = (acc + ((int64_t)1 << (shift - 1))) >> shift;
   } else {
     int64_t lim = (int64_t)INT32_MAX >> -shift;
-    if (acc > lim || acc < -lim) { *ovf = 1; return acc > 0 ? INT32_MAX : -INT32_MAX; }
+    if (acc > lim || acc < -lim) { *ovf = 1; return 0; }
     r = acc * ((int64_t)1 << -shift);
   }
-  if (r > INT32_MAX) { *ovf = 1; return INT32_MAX; }
-  if (r < -INT32_MAX) { *ovf = 1; return -INT32_MAX; }
+  *ovf |= (uint64_t)(r + INT32_MAX) > (uint64_t)2 * INT32_MAX;  /* outside +-INT32_MAX */
   return (int32_t)r;
 }
 

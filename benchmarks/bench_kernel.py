@@ -1,0 +1,130 @@
+"""The exported servo kernel (``dynamics.kernel``): ns per call of each format
+against Pinocchio's rnea, and its error against rnea.
+
+Per format (float64, float32, fixed; Puma 560 and Panda): the kernel compiled
+by the system C compiler (-O2) with a small C loop that calls it on 1000
+states, repeatedly (``C loop``: the pure cost of one call); the same through
+ctypes from Python, one state per call; pin.rnea from Python, one state per
+call (the anchor, same run); the casadi-generated recurrence of
+``dynamics.fast`` looping in C over the same 1000 states. Errors: relative
+max_i |Δτ_i| / max_i |τ_i| over the states (within the arm's limits). Medians.
+
+Run: ``.venv/bin/python -m benchmarks.run kernel``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import statistics
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from benchmarks import ruckig_anchor
+from benchmarks.timing import median_us
+from dynamics import fast, kernel, oracle, robots
+from dynamics.model import Arm
+
+STATES = 1000
+REPS = 200
+_LOOP = """
+#define _POSIX_C_SOURCE 199309L
+#include <time.h>
+int phaseplan_torques(const double *q, const double *qd, const double *qdd, double *tau);
+double pp_loop_ns(long reps, long count, long n, const double *q, const double *qd,
+                  const double *qdd, double *tau) {
+  struct timespec a, b;
+  int rc = 0;
+  clock_gettime(CLOCK_MONOTONIC, &a);
+  for (long r = 0; r < reps; ++r)
+    for (long k = 0; k < count; ++k)
+      rc |= phaseplan_torques(q + k * n, qd + k * n, qdd + k * n, tau + k * n);
+  clock_gettime(CLOCK_MONOTONIC, &b);
+  if (rc) return -1.0;
+  return ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / ((double)reps * count);
+}
+"""
+P = ctypes.POINTER(ctypes.c_double)
+
+
+def _states(arm: Arm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(5)
+    q = rng.uniform(arm.min_position, arm.max_position, (STATES, arm.dof))
+    qd = rng.uniform(-1, 1, (STATES, arm.dof)) * arm.max_velocity
+    qdd = rng.uniform(-1, 1, (STATES, arm.dof)) * arm.max_acceleration
+    return q, qd, qdd
+
+
+def _build(arm: Arm, fmt: str, directory: Path) -> ctypes.CDLL:
+    directory.mkdir(parents=True, exist_ok=True)
+    src = directory / f"k_{fmt}.c"
+    src.write_text(kernel.source(arm, fmt))
+    loop = directory / "loop.c"
+    loop.write_text(_LOOP)
+    lib = directory / f"k_{fmt}.so"
+    cc = fast.compiler() or "cc"
+    subprocess.run([cc, "-O2", "-std=c99", "-shared", "-fPIC", "-o", str(lib), str(src),
+                    str(loop), "-lm"], check=True, capture_output=True, timeout=600)
+    return ctypes.CDLL(str(lib))
+
+
+def _row(arm: Arm, fmt: str, lib: ctypes.CDLL, states: tuple[np.ndarray, ...]
+         ) -> dict[str, float]:
+    q, qd, qdd = (np.ascontiguousarray(x) for x in states)
+    tau = np.zeros_like(q)
+    loop = lib.pp_loop_ns
+    loop.restype = ctypes.c_double
+    loop.argtypes = [ctypes.c_long] * 3 + [P] * 4
+    ptrs = [x.ctypes.data_as(P) for x in (q, qd, qdd, tau)]
+    c_ns = statistics.median(loop(REPS, STATES, arm.dof, *ptrs) for _ in range(7))
+    ref = np.array([oracle.for_arm(arm).rnea(q[k], qd[k], qdd[k]) for k in range(STATES)])
+    rel = np.abs(tau - ref).max(axis=1) / np.abs(ref).max(axis=1)
+    fn = lib.phaseplan_torques
+    fn.argtypes = [P] * 4
+    one = [np.ascontiguousarray(x[0]) for x in (q, qd, qdd, tau)]
+    args = [x.ctypes.data_as(P) for x in one]
+    py_ns = 1e3 * median_us(lambda: fn(*args), number=2000, repeat=9)
+    return {"c_ns": c_ns, "py_ns": py_ns, "max_rel": float(rel.max()),
+            "median_rel": float(np.median(rel))}
+
+
+def arm_rows(arm: Arm, directory: Path) -> tuple[list[str], float]:
+    states = _states(arm)
+    orc = oracle.for_arm(arm)
+    a, b, c = (x[0] for x in states)
+    pin_ns = 1e3 * median_us(lambda: orc.rnea(a, b, c), number=2000, repeat=9)
+    comp = fast.compiled(arm)
+    batch_ns = 1e3 * median_us(lambda: comp.torques(*states), number=5, repeat=9) / STATES
+    lines = []
+    for fmt in kernel.FORMATS:
+        r = _row(arm, fmt, _build(arm, fmt, directory), states)
+        lines.append(f"| {arm.name} | {fmt} | {r['c_ns']:.0f} | {r['c_ns'] / pin_ns:.3f} "
+                     f"| {r['py_ns']:.0f} | {r['py_ns'] / pin_ns:.2f} | {r['max_rel']:.2g} "
+                     f"| {r['median_rel']:.2g} |")
+    lines.append(f"| {arm.name} | casadi C (dynamics.fast), batch of {STATES} "
+                 f"| {batch_ns:.0f} | {batch_ns / pin_ns:.3f} | - | - | - | - |")
+    lines.append(f"| {arm.name} | **pin.rnea** from Python (anchor) | - | - | {pin_ns:.0f} "
+                 "| 1 | 0 | 0 |")
+    return lines, pin_ns
+
+
+def main() -> str:
+    anchor = ruckig_anchor.calculate_us()
+    head = ["| arm | kernel | C loop ns/call | ÷ pin.rnea | ctypes ns/call | ÷ pin.rnea "
+            "| max rel. error | median rel. error |", "|" + "---|" * 8]
+    scaled = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in ("puma560", "panda"):
+            lines, pin_ns = arm_rows(robots.get(name), Path(tmp) / name)  # a library per path
+            head += lines
+            scaled.append(f"{name}: pin.rnea {pin_ns:.0f} ns here = "
+                          f"{pin_ns * ruckig_anchor.scale(anchor):.0f} ns scaled")
+    return "\n".join(["## Exported servo kernel", "", __doc__ or "", ruckig_anchor.line(anchor),
+                      "", *head, "", "; ".join(scaled) + ". Every ratio is against pin.rnea "
+                      "measured in the same run (so it is the same on any machine).", ""])
+
+
+if __name__ == "__main__":
+    print(main())
