@@ -15,8 +15,11 @@ up at waypoint 1; and a push (400/400/200 N·m on joints 1–3 for 50 ms at
 t = 0.5 s, actuators saturated).
 
 Each table cell is the median over the plans. The anchor is the exact
-controller measured in the same run. Then: the real-time figure for 10 s of
-motion, and the payload experiment (identification and J update).
+controller measured in the same run (the recurrence compiled to C, the default;
+``exact-interpreted`` is the numpy recurrence). ``typical`` in these tables
+follows its own plan's typical trajectory (distance ~0); the section "Typical
+trajectories" has it on other, nearby plans. Then: the real-time figure for 10 s
+of motion, and the payload experiment (identification and J update).
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from benchmarks import bench_servo_typical, ruckig_anchor
 from dynamics import robots
 from dynamics.model import Arm, Body
 from planners.motion import Plan
@@ -132,20 +136,23 @@ def _controller(name: str, arm: Arm, ref: Reference) -> Controller:
     return PlantOnly(arm, ref) if name == PlantOnly.name else methods.make(name, arm, ref)
 
 
-def real_time(arm: Arm) -> str:
+def real_time(arm: Arm, anchor: float | None) -> str:
     """10 s at 1 kHz (a 9-waypoint switching plan back and forth at scaling
     0.35, then held): wall time of the whole loop per controller and plant
     rate. The rows are run interleaved, REPEATS rounds, medians, so a load
     change on the shared machine hits every row alike; the anchor is the plant
-    alone (:class:`PlantOnly`) in the same rounds."""
+    alone (:class:`PlantOnly`) in the same rounds, and Ruckig for the machine
+    (``anchor`` µs per calculate(); the RTF on the issue's machine is the RTF
+    here divided by its scale factor). ``exact`` is the default path (compiled
+    recurrence); ``typical`` follows its own plan's stored typical trajectory."""
     points = [np.array(p) for p in ([0.0, 0.8, -1.6, 0.0, 0.6, 0.0],
                                     [0.6, 0.4, -1.0, 0.8, -0.4, 1.0])]
     route = [points[i % 2] for i in range(9)]
     plan = sw.plan(arm, route, scaling=0.35)  # a switching plan, free via velocities
     ref = sample(plan, hold=max(0.0, 10.0 - plan.duration))
-    rows = [(n, sub) for n in ("exact", "exact-fast", "paul", "predictor-corrector",
-                               PlantOnly.name) if n == PlantOnly.name or methods.available(n)
-            for sub in ((2,) if n == "exact" else (2, 10))]  # numpy: far from real time
+    rows = [(n, sub) for n in ("exact", "exact-interpreted", "typical", "paul",
+                               "predictor-corrector", PlantOnly.name)
+            for sub in ((2,) if n == "exact-interpreted" else (2, 10))]  # numpy: slow
     walls: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
     steps: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
     motion = 0.0
@@ -156,14 +163,16 @@ def real_time(arm: Arm) -> str:
             walls[name, sub].append(time.perf_counter() - t0)
             steps[name, sub].append(report.summarize(log)["mean_step_us"])
             motion = log.motion_seconds
-    lines = ["| controller | plant | motion (s) | wall (s) | RTF | wall ÷ plant alone "
-             "| µs/step (controller) |", "|---|---|---|---|---|---|---|"]
+    scale = ruckig_anchor.scale(anchor)
+    lines = [ruckig_anchor.line(anchor), "",
+             "| controller | plant | motion (s) | wall (s) | RTF | RTF scaled to the issue's "
+             "machine | wall ÷ plant alone | µs/step (controller) |", "|" + "---|" * 8]
     for name, sub in rows:
         wall = float(np.median(walls[name, sub]))
         alone = float(np.median(walls[PlantOnly.name, sub]))
         lines.append(f"| {name} | RK4 {sub} kHz | {motion:.3g} | {wall:.3g} "
-                     f"| {motion / wall:.3g} | {wall / alone:.3g} "
-                     f"| {np.median(steps[name, sub]):.3g} |")
+                     f"| {motion / wall:.3g} | {motion / (wall * scale):.3g} "
+                     f"| {wall / alone:.3g} | {np.median(steps[name, sub]):.3g} |")
     return "\n".join(lines)
 
 
@@ -217,6 +226,7 @@ def payload_section(arm: Arm) -> str:
 
 
 def main() -> str:
+    anchor = ruckig_anchor.calculate_us()
     arm = robots.get("puma560")
     plans = [bench_plan(arm, seed) for seed in SEEDS]
     tables, results = controller_tables(arm, plans)
@@ -240,7 +250,9 @@ def main() -> str:
     return "\n".join(["## Servo: controllers on the Puma 560", "", __doc__ or "", *goals, "",
                       "### The plans", "", plan_table(plans), "", tables,
                       "### Predictor–corrector: threshold and cooldown", "",
-                      pc_sweep(arm), "", "### 10 s of motion at 1 kHz", "", real_time(arm), "",
+                      pc_sweep(arm), "", "### Typical trajectories", "",
+                      bench_servo_typical.section(arm), "",
+                      "### 10 s of motion at 1 kHz", "", real_time(arm, anchor), "",
                       "### Payload", "", payload_section(arm), ""])
 
 
