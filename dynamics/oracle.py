@@ -59,6 +59,11 @@ class Oracle:
         """Forward dynamics q̈ (n,)."""
         return np.array(pin.aba(self.model, self.data, _v(q), _v(qd), _v(tau)))
 
+    def aba_raw(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """:meth:`aba` without the argument conversions: q, q̇, τ must already be
+        contiguous float64 (n,) arrays (the plant's inner loop)."""
+        return pin.aba(self.model, self.data, q, qd, tau)
+
     def link_frames(self, q: np.ndarray) -> np.ndarray:
         """W_1 .. W_n as (n, 4, 4) homogeneous matrices."""
         pin.framesForwardKinematics(self.model, self.data, _v(q))

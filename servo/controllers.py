@@ -39,6 +39,7 @@ from typing import ClassVar
 import numpy as np
 
 from dynamics.model import Arm
+from servo import jit
 from servo.dyn import Backend, Dynamics
 from servo.reference import Reference
 
@@ -92,11 +93,22 @@ class Controller:
         return r.qdd[k] + self.gains.kv * (r.qd[k] - qd) + self.gains.kp * (r.q[k] - q)
 
     def torque(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """Joint forces (n,) to apply from time ``t`` for the measured (q, qd)."""
+        """Joint forces (n,) to apply from time ``t`` for the measured (q, qd):
+        :meth:`forces` at the predicted mid-period state for q̈_cmd (one compiled
+        kernel, :func:`_mid_period`, equal to :meth:`mid_period` bit for bit)."""
         k = self.ref.tick(t)
+        r, g = self.ref, self.gains
+        out = np.empty((3, len(q)))
+        jit.compiled(_mid_period)(r.q, r.qd, r.qdd, k, g.kp, g.kv, q, qd,
+                                  0.5 * self.ref.dt, out)
+        return self.forces(k, out[0], out[1], out[2])
+
+    def mid_period(self, k: int, q: np.ndarray, qd: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇) predicted at mid-period for q̈_cmd, and q̈_cmd (numpy reference)."""
         qdd = self.command(k, q, qd)
         h = 0.5 * self.ref.dt
-        return self.forces(k, q + h * qd + 0.5 * h * h * qdd, qd + h * qdd, qdd)
+        return q + h * qd + 0.5 * h * h * qdd, qd + h * qdd, qdd
 
     def forces(self, k: int, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         raise NotImplementedError
@@ -149,6 +161,19 @@ class Linearised(Controller):
 
     def forces(self, k: int, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         return self.dyn.torques(q, np.zeros_like(qd), qdd)
+
+
+def _mid_period(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, k: int,
+                kp: np.ndarray, kv: np.ndarray, q: np.ndarray, qd: np.ndarray, h: float,
+                out: np.ndarray) -> None:
+    """out = (q, q̇ at mid-period, q̈_cmd) (3, n): :meth:`Controller.mid_period`
+    elementwise, the same operations in the same order."""
+    c = 0.5 * h * h
+    for i in range(q.shape[0]):
+        qdd = qdd_ref[k, i] + kv[i] * (qd_ref[k, i] - qd[i]) + kp[i] * (q_ref[k, i] - q[i])
+        out[0, i] = q[i] + h * qd[i] + c * qdd
+        out[1, i] = qd[i] + h * qdd
+        out[2, i] = qdd
 
 
 class PDGravity(Controller):

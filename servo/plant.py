@@ -2,7 +2,7 @@
 
 Forward dynamics come from Pinocchio through :mod:`dynamics.oracle` (built
 from the arm's parameters, sharing no code with the recurrences under test),
-integrated by classical RK4 with ``substeps`` fixed steps per control period
+integrated by classical RK4 (:mod:`servo.rk4`) with ``substeps`` fixed steps per control period
 (2 by default: 2 kHz under a 1 kHz servo; measured on a 4.5 s Puma 560 plan
 under the exact controller, RK4 at 2 kHz and at 20 kHz agree to 1e-13 rad,
 and even 1 kHz to 2e-12 rad, since the held torque makes each period smooth).
@@ -30,7 +30,7 @@ State arrays are (n,), SI units (rad or m, /s; N·m or N; s).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,6 +38,7 @@ import numpy as np
 from dynamics import oracle
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm, Body
+from servo import rk4
 
 
 @dataclass(frozen=True)
@@ -94,6 +95,15 @@ class _Model:
         """Joint-side friction torque (n,), opposing the motion."""
         coulomb = np.where(qd > 0, self.coulomb_pos, np.where(qd < 0, self.coulomb_neg, 0.0))
         return -self.viscous * qd - coulomb
+
+    def accelerations(self, tau: np.ndarray, free: np.ndarray | None
+                      ) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        """q̈(q, q̇) for the held ``tau`` (contiguous float64): Pinocchio's ABA
+        directly on the usual path (no drive, no brake), else :meth:`accel`."""
+        if not self.drive and free is None:
+            aba = self.oracle.aba_raw
+            return lambda q, qd: aba(q, qd, tau)
+        return lambda q, qd: self.accel(q, qd, tau, free)
 
     def accel(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray,
               free: np.ndarray | None = None) -> np.ndarray:
@@ -170,17 +180,10 @@ class Plant:
             free = ~braked
             tau = np.where(braked, 0.0, tau)
             qd = np.where(braked, 0.0, qd)
-        acc = model.accel
+        acc = model.accelerations(np.ascontiguousarray(tau, dtype=float), free)
+        q, qd = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(qd, dtype=float)
         for _ in range(self.options.substeps):
-            a1 = acc(q, qd, tau, free)
-            q2, v2 = q + 0.5 * h * qd, qd + 0.5 * h * a1
-            a2 = acc(q2, v2, tau, free)
-            q3, v3 = q + 0.5 * h * v2, qd + 0.5 * h * a2
-            a3 = acc(q3, v3, tau, free)
-            q4, v4 = q + h * v3, qd + h * a3
-            a4 = acc(q4, v4, tau, free)
-            q = q + (h / 6.0) * (qd + 2.0 * v2 + 2.0 * v3 + v4)
-            qd = qd + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            q, qd = rk4.step(acc, q, qd, h)
         self.q, self.qd = q, qd
         self.t += dt
 
