@@ -28,7 +28,9 @@ lists the format of every input, output and variable.
 from __future__ import annotations
 
 import ctypes
+import os
 import subprocess
+import tempfile
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -222,3 +224,32 @@ def load(path: Path) -> Any:
     fn.argtypes = [ptr, ptr, ptr, ptr]
     fn.restype = ctypes.c_int
     return fn
+
+
+def cached_library(arm: Arm, fmt: str) -> Path:
+    """The kernel of ``arm`` in ``fmt`` built once into ``fast.cache_dir()``
+    (keyed by the arm's content hash, the format and :data:`KERNEL_VERSION`;
+    built in a temporary directory and renamed, so concurrent builders race
+    harmlessly)."""
+    target = fast.cache_dir() / f"kernel_{KERNEL_VERSION}_{arm.content_hash}_{fmt}.so"
+    if not target.exists():
+        with tempfile.TemporaryDirectory(dir=fast.cache_dir()) as tmp:
+            os.replace(compile_library(arm, _check_format(fmt), Path(tmp)), target)
+    return target
+
+
+class Kernel:
+    """The exported kernel of one arm and format, loaded through ctypes:
+    ``torques(q, qd, qdd)`` for one state (n,) returns (return code, τ (n,))."""
+
+    def __init__(self, arm: Arm, fmt: str) -> None:
+        self.arm, self.fmt, self.n = arm, fmt, arm.dof
+        self._fn = load(cached_library(arm, fmt))
+        self._buf = np.zeros((4, self.n))
+        self._ptr = [row.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for row in self._buf]
+
+    def torques(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> tuple[int, np.ndarray]:
+        b = self._buf
+        b[0], b[1], b[2] = q, qd, qdd
+        rc = int(self._fn(*self._ptr))
+        return rc, b[3].copy()

@@ -17,6 +17,8 @@ SUMMARY: dict[str, str] = {
     "pd-gravity": "independent-joint PD with gravity compensation",
     "linearised": "the recurrence without the velocity terms",
     "fixed-point": "the exact controller on the Q16 fixed-point recurrence",
+    "kernel-fixed": "the exact controller on the exported fixed-point C kernel",
+    "kernel-float32": "the exact controller on the exported float32 C kernel",
     "joint-locking": "exact, with still hand joints locked (zero flags)",
     "open-loop": "all forces precomputed along the plan, no feedback",
 }

@@ -153,6 +153,32 @@ class FixedPoint(Exact):
         self.dyn.frac_bits = self.frac_bits
 
 
+class KernelFixed(Exact):
+    """The exact controller on the exported fixed-point C kernel
+    (:mod:`dynamics.kernel`: int32 values, per-quantity Q formats); a call that
+    overflows is answered by the float64 recurrence (``overflows`` counts them)."""
+
+    name = "kernel-fixed"
+
+    def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
+                 backend: Backend = "kernel-fixed") -> None:
+        super().__init__(arm, ref, gains=gains, backend=backend)
+
+    @property
+    def overflows(self) -> int:
+        return self.dyn.overflows
+
+
+class KernelFloat32(KernelFixed):
+    """The exact controller on the exported float32 C kernel."""
+
+    name = "kernel-float32"
+
+    def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
+                 backend: Backend = "kernel-float32") -> None:
+        super().__init__(arm, ref, gains=gains, backend=backend)
+
+
 class Linearised(Controller):
     """The linearised equations: the recurrence with q̇ = 0, which drops the
     interaction of angular momenta (Coriolis and centrifugal terms)."""

@@ -5,7 +5,11 @@ dynamics evaluation* (the paper's unit of servo-loop cost); a batch of B
 states counts B. The backends are the code under test: ``"recurrence"``
 (:mod:`dynamics.recurrence`, numpy), ``"fixed"`` (:mod:`dynamics.fixed`, the
 fixed-point recurrence) and ``"fast"`` (:mod:`dynamics.fast`, the recurrence
-compiled to C). The controllers never use the plant's Pinocchio model.
+compiled to C), and ``"kernel-float32"`` / ``"kernel-fixed"`` (the exported
+servo kernel of :mod:`dynamics.kernel`, through ctypes; where the fixed-point
+kernel reports an overflow the compiled float64 recurrence answers instead, and
+``overflows`` counts those calls). The controllers never use the plant's
+Pinocchio model.
 """
 
 from __future__ import annotations
@@ -15,10 +19,10 @@ from typing import Any, Literal
 
 import numpy as np
 
-from dynamics import fast, fixed, recurrence
+from dynamics import fast, fixed, kernel, recurrence
 from dynamics.model import Arm
 
-Backend = Literal["recurrence", "fixed", "fast"]
+Backend = Literal["recurrence", "fixed", "fast", "kernel-float32", "kernel-fixed"]
 
 
 class Dynamics:
@@ -29,13 +33,21 @@ class Dynamics:
         self.backend = backend
         self.frac_bits = frac_bits
         self.evaluations = 0
-        self._fast: Any = fast.compiled(arm) if backend == "fast" else None
+        self.overflows = 0
+        self._fast: Any = fast.compiled(arm) if backend.startswith(("fast", "kernel")) else None
+        self._kernel: Any = (kernel.Kernel(arm, backend.removeprefix("kernel-"))
+                             if backend.startswith("kernel") else None)
 
     def torques(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
                 locked: Sequence[int] = ()) -> np.ndarray:
         """Joint forces (n,) for one state (N·m or N). ``locked`` joints are
         still (q̇ = q̈ = 0) and held by their brakes: NaN in the result."""
         self.evaluations += 1
+        if self._kernel is not None and not locked:
+            rc, tau = self._kernel.torques(q, qd, qdd)
+            if rc == 0:
+                return tau
+            self.overflows += 1
         if self._fast is not None and not locked:
             return self._fast.torques(q, qd, qdd)
         if self.backend == "fixed":

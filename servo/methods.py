@@ -18,6 +18,8 @@ from servo.controllers import (
     ExactInterpreted,
     FixedPoint,
     JointLocking,
+    KernelFixed,
+    KernelFloat32,
     Linearised,
     PDGravity,
 )
@@ -27,7 +29,7 @@ from servo.typical import TypicalController
 CONTROLLERS: dict[str, type[Controller]] = {
     c.name: c for c in (Exact, ExactInterpreted, TypicalController, Paul, PaulInterval,
                         PredictorCorrector, PathExtrapolation, PDGravity, Linearised, FixedPoint,
-                        JointLocking, OpenLoop)
+                        KernelFixed, KernelFloat32, JointLocking, OpenLoop)
 }
 ALIASES = catalog.ALIASES  # old names still accepted
 
@@ -53,6 +55,12 @@ def make(name: str, arm: Arm, ref: Reference, **options: Any) -> Controller:
 
 
 def available(name: str) -> bool:
-    """Whether ``name`` is a known controller (every one can run here: the compiled
-    recurrence falls back to numpy where no C compiler is found)."""
-    return ALIASES.get(name, name) in CONTROLLERS
+    """Whether ``name`` is a known controller that can run here: the exported
+    kernels (``kernel-*``) need a C compiler; the others run everywhere (the
+    compiled recurrence falls back to numpy where no C compiler is found)."""
+    name = ALIASES.get(name, name)
+    if name.startswith("kernel-"):
+        from dynamics import fast
+
+        return fast.compiler() is not None
+    return name in CONTROLLERS

@@ -67,7 +67,8 @@ def run(arm_true_plant: Plant, controller: Controller,
         sat[k] = plant.saturated
     wall = clock() - start
     extra = {key: float(getattr(controller, key))
-             for key in ("recomputes", "locked_ticks", "fallbacks") if hasattr(controller, key)}
+             for key in ("recomputes", "locked_ticks", "fallbacks", "overflows")
+             if hasattr(controller, key)}
     distances = getattr(controller, "distances", None)
     if distances:  # the typical controller: state distance to its nearest knot
         extra["distance_median"] = float(np.median(distances))

@@ -83,6 +83,11 @@ def test_fixed_point_and_compiled_match_exact(puma_runs: dict[str, dict]) -> Non
     err = {bits: np.abs(simulate.simulate(arm, methods.make(
         "fixed-point", arm, ref, frac_bits=bits)).error).max() for bits in (16, 24)}
     assert err[24] < 2.0**-7 * err[16], err
+    # The exported C kernels track like the exact controller (no overflow in the limits).
+    for name in ("kernel-float32", "kernel-fixed"):
+        if name in r:
+            assert r[name]["max_error_overall"] < EXACT_TOLERANCE, name
+            assert r[name]["overflows"] == 0, name
     # The default (compiled) exact controller and the interpreted reference agree.
     assert r["exact-interpreted"]["max_error"] == pytest.approx(r["exact"]["max_error"],
                                                                rel=1e-6)
