@@ -90,7 +90,7 @@ def _row(arm: Arm, fmt: str, lib: ctypes.CDLL, states: tuple[np.ndarray, ...]
             "median_rel": float(np.median(rel))}
 
 
-def arm_rows(arm: Arm, directory: Path) -> tuple[list[str], float]:
+def arm_rows(arm: Arm, directory: Path, scale: float) -> tuple[list[str], float]:
     states = _states(arm)
     orc = oracle.for_arm(arm)
     a, b, c = (x[0] for x in states)
@@ -100,30 +100,31 @@ def arm_rows(arm: Arm, directory: Path) -> tuple[list[str], float]:
     lines = []
     for fmt in kernel.FORMATS:
         r = _row(arm, fmt, _build(arm, fmt, directory), states)
-        lines.append(f"| {arm.name} | {fmt} | {r['c_ns']:.0f} | {r['c_ns'] / pin_ns:.3f} "
-                     f"| {r['py_ns']:.0f} | {r['py_ns'] / pin_ns:.2f} | {r['max_rel']:.2g} "
+        lines.append(f"| {arm.name} | {fmt} | {r['c_ns']:.0f} ({r['c_ns'] * scale:.0f}) "
+                     f"| {r['c_ns'] / pin_ns:.3f} | {r['py_ns']:.0f} ({r['py_ns'] * scale:.0f}) "
+                     f"| {r['py_ns'] / pin_ns:.2f} | {r['max_rel']:.2g} "
                      f"| {r['median_rel']:.2g} |")
     lines.append(f"| {arm.name} | casadi C (dynamics.fast), batch of {STATES} "
-                 f"| {batch_ns:.0f} | {batch_ns / pin_ns:.3f} | - | - | - | - |")
-    lines.append(f"| {arm.name} | **pin.rnea** from Python (anchor) | - | - | {pin_ns:.0f} "
-                 "| 1 | 0 | 0 |")
+                 f"| {batch_ns:.0f} ({batch_ns * scale:.0f}) | {batch_ns / pin_ns:.3f} "
+                 "| - | - | - | - |")
+    lines.append(f"| {arm.name} | **pin.rnea** from Python (anchor) | - | - "
+                 f"| {pin_ns:.0f} ({pin_ns * scale:.0f}) | 1 | 0 | 0 |")
     return lines, pin_ns
 
 
 def main() -> str:
     anchor = ruckig_anchor.calculate_us()
-    head = ["| arm | kernel | C loop ns/call | ÷ pin.rnea | ctypes ns/call | ÷ pin.rnea "
+    scale = ruckig_anchor.scale(anchor)
+    head = ["| arm | kernel | C loop ns/call (scaled) | ÷ pin.rnea | ctypes ns/call (scaled) "
+            "| ÷ pin.rnea "
             "| max rel. error | median rel. error |", "|" + "---|" * 8]
-    scaled = []
     with tempfile.TemporaryDirectory() as tmp:
         for name in ("puma560", "panda"):
-            lines, pin_ns = arm_rows(robots.get(name), Path(tmp) / name)  # a library per path
+            lines, _ = arm_rows(robots.get(name), Path(tmp) / name, scale)  # a library per path
             head += lines
-            scaled.append(f"{name}: pin.rnea {pin_ns:.0f} ns here = "
-                          f"{pin_ns * ruckig_anchor.scale(anchor):.0f} ns scaled")
     return "\n".join(["## Exported servo kernel", "", __doc__ or "", ruckig_anchor.line(anchor),
-                      "", *head, "", "; ".join(scaled) + ". Every ratio is against pin.rnea "
-                      "measured in the same run (so it is the same on any machine).", ""])
+                      "", *head, "", "Times in ns here (in brackets: scaled to the issue's "
+                      "machine). Every ratio is against pin.rnea measured in the same run.", ""])
 
 
 if __name__ == "__main__":

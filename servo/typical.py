@@ -9,7 +9,9 @@ each tick it finds the knot nearest in state (the distance of
 ``WINDOW`` knots around the last one, the whole table when that window has no
 nearby knot) and applies the first-order correction for its actual state.
 When no knot is nearby (distance > 1) it makes a full evaluation instead
-(counted in ``evaluations``; ``fallbacks`` counts those ticks).
+(counted in ``evaluations``; ``fallbacks`` counts those ticks). The search and
+the correction are compiled loops (:mod:`servo.jit`; references:
+``TypicalTerms.distance`` and ``TypicalTerms.torque``, compared in the tests).
 
 Without ``typical=`` terms it builds them from its own reference plan (the
 degenerate case: the typical is the motion followed; counted in
@@ -26,6 +28,7 @@ from dynamics import typical
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
 from planners.motion import Plan
+from servo import jit
 from servo.controllers import Controller, Gains
 from servo.dyn import Backend
 from servo.reference import Reference
@@ -73,24 +76,68 @@ class TypicalController(Controller):
         self.distances: list[float] = []
 
     def nearest(self, q: np.ndarray, qd: np.ndarray) -> tuple[int, float]:
-        """(knot index, its distance) of the nearest knot to (q, q̇)."""
-        assert self.terms is not None
+        """(knot index, its distance) of the nearest knot to (q, q̇): in the
+        window around the last one, else in the whole table (compiled,
+        :func:`_nearest`; the reference is ``TypicalTerms.distance``)."""
+        t = self.terms
+        assert t is not None
+        find = jit.compiled(_nearest)
         if self.knot >= 0:
-            lo = max(self.knot - WINDOW, 0)
-            dist = self.terms.distance(q, qd, slice(lo, self.knot + WINDOW + 1))
-            i = int(np.argmin(dist))
-            if dist[i] <= 1.0:
-                return lo + i, float(dist[i])
-        dist = self.terms.distance(q, qd)
-        i = int(np.argmin(dist))
-        return i, float(dist[i])
+            i, dist = find(t.q, t.qd, t.radius_q, t.radius_qd, max(self.knot - WINDOW, 0),
+                           min(self.knot + WINDOW + 1, t.knots), q, qd)
+            if dist <= 1.0:
+                return int(i), float(dist)
+        i, dist = find(t.q, t.qd, t.radius_q, t.radius_qd, 0, t.knots, q, qd)
+        return int(i), float(dist)
 
     def forces(self, k: int, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        assert self.terms is not None
+        t = self.terms
+        assert t is not None
         knot, dist = self.nearest(q, qd)
         self.knot = knot
         self.distances.append(dist)
         if dist > 1.0:
             self.fallbacks += 1
             return self.dyn.torques(q, qd, qdd)
-        return self.terms.torque(knot, q, qd, qdd, self.order)
+        if self.order == 0:
+            return t.torque(knot, q, qd, qdd, 0)
+        out = np.empty(len(q))
+        jit.compiled(_correct)(t.q, t.qd, t.D, t.E, t.dD_dq, t.dE_dq, t.dE_dqd, knot, q, qd,
+                               qdd, out)
+        return out
+
+
+def _nearest(q_knots: np.ndarray, qd_knots: np.ndarray, radius_q: float, radius_qd: float,
+             lo: int, hi: int, q: np.ndarray, qd: np.ndarray) -> tuple[int, float]:
+    """The knot in [lo, hi) nearest to (q, q̇) in the state distance, and that distance."""
+    best, best_d = lo, np.inf
+    for k in range(lo, hi):
+        d = 0.0
+        for i in range(q.shape[0]):
+            d = max(d, abs(q_knots[k, i] - q[i]) / radius_q,
+                    abs(qd_knots[k, i] - qd[i]) / radius_qd)
+        if d < best_d:
+            best, best_d = k, d
+    return best, best_d
+
+
+def _correct(q_knots: np.ndarray, qd_knots: np.ndarray, d: np.ndarray, e: np.ndarray,
+             dd: np.ndarray, de_q: np.ndarray, de_qd: np.ndarray, k: int, q: np.ndarray,
+             qd: np.ndarray, qdd: np.ndarray, out: np.ndarray) -> None:
+    """out = the first-order correction of knot k (``TypicalTerms.torque``, order 1)."""
+    n = q.shape[0]
+    dq = np.empty(n)
+    dv = np.empty(n)
+    for m in range(n):
+        dq[m] = q[m] - q_knots[k, m]
+        dv[m] = qd[m] - qd_knots[k, m]
+    for i in range(n):
+        acc = e[k, i]
+        for m in range(n):
+            acc += de_q[k, i, m] * dq[m] + de_qd[k, i, m] * dv[m]
+        for j in range(n):
+            dij = d[k, i, j]
+            for m in range(n):
+                dij += dd[k, i, j, m] * dq[m]
+            acc += dij * qdd[j]
+        out[i] = acc

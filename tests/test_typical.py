@@ -128,3 +128,28 @@ def test_typical_of_another_arm_is_refused() -> None:
     with pytest.raises(InvalidRequest) as exc:
         methods.make("typical", puma, ref, typical=terms)
     assert exc.value.pointer == "/typical"
+
+
+def test_compiled_search_and_correction_equal_the_references() -> None:
+    from servo import jit
+    from servo.typical import _correct, _nearest
+
+    arm = robots.get("ur5")
+    terms = st.terms_for_plan(arm, sw.random_plan(arm, seed=4, n_points=3))
+    rng = np.random.default_rng(9)
+    out = np.empty(arm.dof)
+    for _ in range(40):
+        k0 = int(rng.integers(terms.knots))
+        q = terms.q[k0] + rng.normal(0, 0.05, arm.dof)
+        qd = terms.qd[k0] + rng.normal(0, 0.5, arm.dof)
+        qdd = rng.uniform(-3, 3, arm.dof)
+        ctx = f"q={q!r}, qd={qd!r}"
+        dist = terms.distance(q, qd)
+        k, d = jit.compiled(_nearest)(terms.q, terms.qd, terms.radius_q, terms.radius_qd, 0,
+                                      terms.knots, q, qd)
+        assert k == int(np.argmin(dist)) and d == pytest.approx(dist.min(), rel=1e-15), ctx
+        jit.compiled(_correct)(terms.q, terms.qd, terms.D, terms.E, terms.dD_dq, terms.dE_dq,
+                               terms.dE_dqd, k, q, qd, qdd, out)
+        want = terms.torque(k, q, qd, qdd)
+        np.testing.assert_allclose(out, want, rtol=1e-12, atol=1e-12 * np.abs(want).max(),
+                                   err_msg=ctx)
