@@ -35,6 +35,7 @@ ROWS: tuple[tuple[str, str, dict[str, Any]], ...] = (
     ("paul", "paul", {}), ("paul-interval", "paul-interval", {}),
     ("predictor-corrector", "predictor-corrector", {}), ("extrapolation", "extrapolation", {}),
     ("linearised", "linearised", {}), ("fixed-point", "fixed-point", {}),
+    ("kernel-fixed", "kernel-fixed", {}), ("kernel-float32", "kernel-float32", {}),
     ("exact (anchor)", "exact", {}))
 
 
