@@ -31,13 +31,13 @@ import ctypes
 import os
 import subprocess
 import tempfile
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from dynamics import emit, fast, recurrence
+from dynamics.cache import arm_cache
 from dynamics.emit import FORMATS, EmitOps, Sym
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
@@ -169,8 +169,8 @@ def _comment(arm: Arm, fmt: str) -> str:
             "   Returns 0, or non-zero when a fixed-point range overflowed. */\n")
 
 
-@lru_cache(maxsize=32)
-def _source(content_hash: str, fmt: str, arm: Arm) -> str:
+@arm_cache(32)
+def _source(arm: Arm, fmt: str) -> str:
     body, count = _body(arm, fmt)
     parts = [_comment(arm, fmt), "#include <math.h>\n#include <stdint.h>\n"]
     if fmt == "fixed":
@@ -187,8 +187,8 @@ def _source(content_hash: str, fmt: str, arm: Arm) -> str:
 
 
 def source(arm: Arm, fmt: str = "float64") -> str:
-    """The C source of the kernel for ``arm`` in ``fmt`` (cached per content hash)."""
-    return _source(arm.content_hash, _check_format(fmt), arm)
+    """The C source of the kernel for ``arm`` in ``fmt`` (cached per arm content)."""
+    return _source(arm, _check_format(fmt))
 
 
 def header(arm: Arm, fmt: str = "float64") -> str:

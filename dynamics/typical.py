@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import recurrence
+from dynamics.cache import arm_cache
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
 
@@ -126,27 +127,18 @@ def from_arrays(data: Mapping[str, Any]) -> TypicalTerms:
                         radius_qd=float(data.get("radius_qd", RADIUS_QD)))
 
 
-_FUNCTIONS: dict[str, Any] = {}
-
-
+@arm_cache(32)
 def partials_function(arm: Arm) -> Any:
     """``casadi.Function`` (q, q̇) -> (D, E, ∂vec(D)/∂q, ∂E/∂q, ∂E/∂q̇) built by
     automatic differentiation of the recurrence on SX symbols (vec: column
-    major); cached per ``arm.content_hash``."""
-    hit = _FUNCTIONS.get(arm.content_hash)
-    if hit is not None:
-        return hit
+    major); cached per arm content (:mod:`dynamics.cache`)."""
     import casadi as ca
 
     n = arm.dof
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
     d, e = recurrence.terms(arm, q, qd, ops=recurrence.O.casadi_ops())
-    fn = ca.Function("typical_partials", [q, qd],
-                     [d, e, ca.jacobian(ca.vec(d), q), ca.jacobian(e, q), ca.jacobian(e, qd)])
-    if len(_FUNCTIONS) >= 32:
-        _FUNCTIONS.pop(next(iter(_FUNCTIONS)))
-    _FUNCTIONS[arm.content_hash] = fn
-    return fn
+    return ca.Function("typical_partials", [q, qd],
+                       [d, e, ca.jacobian(ca.vec(d), q), ca.jacobian(e, q), ca.jacobian(e, qd)])
 
 
 def partials(arm: Arm, q: np.ndarray, qd: np.ndarray
