@@ -146,9 +146,9 @@ def test_servo_uploads_the_file_robot(server: Server, tmp_path: Path) -> None:
     req = tmp_path / "req.json"
     req.write_text(json.dumps({k: v for k, v in panda_request("cli_panda").items()
                                if k != "options"}))
-    out = _cli("servo", "--url", server.url, "--robot", "cli_panda", *PANDA, str(req))
+    out = _cli("servo", "--url", server.url, "--robot", "cli_panda", *PANDA, "--json", str(req))
     assert out.returncode == 0, out.stderr
-    report = json.loads(out.stdout)
+    report = json.loads(out.stdout)  # --json: the table is the default (issue 16)
     assert report["robot"] == "cli_panda" and report["plan"]["segments"] > 0
     stored = httpx.get(server.url + "/robots/cli_panda").json()
     assert stored["hand"]["link"] == "panda_hand_tcp" and stored["dof"] == 7
