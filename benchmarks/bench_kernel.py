@@ -6,8 +6,10 @@ by the system C compiler (-O2) with a small C loop that calls it on 1000
 states, repeatedly (``C loop``: the pure cost of one call); the same through
 ctypes from Python, one state per call; pin.rnea from Python, one state per
 call (the anchor, same run); the casadi-generated recurrence of
-``dynamics.fast`` looping in C over the same 1000 states. Errors: relative
-max_i |Δτ_i| / max_i |τ_i| over the states (within the arm's limits). Medians.
+``dynamics.fast`` looping in C over the same 1000 states. Each ratio is the
+median over rounds that time the kernel and pin.rnea back to back. Errors:
+relative max_i |Δτ_i| / max_i |τ_i| over the states (within the arm's
+limits). Medians.
 
 Run: ``.venv/bin/python -m benchmarks.run kernel``.
 """
@@ -18,12 +20,13 @@ import ctypes
 import statistics
 import subprocess
 import tempfile
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from benchmarks import ruckig_anchor
-from benchmarks.timing import median_us
 from dynamics import fast, kernel, oracle, robots
 from dynamics.model import Arm
 
@@ -70,43 +73,69 @@ def _build(arm: Arm, fmt: str, directory: Path) -> ctypes.CDLL:
     return ctypes.CDLL(str(lib))
 
 
+ROUNDS = 9
+
+
+def _per_call_ns(fn: Callable[[], object], number: int = 500) -> float:
+    t0 = time.perf_counter()
+    for _ in range(number):
+        fn()
+    return (time.perf_counter() - t0) / number * 1e9
+
+
 def _row(arm: Arm, fmt: str, lib: ctypes.CDLL, states: tuple[np.ndarray, ...]
          ) -> dict[str, float]:
+    """ns per call (C loop, ctypes) and the ratios to pin.rnea, each ratio the
+    median over ROUNDS rounds that time the kernel and pin.rnea back to back (the
+    machine is shared: pairing cancels most of the load drift)."""
     q, qd, qdd = (np.ascontiguousarray(x) for x in states)
     tau = np.zeros_like(q)
     loop = lib.pp_loop_ns
     loop.restype = ctypes.c_double
     loop.argtypes = [ctypes.c_long] * 3 + [P] * 4
     ptrs = [x.ctypes.data_as(P) for x in (q, qd, qdd, tau)]
-    c_ns = statistics.median(loop(REPS, STATES, arm.dof, *ptrs) for _ in range(7))
-    ref = np.array([oracle.for_arm(arm).rnea(q[k], qd[k], qdd[k]) for k in range(STATES)])
-    rel = np.abs(tau - ref).max(axis=1) / np.abs(ref).max(axis=1)
     fn = lib.phaseplan_torques
     fn.argtypes = [P] * 4
     one = [np.ascontiguousarray(x[0]) for x in (q, qd, qdd, tau)]
     args = [x.ctypes.data_as(P) for x in one]
-    py_ns = 1e3 * median_us(lambda: fn(*args), number=2000, repeat=9)
-    return {"c_ns": c_ns, "py_ns": py_ns, "max_rel": float(rel.max()),
-            "median_rel": float(np.median(rel))}
+    orc = oracle.for_arm(arm)
+    a, b, c = q[0], qd[0], qdd[0]
+    runs: dict[str, list[float]] = {"c": [], "py": [], "pin": [], "c/pin": [], "py/pin": []}
+    loop(REPS // 10, STATES, arm.dof, *ptrs)  # warm up
+    for _ in range(ROUNDS):
+        runs["c"].append(loop(REPS // 10, STATES, arm.dof, *ptrs))
+        runs["py"].append(_per_call_ns(lambda: fn(*args)))
+        runs["pin"].append(_per_call_ns(lambda: orc.rnea(a, b, c)))
+        runs["c/pin"].append(runs["c"][-1] / runs["pin"][-1])
+        runs["py/pin"].append(runs["py"][-1] / runs["pin"][-1])
+    loop(1, STATES, arm.dof, *ptrs)
+    ref = np.array([orc.rnea(q[k], qd[k], qdd[k]) for k in range(STATES)])
+    rel = np.abs(tau - ref).max(axis=1) / np.abs(ref).max(axis=1)
+    out = {k: statistics.median(v) for k, v in runs.items()}
+    return {**out, "max_rel": float(rel.max()), "median_rel": float(np.median(rel))}
 
 
 def arm_rows(arm: Arm, directory: Path, scale: float) -> tuple[list[str], float]:
     states = _states(arm)
+    comp = fast.compiled(arm)
     orc = oracle.for_arm(arm)
     a, b, c = (x[0] for x in states)
-    pin_ns = 1e3 * median_us(lambda: orc.rnea(a, b, c), number=2000, repeat=9)
-    comp = fast.compiled(arm)
-    batch_ns = 1e3 * median_us(lambda: comp.torques(*states), number=5, repeat=9) / STATES
+    batch, pins = [], []
+    for _ in range(ROUNDS):  # the casadi C batch, paired with pin.rnea too
+        batch.append(_per_call_ns(lambda: comp.torques(*states), number=3) / STATES)
+        pins.append(_per_call_ns(lambda: orc.rnea(a, b, c)))
     lines = []
     for fmt in kernel.FORMATS:
         r = _row(arm, fmt, _build(arm, fmt, directory), states)
-        lines.append(f"| {arm.name} | {fmt} | {r['c_ns']:.0f} ({r['c_ns'] * scale:.0f}) "
-                     f"| {r['c_ns'] / pin_ns:.3f} | {r['py_ns']:.0f} ({r['py_ns'] * scale:.0f}) "
-                     f"| {r['py_ns'] / pin_ns:.2f} | {r['max_rel']:.2g} "
-                     f"| {r['median_rel']:.2g} |")
+        pins.append(r["pin"])
+        lines.append(f"| {arm.name} | {fmt} | {r['c']:.0f} ({r['c'] * scale:.0f}) "
+                     f"| {r['c/pin']:.3f} | {r['py']:.0f} ({r['py'] * scale:.0f}) "
+                     f"| {r['py/pin']:.2f} | {r['max_rel']:.2g} | {r['median_rel']:.2g} |")
+    ratio = statistics.median(x / y for x, y in zip(batch, pins, strict=False))
+    pin_ns = statistics.median(pins)
     lines.append(f"| {arm.name} | casadi C (dynamics.fast), batch of {STATES} "
-                 f"| {batch_ns:.0f} ({batch_ns * scale:.0f}) | {batch_ns / pin_ns:.3f} "
-                 "| - | - | - | - |")
+                 f"| {statistics.median(batch):.0f} ({statistics.median(batch) * scale:.0f}) "
+                 f"| {ratio:.3f} | - | - | - | - |")
     lines.append(f"| {arm.name} | **pin.rnea** from Python (anchor) | - | - "
                  f"| {pin_ns:.0f} ({pin_ns * scale:.0f}) | 1 | 0 | 0 |")
     return lines, pin_ns
