@@ -7,7 +7,10 @@ states, repeatedly (``C loop``: the pure cost of one call); the same through
 ctypes from Python, one state per call; pin.rnea from Python, one state per
 call (the anchor, same run); the casadi-generated recurrence of
 ``dynamics.fast`` looping in C over the same 1000 states. Each ratio is the
-median over rounds that time the kernel and pin.rnea back to back. Errors:
+median over rounds that time the kernel and pin.rnea back to back. Times are
+the thread's CPU time (CLOCK_THREAD_CPUTIME_ID, ``time.thread_time_ns``), not
+wall time: on the shared 2-core machine a 30 ms loop is often descheduled,
+which made wall-clock C loops read slower than single calls. Errors:
 relative max_i |Δτ_i| / max_i |τ_i| over the states (within the arm's
 limits). Medians.
 
@@ -40,11 +43,11 @@ double pp_loop_ns(long reps, long count, long n, const double *q, const double *
                   const double *qdd, double *tau) {
   struct timespec a, b;
   int rc = 0;
-  clock_gettime(CLOCK_MONOTONIC, &a);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
   for (long r = 0; r < reps; ++r)
     for (long k = 0; k < count; ++k)
       rc |= phaseplan_torques(q + k * n, qd + k * n, qdd + k * n, tau + k * n);
-  clock_gettime(CLOCK_MONOTONIC, &b);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
   if (rc) return -1.0;
   return ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / ((double)reps * count);
 }
@@ -77,10 +80,10 @@ ROUNDS = 9
 
 
 def _per_call_ns(fn: Callable[[], object], number: int = 500) -> float:
-    t0 = time.perf_counter()
+    t0 = time.thread_time_ns()
     for _ in range(number):
         fn()
-    return (time.perf_counter() - t0) / number * 1e9
+    return (time.thread_time_ns() - t0) / number
 
 
 def _row(arm: Arm, fmt: str, lib: ctypes.CDLL, states: tuple[np.ndarray, ...]

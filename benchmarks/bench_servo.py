@@ -143,8 +143,10 @@ def real_time(arm: Arm, anchor: float | None) -> str:
     change on the shared machine hits every row alike; the anchor is the plant
     alone (:class:`PlantOnly`) in the same rounds, and Ruckig for the machine
     (``anchor`` µs per calculate(); the RTF on the issue's machine is the RTF
-    here divided by its scale factor). ``exact`` is the default path (compiled
-    recurrence); ``typical`` follows its own plan's stored typical trajectory."""
+    here divided by its scale factor). The thread's CPU time is given beside the
+    wall time (on the shared machine the wall time includes other processes'
+    turns). ``exact`` is the default path (compiled recurrence); ``typical``
+    follows its own plan's stored typical trajectory."""
     points = [np.array(p) for p in ([0.0, 0.8, -1.6, 0.0, 0.6, 0.0],
                                     [0.6, 0.4, -1.0, 0.8, -0.4, 1.0])]
     route = [points[i % 2] for i in range(9)]
@@ -154,24 +156,28 @@ def real_time(arm: Arm, anchor: float | None) -> str:
                                "predictor-corrector", PlantOnly.name)
             for sub in ((2,) if n == "exact-interpreted" else (2, 10))]  # numpy: slow
     walls: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
+    cpus: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
     steps: dict[tuple[str, int], list[float]] = {r: [] for r in rows}
     motion = 0.0
     for _ in range(REPEATS):
         for name, sub in rows:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             log = simulate.simulate(arm, _controller(name, arm, ref), PlantOptions(substeps=sub))
             walls[name, sub].append(time.perf_counter() - t0)
+            cpus[name, sub].append(time.thread_time() - c0)
             steps[name, sub].append(report.summarize(log)["mean_step_us"])
             motion = log.motion_seconds
     scale = ruckig_anchor.scale(anchor)
     lines = [ruckig_anchor.line(anchor), "",
              "| controller | plant | motion (s) | wall (s) | RTF | RTF scaled to the issue's "
-             "machine | wall ÷ plant alone | µs/step (controller) |", "|" + "---|" * 8]
+             "machine | CPU (s) | RTF by CPU time, scaled | wall ÷ plant alone "
+             "| µs/step (controller) |", "|" + "---|" * 10]
     for name, sub in rows:
-        wall = float(np.median(walls[name, sub]))
+        wall, cpu = float(np.median(walls[name, sub])), float(np.median(cpus[name, sub]))
         alone = float(np.median(walls[PlantOnly.name, sub]))
         lines.append(f"| {name} | RK4 {sub} kHz | {motion:.3g} | {wall:.3g} "
-                     f"| {motion / wall:.3g} | {motion / (wall * scale):.3g} "
+                     f"| {motion / wall:.3g} | {motion / (wall * scale):.3g} | {cpu:.3g} "
+                     f"| {motion / cpu:.3g}, {motion / (cpu * scale):.3g} "
                      f"| {wall / alone:.3g} | {np.median(steps[name, sub]):.3g} |")
     return "\n".join(lines)
 
