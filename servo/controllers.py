@@ -21,6 +21,13 @@ extrapolation) are in :mod:`servo.approximate`.
 
 ``evaluations`` counts full dynamics evaluations made inside the servo loop;
 ``precomputed`` counts those made beforehand from the plan.
+
+Backend: every controller evaluates the recurrence compiled to C
+(:mod:`dynamics.fast`, ``backend="fast"``; it falls back to the numpy recurrence,
+with a warning, where no C compiler is found) except the named references
+:class:`ExactInterpreted` (the numpy recurrence) and :class:`FixedPoint`.
+The joint-locking controller's locked evaluations use the numpy recurrence
+(the compiled code has no zero flags).
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ from typing import ClassVar
 import numpy as np
 
 from dynamics.model import Arm
+from servo import jit
 from servo.dyn import Backend, Dynamics
 from servo.reference import Reference
 
@@ -58,9 +66,11 @@ class Controller:
     name: ClassVar[str] = ""
     #: Whether the plan should carry Paul's D/E (request ``options.dynamics``).
     needs_dynamics: ClassVar[bool] = False
+    #: Whether it takes a stored typical trajectory (``typical=``, servo.typical).
+    needs_typical: ClassVar[bool] = False
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "recurrence") -> None:
+                 backend: Backend = "fast") -> None:
         self.arm = arm
         self.ref = ref
         self.gains = gains or Gains.critical(arm.dof)
@@ -83,18 +93,30 @@ class Controller:
         return r.qdd[k] + self.gains.kv * (r.qd[k] - qd) + self.gains.kp * (r.q[k] - q)
 
     def torque(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """Joint forces (n,) to apply from time ``t`` for the measured (q, qd)."""
+        """Joint forces (n,) to apply from time ``t`` for the measured (q, qd):
+        :meth:`forces` at the predicted mid-period state for q̈_cmd (one compiled
+        kernel, :func:`_mid_period`, equal to :meth:`mid_period` bit for bit)."""
         k = self.ref.tick(t)
+        r, g = self.ref, self.gains
+        out = np.empty((3, len(q)))
+        jit.compiled(_mid_period)(r.q, r.qd, r.qdd, k, g.kp, g.kv, q, qd,
+                                  0.5 * self.ref.dt, out)
+        return self.forces(k, out[0], out[1], out[2])
+
+    def mid_period(self, k: int, q: np.ndarray, qd: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇) predicted at mid-period for q̈_cmd, and q̈_cmd (numpy reference)."""
         qdd = self.command(k, q, qd)
         h = 0.5 * self.ref.dt
-        return self.forces(k, q + h * qd + 0.5 * h * h * qdd, qd + h * qdd, qdd)
+        return q + h * qd + 0.5 * h * h * qdd, qd + h * qdd, qdd
 
     def forces(self, k: int, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
 
 class Exact(Controller):
-    """Computed torque with the full recurrence at every control step."""
+    """Computed torque with the full recurrence at every control step, compiled
+    to C (:mod:`dynamics.fast`): the default controller."""
 
     name = "exact"
     locked_default: Sequence[int] = ()
@@ -103,13 +125,15 @@ class Exact(Controller):
         return self.dyn.torques(q, qd, qdd)
 
 
-class ExactFast(Exact):
-    """The exact controller on the compiled recurrence (:mod:`dynamics.fast`)."""
+class ExactInterpreted(Exact):
+    """The reference: the exact controller on the interpreted numpy recurrence
+    (:mod:`dynamics.recurrence`), ~25x slower than :class:`Exact`, same torques
+    to rounding."""
 
-    name = "exact-fast"
+    name = "exact-interpreted"
 
     def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
-                 backend: Backend = "fast") -> None:
+                 backend: Backend = "recurrence") -> None:
         super().__init__(arm, ref, gains=gains, backend=backend)
 
 
@@ -129,6 +153,32 @@ class FixedPoint(Exact):
         self.dyn.frac_bits = self.frac_bits
 
 
+class KernelFixed(Exact):
+    """The exact controller on the exported fixed-point C kernel
+    (:mod:`dynamics.kernel`: int32 values, per-quantity Q formats); a call that
+    overflows is answered by the float64 recurrence (``overflows`` counts them)."""
+
+    name = "kernel-fixed"
+
+    def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
+                 backend: Backend = "kernel-fixed") -> None:
+        super().__init__(arm, ref, gains=gains, backend=backend)
+
+    @property
+    def overflows(self) -> int:
+        return self.dyn.overflows
+
+
+class KernelFloat32(KernelFixed):
+    """The exact controller on the exported float32 C kernel."""
+
+    name = "kernel-float32"
+
+    def __init__(self, arm: Arm, ref: Reference, *, gains: Gains | None = None,
+                 backend: Backend = "kernel-float32") -> None:
+        super().__init__(arm, ref, gains=gains, backend=backend)
+
+
 class Linearised(Controller):
     """The linearised equations: the recurrence with q̇ = 0, which drops the
     interaction of angular momenta (Coriolis and centrifugal terms)."""
@@ -137,6 +187,19 @@ class Linearised(Controller):
 
     def forces(self, k: int, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         return self.dyn.torques(q, np.zeros_like(qd), qdd)
+
+
+def _mid_period(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, k: int,
+                kp: np.ndarray, kv: np.ndarray, q: np.ndarray, qd: np.ndarray, h: float,
+                out: np.ndarray) -> None:
+    """out = (q, q̇ at mid-period, q̈_cmd) (3, n): :meth:`Controller.mid_period`
+    elementwise, the same operations in the same order."""
+    c = 0.5 * h * h
+    for i in range(q.shape[0]):
+        qdd = qdd_ref[k, i] + kv[i] * (qd_ref[k, i] - qd[i]) + kp[i] * (q_ref[k, i] - q[i])
+        out[0, i] = q[i] + h * qd[i] + c * qdd
+        out[1, i] = qd[i] + h * qdd
+        out[2, i] = qdd
 
 
 class PDGravity(Controller):
