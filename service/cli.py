@@ -159,7 +159,7 @@ def cmd_servo(args: argparse.Namespace) -> int:
     else:
         report = client.run(args.url, robot, args.controller, request, plot=args.plot,
                             typical_plan=args.typical_plan, arm=arm)
-    if args.json:
+    if args.json or (not args.table and not sys.stdout.isatty()):
         json.dump(report, sys.stdout, default=float)
         sys.stdout.write("\n")
         return 0
@@ -213,7 +213,8 @@ def _servo_parser(sub: Any) -> None:
 
     epilog = (f"controllers (--controller):\n{catalog.describe()}\n\n"
               f"default motion (no REQUEST.json): {catalog.DEFAULT_MOTION}.\n"
-              "Output: a table (worst joint per column); --json for the full report.")
+              "Output: a table (worst joint per column) on a terminal, the JSON report "
+              "when piped (the contract's); --table or --json to choose.")
     s = sub.add_parser("servo", help="simulate a servo tracking a plan from a server",
                        epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     s.add_argument("--url", required=True)
@@ -225,6 +226,7 @@ def _servo_parser(sub: Any) -> None:
                    help="the typical controller uses plan ID's stored typical trajectory "
                         "(default: the followed plan, stored with options.typical)")
     s.add_argument("--json", action="store_true", help="print the JSON report")
+    s.add_argument("--table", action="store_true", help="print the table, also when piped")
     s.add_argument("--plot", default=None)
     s.add_argument("request", nargs="?", default=None)
     robotfile.add_arguments(s, name_option=False, url_option=False)  # the name: --robot

@@ -109,12 +109,40 @@ def test_robot_disagreeing_with_the_request_is_an_error(server: str) -> None:
     assert exc.value.pointer == "/robot"
 
 
-def test_cli_servo_prints_a_table_by_default(server: str, tmp_path: Path) -> None:
-    exe = str(Path(sys.executable).parent / "phaseplan")
-    done = subprocess.run([exe, "servo", "--url", server, "--robot", "stanford"],
-                          capture_output=True, text=True, timeout=120, cwd=ROOT)
+def _on_a_terminal(args: list[str]) -> str:
+    """stdout of a command run with its stdout on a pseudo-terminal."""
+    import os
+
+    master, slave = os.openpty()
+    try:
+        done = subprocess.run(args, stdout=slave, stderr=subprocess.PIPE, timeout=120, cwd=ROOT)
+        os.close(slave)
+        chunks = []
+        while True:
+            try:
+                chunk = os.read(master, 65536)
+            except OSError:
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+    finally:
+        os.close(master)
     assert done.returncode == 0, done.stderr[-2000:]
-    lines = done.stdout.splitlines()
+    return b"".join(chunks).decode().replace("\r\n", "\n")
+
+
+def test_cli_servo_prints_a_table_on_a_terminal(server: str, tmp_path: Path) -> None:
+    """A table for a person at a terminal (or with --table), the contract's JSON report
+    when the output is piped (or with --json)."""
+    exe = str(Path(sys.executable).parent / "phaseplan")
+    piped = subprocess.run([exe, "servo", "--url", server, "--robot", "stanford"],
+                           capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert piped.returncode == 0 and json.loads(piped.stdout)["robot"] == "stanford"
+    forced = subprocess.run([exe, "servo", "--url", server, "--robot", "stanford", "--table"],
+                            capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert forced.stdout.splitlines()[0].startswith("stanford: plan ")
+    lines = _on_a_terminal([exe, "servo", "--url", server, "--robot", "stanford"]).splitlines()
     assert lines[0].startswith("stanford: plan ")
     assert lines[1].split()[:3] == ["controller", "max", "err"]
     assert lines[2].split()[0] == "exact" and len(lines) == 3
