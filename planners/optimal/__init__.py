@@ -19,6 +19,7 @@ from planners.optimal.nlp import (
 )
 from planners.optimal.planner import METHOD as NAME
 from planners.optimal.planner import (
+    TOLERANCE,
     TORQUE_BETWEEN_CHECKS,
     TORQUE_BETWEEN_CHECKS_MAX,
     TORQUE_TOLERANCE,
@@ -59,4 +60,5 @@ def _run(problem: Problem, context: Context) -> Plan:
 METHOD = Method(NAME, "the exact time-optimal baseline: a free-time NLP solved by "
                 "CasADi + IPOPT, warm-started from the switching plan", Capabilities(
                     torque_limits=True, free_vias=True, in_request=False,
-                    uses_reference=True, torque_tolerance=TORQUE_TOLERANCE), _run)
+                    uses_reference=True, tolerance=TOLERANCE,
+                    torque_tolerance=TORQUE_TOLERANCE), _run)

@@ -54,6 +54,10 @@ TORQUE_BETWEEN_CHECKS = ("|τ| may exceed max_effort between the check points: m
                          "65 Pinocchio points per segment)")
 #: The worst measured excess between check points, as a fraction of max_effort.
 TORQUE_BETWEEN_CHECKS_MAX = 0.0024
+#: The verifier's kinematic tolerance for this method (relative): IPOPT may leave a
+#: bound by its relaxation (bound_relax_factor 1e-10 of the bound's magnitude, plus
+#: its constraint tolerance): seen 1.25e-9 on an acceleration bound.
+TOLERANCE = 1e-8
 #: The verifier's tolerance on this method's torques (relative): the checks hold the
 #: effort at 5 points of every piece, and between them it was measured up to +0.24 %.
 TORQUE_TOLERANCE = 0.003
