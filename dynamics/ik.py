@@ -32,8 +32,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from dynamics import ik_closed
+from dynamics import ik_branch, ik_closed
 from dynamics.errors import InvalidRequest, SingularConfiguration, UnreachablePose
+from dynamics.ik_branch import Branch
 from dynamics.ik_numeric import NUMERIC_TOL, numeric, numeric_solutions
 from dynamics.ik_pose import (
     POSE_TOL,
@@ -49,9 +50,9 @@ from dynamics.ik_pose import (
 from dynamics.kinematics import hand_coordinates_jacobian, hand_state
 from dynamics.model import Arm
 
-__all__ = ["NUMERIC_TOL", "POSE_TOL", "TWO_PI", "finite_difference_rate", "hand_transform",
-           "into_limits", "joint_difference", "numeric", "pose_error", "resolved_rate", "solve",
-           "solve_many"]
+__all__ = ["NUMERIC_TOL", "POSE_TOL", "TWO_PI", "Branch", "finite_difference_rate",
+           "hand_transform", "into_limits", "joint_difference", "numeric", "pose_error",
+           "resolved_rate", "solve", "solve_many"]
 
 
 def solve_many(arm: Arm, positions: np.ndarray, angles: np.ndarray,
@@ -86,18 +87,36 @@ def solve_many(arm: Arm, positions: np.ndarray, angles: np.ndarray,
 
 
 def solve(arm: Arm, position: np.ndarray, angles: np.ndarray,
-          near: np.ndarray | None = None, *, restarts: int = 7) -> list[np.ndarray]:
+          near: np.ndarray | None = None, *, restarts: int = 7,
+          branch: Branch | None = None) -> list[np.ndarray]:
     """Every joint solution (n,) reaching the hand pose (position (3,) m,
     angles (3,) rad) within the joint limits, nearest ``near`` first (default:
-    zero clipped into the limits). Raises UnreachablePose if there is none."""
+    zero clipped into the limits); with ``branch`` only those on it
+    (``dynamics.ik_branch``: the arm/elbow/wrist choices of a closed-form arm;
+    InvalidRequest for an arm without them). Raises UnreachablePose if there
+    is none."""
     sols = solve_many(arm, np.reshape(vec3(position, "position"), (1, 3)),
                       np.reshape(vec3(angles, "angles"), (1, 3)), near, restarts=restarts)[0]
+    where = {"position": np.asarray(position, float).tolist(),
+             "angles": np.asarray(angles, float).tolist()}
     if not sols:
         raise UnreachablePose(f"no joint configuration of {arm.name} within its limits "
-                              "reaches the hand pose", pointer="/hand",
-                              position=np.asarray(position, float).tolist(),
-                              angles=np.asarray(angles, float).tolist())
+                              "reaches the hand pose", pointer="/hand", **where)
+    if branch is not None:
+        on = ik_branch.select(arm, sols, branch)
+        if not on:
+            have = [b.as_dict() for q in sols if (b := ik_branch.classify(arm, q)) is not None]
+            raise UnreachablePose(
+                f"no joint configuration of {arm.name} within its limits reaches the hand "
+                f"pose on the branch {_label(branch)}; reachable: "
+                f"{'; '.join(_label(ik_branch.Branch(**b)) for b in have)}",
+                pointer="/branch", branch=branch.as_dict(), reachable=have, **where)
+        sols = on
     return sols
+
+
+def _label(branch: Branch) -> str:
+    return " ".join(f"{k}={v}" for k, v in branch.as_dict().items() if v is not None) or "any"
 
 
 def resolved_rate(arm: Arm, q: np.ndarray, hand_velocity: np.ndarray,

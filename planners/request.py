@@ -6,10 +6,11 @@ components, or a hand pose, :class:`HandSpec`), limit overrides
 builds these typed specs from its validated HTTP models; library callers may
 pass plain mappings in the HTTP shape (``{"q": [0.1, None, ...], "qd": [...]}``,
 ``{"hand": {"position": [...], "angles": [...]}}``), which are read here with
-the same errors. :func:`build` converts hand waypoints with IK (the branch
-nearest the previous waypoint), fills defaults (the start's and goal's qd are 0,
-a via's qd is free) and checks every number against the limits, raising the
-library's errors with a JSON pointer to the offending field.
+the same errors. :func:`build` converts hand waypoints with IK (the solution
+nearest the waypoint's ``near``, else the previous waypoint, on the waypoint's
+``branch`` if it names one: ``dynamics.ik_branch``), fills defaults (the
+start's and goal's qd are 0, a via's qd is free) and checks every number
+against the limits, raising the library's errors with a JSON pointer to the offending field.
 
 Free components are NaN in the specs and in the problem. Units: SI.
 """
@@ -23,11 +24,12 @@ from typing import Any
 import numpy as np
 
 from dynamics.errors import InvalidRequest, PhaseplanError
+from dynamics.ik_branch import CHOICES, Branch
 from dynamics.model import Arm
 from planners.limits import check_waypoints, resolve_limits
 from planners.problem import LIMIT_KEYS, PlanOptions, Problem, Waypoint
 
-WAYPOINT_KEYS = ("q", "qd", "hand")
+WAYPOINT_KEYS = ("q", "qd", "hand", "branch", "near")
 HAND_KEYS = ("position", "angles", "velocity", "angle_rates")
 
 
@@ -47,11 +49,15 @@ class HandSpec:
 class WaypointSpec:
     """A requested waypoint: exactly one of ``q`` (n,) (NaN = free at a via) and
     ``hand``; ``qd`` (n,) (NaN = free; None = the default: rest at the start and
-    goal, free at a via)."""
+    goal, free at a via). A hand waypoint may name the IK ``branch`` (arm/elbow/
+    wrist choices) and ``near`` (n,), joint values the solution stays closest to
+    (default: the previous waypoint's)."""
 
     q: np.ndarray | None = None
     qd: np.ndarray | None = None
     hand: HandSpec | None = None
+    branch: Branch | None = None
+    near: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,10 +133,18 @@ def waypoint_from_mapping(raw: object, where: str) -> WaypointSpec:
     wp = _object(raw, where, WAYPOINT_KEYS)
     if ("q" in wp) == ("hand" in wp):
         raise InvalidRequest(f"{where} needs exactly one of 'q' and 'hand'", pointer=where)
+    branch = wp.get("branch")
+    if branch is not None:
+        try:
+            branch = Branch.from_mapping(_object(branch, f"{where}/branch", tuple(CHOICES)))
+        except InvalidRequest as exc:
+            exc.pointer = where + exc.pointer
+            raise
     return WaypointSpec(
         None if "q" not in wp else vector(wp["q"], f"{where}/q", True),
         None if wp.get("qd") is None else vector(wp["qd"], f"{where}/qd", True),
-        None if "hand" not in wp else hand_from_mapping(wp["hand"], f"{where}/hand"))
+        None if "hand" not in wp else hand_from_mapping(wp["hand"], f"{where}/hand"),
+        branch, None if wp.get("near") is None else vector(wp["near"], f"{where}/near", False))
 
 
 def limits_from_mapping(raw: object) -> LimitSpec:
@@ -169,8 +183,13 @@ def _resolve(arm: Arm, spec: WaypointSpec, i: int, last: int,
     """Joint values of one requested waypoint (IK for a hand pose); defaults for qd."""
     where, n, via = f"/waypoints/{i}", arm.dof, 0 < i < last
     qd = spec.qd
+    for key in ("branch", "near"):
+        if getattr(spec, key) is not None and spec.hand is None:
+            raise InvalidRequest(f"{where}/{key} is for hand waypoints only (this one gives "
+                                 "q)", pointer=f"{where}/{key}")
     if spec.hand is not None and spec.q is None:
-        q, rate = _hand(arm, spec.hand, near, f"{where}/hand")
+        _length(spec.near, n, f"{where}/near")
+        q, rate = _hand(arm, spec, near if spec.near is None else spec.near, where)
         qd = rate if qd is None else qd
     elif spec.q is not None and spec.hand is None:
         q = spec.q
@@ -189,13 +208,18 @@ def _resolve(arm: Arm, spec: WaypointSpec, i: int, last: int,
     return Waypoint(q, qd)
 
 
-def _hand(arm: Arm, hand: HandSpec, near: np.ndarray | None,
+def _hand(arm: Arm, spec: WaypointSpec, near: np.ndarray | None,
           where: str) -> tuple[np.ndarray, np.ndarray | None]:
-    """(q, qd or None) for a hand pose, by ``dynamics.ik``."""
+    """(q, qd or None) for a hand waypoint (pose, branch), by ``dynamics.ik``; errors
+    point into ``where`` (its /hand, or its /branch)."""
     from dynamics import ik
 
+    hand = spec.hand
+    if hand is None:
+        raise InvalidRequest(f"{where} is not a hand waypoint", pointer=where)
     try:
-        q = np.asarray(ik.solve(arm, hand.position, hand.angles, near=near)[0], dtype=float)
+        q = np.asarray(ik.solve(arm, hand.position, hand.angles, near=near,
+                                branch=spec.branch)[0], dtype=float)
         if hand.velocity is None and hand.angle_rates is None:
             return q, None
         vel = np.zeros(3) if hand.velocity is None else hand.velocity
@@ -203,7 +227,7 @@ def _hand(arm: Arm, hand: HandSpec, near: np.ndarray | None,
         return q, np.asarray(ik.resolved_rate(arm, q, vel, rates), dtype=float)
     except PhaseplanError as exc:
         if not exc.pointer.startswith("/waypoints"):
-            exc.pointer = where
+            exc.pointer = where + ("/branch" if exc.pointer == "/branch" else "/hand")
         raise
 
 

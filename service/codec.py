@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from typing import Any
 
 import numpy as np
 
+from dynamics import ik_branch
 from planners.checks.compare import Comparison
 from planners.checks.verify import VerifyReport
 from planners.motion import Plan, PlanTerms
@@ -77,11 +78,14 @@ def verification(report: VerifyReport | None) -> dict[str, Any] | None:
 
 
 def method_plan(result: MethodResult) -> dict[str, Any]:
-    """One method's entry of the plan response (``schemas.MethodPlan``'s fields)."""
+    """One method's entry of the plan response (``schemas.MethodPlan``'s fields).
+    A method without a plan (status not "ok") has ``duration`` None: the library's
+    0.0 is no duration."""
     plan = result.plan
     solver_status = plan.info.get("solver_status")
     return {
-        "status": plan.status, "reason": plan.reason, "duration": plan.duration,
+        "status": plan.status, "reason": plan.reason,
+        "duration": plan.duration if plan.ok else None,
         "waypoint_times": _floats(plan.waypoint_times), "segments": _segments(plan),
         "compute_time": float(plan.compute_time),
         "solver_status": None if solver_status is None else str(solver_status),
@@ -98,12 +102,45 @@ def limits(lim: Limits) -> dict[str, list[float]]:
     return {k: _floats(getattr(lim, k)) for k in LIMIT_KEYS}
 
 
-def plan_response(result: PlanResult, plan_id: str) -> dict[str, Any]:
-    """The plan response (``schemas.PlanResponse``'s fields, JSON-ready)."""
+def _nullable(a: np.ndarray) -> list[float | None]:
+    return [None if math.isnan(x) else x for x in a.tolist()]
+
+
+def waypoints(result: PlanResult, hand: Collection[int] = ()) -> list[dict[str, Any]]:
+    """What was decided at every waypoint (``schemas.WaypointOut``'s fields): q and qd
+    as planned, read from the switching plan (else the first ok plan) at its
+    waypoint_times; the components the planner chose (free in the problem); the IK
+    branch of the hand waypoints (indices ``hand``) of an arm with branches."""
+    problem = result.problem
+    ok = [m for m, r in result.results.items() if r.plan.ok and r.plan.segment_count]
+    source = "switching" if "switching" in ok else (ok[0] if ok else None)
+    states: list[tuple[float | None, list[Any], list[Any]]]
+    if source is None:
+        states = [(None, _nullable(w.q), _nullable(w.qd)) for w in problem.waypoints]
+    else:
+        plan = result.results[source].plan
+        times = plan.waypoint_times
+        q, qd, _ = plan.trajectory().at_time(times)
+        states = [(float(t), a.tolist(), b.tolist()) for t, a, b in zip(times, q, qd,
+                                                                         strict=True)]
+    out = []
+    for i, (w, (t, q_i, qd_i)) in enumerate(zip(problem.waypoints, states, strict=True)):
+        branch = ik_branch.classify(problem.arm, w.q) if i in hand else None
+        out.append({"t": t, "q": q_i, "qd": qd_i,
+                    "free_q": np.flatnonzero(w.free_q).tolist(),
+                    "free_qd": np.flatnonzero(w.free_qd).tolist(), "hand": i in hand,
+                    "branch": None if branch is None else branch.as_dict(), "method": source})
+    return out
+
+
+def plan_response(result: PlanResult, plan_id: str,
+                  hand: Collection[int] = ()) -> dict[str, Any]:
+    """The plan response (``schemas.PlanResponse``'s fields, JSON-ready); ``hand``:
+    the indices of the request's hand waypoints."""
     return {"id": plan_id, "robot": result.robot, "joint_names": result.joint_names,
             "plans": {m: method_plan(r) for m, r in result.results.items()},
             "comparison": comparison(result.comparison),
-            "limits": limits(result.problem.limits)}
+            "limits": limits(result.problem.limits), "waypoints": waypoints(result, hand)}
 
 
 def plan_from_dict(method: str, d: Mapping[str, Any]) -> Plan:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from dynamics.ik_branch import Branch
 from dynamics.model import Arm
 from planners.problem import Payload, PlanOptions, Problem
 from planners.request import HandSpec, LimitSpec, WaypointSpec, build
@@ -18,9 +19,16 @@ def _array(values: list[float | None] | list[float] | None) -> np.ndarray | None
 
 
 def waypoint(wp: schemas.WaypointIn) -> WaypointSpec:
-    hand = wp.hand
+    hand, branch = wp.hand, wp.branch
     return WaypointSpec(_array(wp.q), _array(wp.qd), None if hand is None else HandSpec(
-        np.array(hand.position, dtype=float), np.array(hand.angles, dtype=float)))
+        np.array(hand.position, dtype=float), np.array(hand.angles, dtype=float)),
+        None if branch is None else Branch(branch.arm, branch.elbow, branch.wrist),
+        _array(wp.near))
+
+
+def hand_waypoints(body: schemas.PlanRequest) -> frozenset[int]:
+    """The indices of the request's waypoints given in hand coordinates."""
+    return frozenset(i for i, w in enumerate(body.waypoints) if w.hand is not None)
 
 
 def limits(lim: schemas.LimitsIn | None) -> LimitSpec:

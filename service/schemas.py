@@ -102,13 +102,27 @@ class InverseDynamicsResponse(BaseModel):
 
 # ---- plans --------------------------------------------------------------------------------
 
+class BranchIn(Strict_):
+    """The paper's arm/elbow/wrist choices of a closed-form inverse (Puma 560,
+    Stanford, DH arms with a spherical wrist): each one or omitted (either).
+    Geometric definitions: docs/service.md, dynamics/ik_branch.py."""
+
+    arm: Literal["right", "left"] | None = None
+    elbow: Literal["up", "down"] | None = None
+    wrist: Literal["noflip", "flip"] | None = None
+
+
 class WaypointIn(Strict_):
     """A joint waypoint (``q``, ``null`` = free component) or a hand pose;
-    ``qd`` omitted = free (start and goal default to rest)."""
+    ``qd`` omitted = free (start and goal default to rest). A hand waypoint may
+    name its IK ``branch`` and ``near``, joint values the solution stays closest
+    to (default: the previous waypoint's)."""
 
     q: FreeVector | None = None
     qd: FreeVector | None = None
     hand: HandPose | None = None
+    branch: BranchIn | None = None
+    near: JointVector | None = None
 
     @model_validator(mode="after")
     def _one_kind(self) -> WaypointIn:
@@ -188,7 +202,7 @@ class TorqueOut(BaseModel):
 class MethodPlan(BaseModel):
     status: str
     reason: str = ""
-    duration: float
+    duration: float | None = Field(description="s; null when status is not \"ok\"")
     waypoint_times: list[float]
     segments: list[SegmentOut]
     compute_time: float
@@ -196,6 +210,29 @@ class MethodPlan(BaseModel):
     verification: dict[str, Any] | None = None
     torque: TorqueOut | None = None
     info: dict[str, Any] = Field(default_factory=dict)
+
+
+class BranchOut(BaseModel):
+    arm: Literal["right", "left"]
+    elbow: Literal["up", "down"]
+    wrist: Literal["noflip", "flip"]
+
+
+class WaypointOut(BaseModel):
+    """One waypoint as planned: ``q`` (rad or m), ``qd`` (/s) at time ``t`` (s) of
+    ``method``'s plan (the switching plan's, else the first ok plan's; without a
+    plan: the request's values, null where free, and ``t`` null); ``free_q``,
+    ``free_qd``: the joints whose value the planner chose; ``branch``: the IK branch
+    of a hand waypoint (null for joint waypoints and arms without branches)."""
+
+    t: float | None
+    q: list[float | None]
+    qd: list[float | None]
+    free_q: list[int]
+    free_qd: list[int]
+    hand: bool
+    branch: BranchOut | None
+    method: str | None
 
 
 class PlanResponse(BaseModel):
@@ -206,6 +243,9 @@ class PlanResponse(BaseModel):
     comparison: dict[str, Any]
     limits: dict[str, list[float]] = Field(default_factory=dict,
                                            description="the limits the plan was made under")
+    waypoints: list[WaypointOut] = Field(
+        default_factory=list, description="what was decided at every waypoint (q, qd as "
+        "planned, the chosen components, the IK branch of hand waypoints)")
     robot_hash: str | None = Field(default=None, description="the content hash of the robot "
                                    "the plan was made for (GET /robots/{name}: content_hash)")
 

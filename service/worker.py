@@ -44,7 +44,8 @@ def run_request(request: PlanRequest | dict[str, Any],
         result = pipeline.run(prob, body.methods, opts)
         solves = [(m, r.plan.status, float(r.plan.compute_time))
                   for m, r in result.results.items()]
-        response = codec.plan_response(result, plan_id or new_id())
+        response = codec.plan_response(result, plan_id or new_id(),
+                                       convert.hand_waypoints(body))
         response["robot_hash"] = arm.content_hash  # last, as in schemas.PlanResponse
         return {"status": "ok", "response": response, "solves": solves}
     except PhaseplanError as exc:
