@@ -11,7 +11,9 @@ its own geometry (base frame, the axes at q):
   origin E) lies on the upper side of the shoulder-wrist line: with
   d = a2 x (W - O) (the wrist's direction of motion for increasing q2, in the
   arm plane, perpendicular to W - O) turned upwards, n = sign(d . a1) d,
-  ``(E - O) . n > 0``; else ``"down"``;
+  ``(E - O) . n > 0``; else ``"down"``. An arm whose joint 3 is prismatic (the
+  Stanford arm: the boom runs along the shoulder-wrist line) has no elbow
+  choice (None);
 * ``wrist``: ``"noflip"`` when ``(a4 x a5) . a6 >= 0``, else ``"flip"`` (the
   two wrist solutions differ by q4 + pi, -q5, q6 + pi, which reverses a5).
 
@@ -90,7 +92,8 @@ def _closest_on_first(p1: np.ndarray, d1: np.ndarray, p2: np.ndarray,
 
 def classify_signs(arm: Arm, q: np.ndarray) -> np.ndarray:
     """The three signs (k, 3) of solutions q (k, 6) of a decoupled arm: +1 for
-    the first name of each choice in :data:`CHOICES` (right, up, noflip)."""
+    the first name of each choice in :data:`CHOICES` (right, up, noflip), -1 for
+    the second, 0 for no choice (the elbow of a prismatic joint 3)."""
     q = np.atleast_2d(np.asarray(q, dtype=float))
     pts, dirs = _axes(arm, q)
     a1, a2, a4, a5, a6 = (dirs[:, i] for i in (0, 1, 3, 4, 5))
@@ -101,8 +104,13 @@ def classify_signs(arm: Arm, q: np.ndarray) -> np.ndarray:
     s_arm = np.sum(d * a1, -1)
     s_elbow = np.sign(s_arm) * np.sum(d * (pts[:, 2] - shoulder), -1)
     s_wrist = np.sum(ik_closed.cross(a4, a5) * a6, -1)
-    return np.stack([np.where(s_arm > 0, 1, -1), np.where(s_elbow > 0, 1, -1),
-                     np.where(s_wrist >= 0, 1, -1)], axis=-1)
+    elbow = np.where(s_elbow > 0, 1, -1) * (0 if arm.prismatic[2] else 1)
+    return np.stack([np.where(s_arm > 0, 1, -1), elbow, np.where(s_wrist >= 0, 1, -1)],
+                    axis=-1)
+
+
+def _name(key: str, sign: int) -> str | None:
+    return None if sign == 0 else CHOICES[key][0 if sign > 0 else 1]
 
 
 def classify(arm: Arm, q: np.ndarray) -> Branch | None:
@@ -110,8 +118,7 @@ def classify(arm: Arm, q: np.ndarray) -> Branch | None:
     if ik_closed.decoupled(arm) is None:
         return None
     signs = classify_signs(arm, np.asarray(q, dtype=float)[None])[0]
-    return Branch(*(CHOICES[k][0 if s > 0 else 1] for k, s in zip(CHOICES, signs,
-                                                                   strict=True)))
+    return Branch(*(_name(k, s) for k, s in zip(CHOICES, signs, strict=True)))
 
 
 def select(arm: Arm, solutions: Sequence[np.ndarray], branch: Branch) -> list[np.ndarray]:
@@ -121,9 +128,12 @@ def select(arm: Arm, solutions: Sequence[np.ndarray], branch: Branch) -> list[np
         raise InvalidRequest(f"{arm.name} has no closed-form inverse, so no arm/elbow/wrist "
                              "branches: give 'near' (joint values to stay close to) instead",
                              pointer="/branch", robot=arm.name)
+    if branch.elbow is not None and arm.prismatic[2]:
+        raise InvalidRequest(f"{arm.name} has no elbow choice (joint 3 is prismatic): "
+                             "leave 'elbow' out", pointer="/branch/elbow", robot=arm.name)
     if not solutions:
         return []
     signs = classify_signs(arm, np.array(solutions))
-    keep = [all(getattr(branch, k) in (None, CHOICES[k][0 if s > 0 else 1])
+    keep = [all(getattr(branch, k) in (None, _name(k, s))
                 for k, s in zip(CHOICES, row, strict=True)) for row in signs]
     return [q for q, ok in zip(solutions, keep, strict=True) if ok]

@@ -213,8 +213,11 @@ class MethodPlan(BaseModel):
 
 
 class BranchOut(BaseModel):
+    """The IK branch of a solution; ``elbow`` null for an arm without that choice
+    (joint 3 prismatic: the Stanford arm)."""
+
     arm: Literal["right", "left"]
-    elbow: Literal["up", "down"]
+    elbow: Literal["up", "down"] | None
     wrist: Literal["noflip", "flip"]
 
 
