@@ -23,7 +23,8 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from service import docs, errors, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
-from service.routes import dynamics, jobs, kinematics, plans, robots
+from service.retention import Sweeper
+from service.routes import dynamics, jobs, kinematics, plan_store, plans, robots
 from service.schemas import Health, Ready
 from service.settings import Settings
 from service.store import Store, StoredRobot
@@ -222,6 +223,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             metrics.observe_solve(m, s, sec)
 
     runner = JobRunner(settings, store, on_solves, robot_def)
+    sweeper = Sweeper(store, settings)
 
     warm = threading.Event()
 
@@ -237,7 +239,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         threading.Thread(target=_warm_up, args=(warm,), daemon=True,
                          name="phaseplan-warm-up").start()
         runner.start()
+        sweeper.start()
         yield
+        sweeper.stop()
         runner.stop()
 
     app = FastAPI(title="phaseplan", version="0.1.0", lifespan=lifespan, docs_url=None,
@@ -251,7 +255,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]
-    for r in (robots, kinematics, dynamics, plans, jobs):
+    for r in (robots, kinematics, dynamics, plans, plan_store, jobs):
         app.include_router(r.router)
     _meta_routes(app)
     docs.install(app)

@@ -75,6 +75,17 @@ class Settings(BaseSettings):
         default=False,
         description="PHASEPLAN_NO_JIT=1 runs the planner's kernels interpreted (the "
                     "reference, ~25x slower); read by the library when it is imported.")
+    plan_max_age: float = Field(
+        default=30 * 86400.0, ge=0,
+        description="Stored plans (and finished jobs) older than this many seconds are "
+                    "deleted by the retention sweep (default 30 days); 0: kept forever.")
+    plan_max_count: int = Field(
+        default=10_000, ge=0,
+        description="At most this many stored plans are kept, the newest (each takes "
+                    "~2-10 KB compressed); 0: no limit.")
+    retention_interval: float = Field(
+        default=60.0, gt=0, le=86400,
+        description="Seconds between retention sweeps (each service process sweeps).")
     start_workers: bool = Field(
         default=True,
         description="Start the job worker processes at startup (otherwise on the first job).")

@@ -5,7 +5,8 @@ thread; the request thread pool and the job threads are long-lived). Keeping
 it open matters for speed: closing the last connection to a WAL database
 checkpoints and fsyncs (about 10 ms a request here), and with
 ``synchronous=NORMAL`` a WAL commit does not fsync. Each operation is its own
-transaction. Documents are stored as JSON text.
+transaction. Documents are stored as JSON text (plans compressed:
+``service.store_plans``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ from typing import Any, TypedDict
 
 from pydantic_core import to_json
 
+from service.store_plans import PLAN_COLUMNS, PLAN_INDEXES, PlanRows
+
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS plans (
     id TEXT PRIMARY KEY, created REAL NOT NULL, robot TEXT NOT NULL,
@@ -34,7 +37,7 @@ CREATE TABLE IF NOT EXISTS robots (
 """
 # Columns added after the first release: (table, column, type). Added to old files on open.
 _ADDED = (("plans", "robot_hash", "TEXT"), ("robots", "name_key", "TEXT"),
-          ("robots", "content_hash", "TEXT"), ("robots", "updated", "REAL"))
+          ("robots", "content_hash", "TEXT"), ("robots", "updated", "REAL"), *PLAN_COLUMNS)
 
 
 class StoredRobot(TypedDict):
@@ -59,8 +62,9 @@ def new_id() -> str:
     return uuid.uuid4().hex
 
 
-class Store:
-    """Plans, jobs and robot definitions in one SQLite file at ``path``."""
+class Store(PlanRows):
+    """Plans (``service.store_plans``), jobs and robot definitions in one SQLite
+    file at ``path``."""
 
     def __init__(self, path: str | Path) -> None:
         self.path = str(path)
@@ -68,6 +72,7 @@ class Store:
         if self.path != ":memory:":
             Path(self.path).parent.mkdir(parents=True, exist_ok=True)
         with self._db() as db:
+            db.execute("PRAGMA auto_vacuum=INCREMENTAL")  # a new file only: before tables
             db.execute("PRAGMA journal_mode=WAL")
             db.executescript(_SCHEMA)
             _migrate(db)
@@ -97,22 +102,6 @@ class Store:
             return True
         except sqlite3.Error:
             return False
-
-    # plans ---------------------------------------------------------------------------------
-    def save_plan(self, plan_id: str, robot: str, request: dict[str, Any],
-                  response: dict[str, Any] | bytes, robot_hash: str | None = None) -> None:
-        """Store a plan response (a dict, or its JSON bytes when already serialised)
-        with the content hash of the robot it was planned for."""
-        text = response.decode() if isinstance(response, bytes) else _dumps(response)
-        with self._db() as db:
-            db.execute("INSERT OR REPLACE INTO plans (id, created, robot, request, response, "
-                       "robot_hash) VALUES (?, ?, ?, ?, ?, ?)",
-                       (plan_id, time.time(), robot, _dumps(request), text, robot_hash))
-
-    def get_plan(self, plan_id: str) -> dict[str, Any] | None:
-        with self._db() as db:
-            row = db.execute("SELECT response FROM plans WHERE id = ?", (plan_id,)).fetchone()
-        return None if row is None else json.loads(row[0])
 
     # jobs ----------------------------------------------------------------------------------
     def create_job(self, request: dict[str, Any]) -> dict[str, Any]:
@@ -253,6 +242,8 @@ def _migrate(db: sqlite3.Connection) -> None:
         have = {r[1] for r in db.execute(f"PRAGMA table_info({table})")}
         if column not in have:
             db.execute(f"ALTER TABLE {table} ADD COLUMN {column} {kind}")
+    for sql in PLAN_INDEXES:
+        db.execute(sql)
     db.execute("UPDATE robots SET name_key = lower(name) WHERE name_key IS NULL")
     with suppress(sqlite3.IntegrityError):
         db.execute("CREATE UNIQUE INDEX IF NOT EXISTS robots_name_key ON robots (name_key)")

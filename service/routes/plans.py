@@ -96,7 +96,7 @@ def _finish(st: Any, req: dict[str, Any], outcome: dict[str, Any]) -> Response:
         return JSONResponse(err, status_code=err["status"], media_type="application/problem+json")
     resp = outcome["response"]
     body = to_json(resp)
-    st.store.save_plan(resp["id"], req["robot"], req, body, resp.get("robot_hash"))
+    st.store.save_plan(resp["id"], req["robot"], req, body, resp.get("robot_hash"), resp)
     for method, status, seconds in outcome["solves"]:
         st.metrics.observe_solve(method, status, seconds)
     return Response(body, status_code=201, media_type="application/json",
@@ -129,7 +129,10 @@ def _method(stored: dict[str, Any], method: str | None) -> str:
             responses=problems("not_found"))
 def get_plan(plan_id: str, request: Request) -> Any:
     """The stored plan response."""
-    return _stored(request, plan_id)
+    raw = state(request).store.plan_bytes(plan_id)
+    if raw is None:
+        raise not_found("plan", plan_id)
+    return Response(raw, media_type="application/json")  # the bytes POST answered
 
 
 Methods = Method
