@@ -17,7 +17,7 @@ import time
 import traceback
 from pathlib import Path
 
-ORDER = ["dynamics", "rates", "planner", "baselines", "servo", "service"]
+ORDER = ["dynamics", "rates", "planner", "baselines", "servo", "service", "store"]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -17,7 +17,6 @@ import json
 import sqlite3
 import time
 import zlib
-from collections.abc import Iterator
 from contextlib import AbstractContextManager
 from typing import Any, TypedDict
 
@@ -161,11 +160,6 @@ class PlanRows:
                                     "ORDER BY created DESC, id DESC LIMIT -1 OFFSET ?)",
                                     (max_count,)).rowcount
         if plans or jobs:
-            with self._db() as db:
-                list(_drain(db.execute("PRAGMA incremental_vacuum")))
+            with self._db() as db:  # executescript steps the pragma to its end
+                db.executescript("PRAGMA incremental_vacuum;")
         return {"plans": plans, "jobs": jobs}
-
-
-def _drain(cursor: sqlite3.Cursor) -> Iterator[Any]:
-    """incremental_vacuum frees one page per row fetched: fetch them all."""
-    yield from cursor
