@@ -36,15 +36,18 @@ def _limits(stored: dict[str, Any], dof: int) -> dict[str, np.ndarray]:
 
 def _torques(stored: dict[str, Any], plan: Plan, q: np.ndarray, qd: np.ndarray,
              qdd: np.ndarray, arm: Arm | None) -> np.ndarray | None:
-    """τ along the samples, when the plan has dynamics and ``arm`` (else the built-in
-    named by the plan) is the robot it was planned for (same content hash)."""
-    if not plan.segments or plan.segments[0].dynamics is None:
+    """τ along the samples, when the plan has dynamics: with ``arm`` (the plan's
+    robot, checked by the caller), else with the built-in named by the plan if it is
+    the robot it was planned for (same content hash)."""
+    if plan.terms is None:
         return None
     from dynamics import recurrence, robots
 
     if arm is None and stored["robot"] in robots.builtin_names():
         arm = robots.get(stored["robot"])
-    if arm is None or stored.get("robot_hash") not in (None, arm.content_hash):
+        if stored.get("robot_hash") not in (None, arm.content_hash):
+            return None  # replaced since
+    if arm is None:
         return None  # a user robot unknown here, deleted or replaced since
     return np.asarray(recurrence.torques(arm, q, qd, qdd))
 

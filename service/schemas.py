@@ -257,10 +257,29 @@ class TrajectoryPoint(BaseModel):
     positions: list[float]
     velocities: list[float]
     accelerations: list[float]
+    effort: list[float] | None = Field(
+        default=None, description="N·m (N: prismatic); with options.dynamics only")
     time_from_start: float
 
 
+class TrajectoryHeader(BaseModel):
+    """Where the samples come from: the stored plan, its method, the time base."""
+
+    plan_id: str
+    robot: str
+    robot_hash: str | None
+    method: str
+    time_base: str
+    dt: float = Field(description="sample period, s")
+    duration: float = Field(description="s; the last point's time_from_start")
+    effort: Literal["recurrence", "segment_terms"] | None = Field(
+        description="how effort was computed: the recurrence at every sample (the plan's "
+        "robot with its payload), Paul's D q̈ + E of each segment's start (the robot has "
+        "changed since), or null: no effort (the plan was made without options.dynamics)")
+
+
 class TrajectoryResponse(BaseModel):
+    header: TrajectoryHeader
     method: str
     joint_names: list[str]
     points: list[TrajectoryPoint]

@@ -24,7 +24,6 @@ from dynamics.model import Arm
 from planners import methods as plan_methods
 from planners.problem import PlanOptions, Problem
 from service import convert
-from service.codec import plan_from_dict
 from service.errors import ServiceError
 from service.routes.common import arm as arm_named
 from service.routes.common import not_found, problems, state
@@ -32,7 +31,6 @@ from service.schemas import JobOut, Method, PlanRequest, PlanResponse, Trajector
 from service.worker import run_request
 
 router = APIRouter(tags=["plans"])
-MAX_POINTS = 100_000
 BINARY = {"type": "string", "format": "binary"}
 PlanErrors = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
                       "infeasible_problem", "busy", "body_too_large", "malformed_json")
@@ -143,19 +141,13 @@ Methods = Method
 def trajectory(plan_id: str, request: Request,
                dt: float = Query(0.01, gt=0, le=10, description="sample period, s"),
                method: Methods | None = None) -> TrajectoryResponse:
-    """Uniform samples of one method's plan (the first ok method by default)."""
+    """Uniform samples of one method's plan (the first ok method by default), with
+    ``effort`` when the plan was made with ``options.dynamics``."""
+    from service import trajectory as sampling
+
     stored = _stored(request, plan_id)
-    m = _method(stored, method)
-    plan = plan_from_dict(m, stored["plans"][m])
-    if plan.duration / dt > MAX_POINTS:
-        raise InvalidRequest(f"dt={dt} gives more than {MAX_POINTS} points (query 'dt')",
-                             dt=dt, duration=plan.duration, max_points=MAX_POINTS)
-    t, q, qd, qdd = plan.trajectory().sample(dt)
-    pts = [{"positions": q[k].tolist(), "velocities": qd[k].tolist(),
-            "accelerations": qdd[k].tolist(), "time_from_start": float(t[k])}
-           for k in range(len(t))]
-    return TrajectoryResponse.model_validate(
-        {"method": m, "joint_names": stored["joint_names"], "points": pts})
+    doc = sampling.sample(stored, _method(stored, method), dt, _robot(request, stored))
+    return TrajectoryResponse.model_validate(doc)
 
 
 PlotKind = Literal["time", "phase"]
@@ -182,11 +174,22 @@ def _cached(key: tuple[str, str, str], make: Callable[[], bytes]) -> bytes:
 
 
 def _robot(request: Request, stored: dict[str, Any]) -> Arm | None:
-    """The plan's robot as it is now, if it still exists (for τ in the plots)."""
+    """The plan's robot with the request's payload, if the robot still exists and is
+    the one the plan was made for (same content hash), else None (for τ)."""
     try:
-        return arm_named(request, str(stored["robot"]))
+        arm = arm_named(request, str(stored["robot"]))
     except PhaseplanError:
         return None
+    if stored.get("robot_hash") not in (None, arm.content_hash):
+        return None  # replaced since
+    req = state(request).store.plan_request(str(stored["id"])) or {}
+    p = (req.get("options") or {}).get("payload")
+    if p:
+        from dynamics import payload
+
+        arm = arm.with_payload(payload.from_inertia(p["mass"], p.get("com", [0.0] * 3),
+                                                    p.get("inertia", [0.0] * 3)))
+    return arm
 
 
 def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
