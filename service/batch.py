@@ -1,11 +1,13 @@
 """``phaseplan batch``: one result line per input line, in input order.
 
 Each line is planned independently by :func:`service.worker.batch_item` (an
-importable function, so dask workers can run it). A bad line gives an
+importable function, so dask workers can run it). A bad line (blank, not JSON,
+not a valid request, or a request the library refuses) gives an
 ``{"line", "status": "error", "error": problem}`` line; it never stops the
-batch. Executors: a local process pool (default) or a dask cluster
-(``--address``, or a LocalCluster started here). A tqdm bar is shown only
-when stderr is a terminal.
+batch, and the summary lists every such line by number (``error_lines``).
+Executors: a local process pool (default) or a dask cluster (``--address``,
+which must answer within CONNECT_TIMEOUT s, or a LocalCluster started here).
+A tqdm bar is shown only when stderr is a terminal.
 """
 
 from __future__ import annotations
@@ -22,6 +24,18 @@ from service.store import StoredRobot
 from service.worker import batch_item
 
 Robots = dict[str, StoredRobot]
+#: s to wait for a dask scheduler at --address before giving up
+CONNECT_TIMEOUT = 5.0
+
+
+class SchedulerUnreachable(Exception):
+    """No dask scheduler answered at the address within CONNECT_TIMEOUT s."""
+
+
+def _blank_line(line_no: int) -> dict[str, Any]:
+    return {"line": line_no, "status": "error", "error": problem_body(
+        "validation_error", "the line is blank (one plan request, a JSON object, per line)",
+        [{"pointer": "", "detail": "blank line"}])}
 
 
 def _timeout_line(line_no: int, timeout: float) -> dict[str, Any]:
@@ -59,7 +73,13 @@ def _dask(items: list[tuple[int, str]], workers: int, address: str | None,
     if address is None:
         cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
                                dashboard_address=None)
-    client = Client(address or cluster)
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(address, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise SchedulerUnreachable(f"no dask scheduler answers at {address!r} within "
+                                       f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__})") from None
     try:
         futures = [client.submit(batch_item, n, text, robots, pure=False)
                    for n, text in items]
@@ -78,27 +98,44 @@ def _dask(items: list[tuple[int, str]], workers: int, address: str | None,
             cluster.close()
 
 
+def _in_order(lines: list[str], planned: Iterator[dict[str, Any]]) -> Iterator[dict[str, Any]]:
+    """Every line's result in input order: blank lines' errors between the planned."""
+    for i, text in enumerate(lines):
+        yield next(planned) if text.strip() else _blank_line(i + 1)
+
+
 def run(lines: list[str], output: str | Path, *, workers: int = 2, executor: str = "process",
         address: str | None = None, timeout: float = 300.0,
         robots: Robots | None = None) -> dict[str, Any]:
-    """Plan every non-blank line; write OUT.jsonl; return ``{"total", "ok", "error"}``.
-    ``robots``: user robots by name (stored rows, e.g. from ``--robot-file``)."""
+    """Plan every line (a blank one is an error line); write OUT.jsonl; return
+    ``{"total", "ok", "error", "error_lines": [line numbers], "bad_input": bool}``
+    (``bad_input``: every error is the input's, a 4xx problem). ``robots``: user
+    robots by name (stored rows, e.g. from ``--robot-file``). Raises
+    SchedulerUnreachable when no dask scheduler answers at ``address``."""
     items = [(i + 1, text) for i, text in enumerate(lines) if text.strip()]
     rows = dict(robots or {})
-    results = (_dask(items, workers, address, timeout, rows) if executor == "dask"
+    planned = (_dask(items, workers, address, timeout, rows) if executor == "dask"
                else _process(items, workers, timeout, rows))
+    results = _in_order(lines, iter(planned))
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm
 
-        bar = tqdm(total=len(items), unit="plan", file=sys.stderr)
-    counts = {"total": len(items), "ok": 0, "error": 0}
+        bar = tqdm(total=len(lines), unit="plan", file=sys.stderr)
+    counts: dict[str, Any] = {"total": len(lines), "ok": 0, "error": 0, "error_lines": [],
+                              "bad_input": True}
     with Path(output).open("w") as out:
         for res in results:
-            counts["ok" if res["status"] == "ok" else "error"] += 1
+            if res["status"] == "ok":
+                counts["ok"] += 1
+            else:
+                counts["error"] += 1
+                counts["error_lines"].append(res["line"])
+                counts["bad_input"] &= 400 <= int(res["error"].get("status", 500)) < 500
             out.write(json.dumps(res) + "\n")
             if bar is not None:
                 bar.update(1)
     if bar is not None:
         bar.close()
+    counts["bad_input"] = bool(counts["error"]) and counts["bad_input"]
     return counts

@@ -111,10 +111,20 @@ def cmd_batch(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise CliError("io_error", f"cannot read {args.input}: {exc.strerror}") from None
     rows = robotfile.rows_for_lines(lines, robotfile.file_rows(args), args.url)
-    summary = batch.run(lines, args.output, workers=args.workers, executor=args.executor,
-                        address=args.address, timeout=args.timeout, robots=rows)
+    try:
+        summary = batch.run(lines, args.output, workers=args.workers, executor=args.executor,
+                            address=args.address, timeout=args.timeout, robots=rows)
+    except batch.SchedulerUnreachable as exc:
+        raise CliError("dask_unreachable", str(exc), exit_code=1) from None
     print(json.dumps(summary), file=sys.stderr)
-    return 0
+    if not summary["error"]:
+        return 0
+    bad = summary["error_lines"]
+    shown = ", ".join(map(str, bad[:20])) + (f" and {len(bad) - 20} more" if len(bad) > 20
+                                               else "")
+    print(f"phaseplan: batch: {len(bad)} of {summary['total']} lines failed: {shown} "
+          f"(their errors are in {args.output})", file=sys.stderr)
+    return 2 if summary["bad_input"] else 1
 
 
 def cmd_serve(args: argparse.Namespace) -> int:

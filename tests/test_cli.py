@@ -78,7 +78,7 @@ def _lines() -> list[str]:
             json.dumps(cases.switching(robot="stanford") | {"waypoints": [
                 {"q": [0.0, 0.0, 0.5, 0.0, 0.0, 0.0]}, {"q": [0.3, -0.2, 0.6, 0.2, 0.1, 0.0]}]})]
     return [good[0], "{broken", good[1], json.dumps({**cases.switching(), "robot": "r2d2"}),
-            good[2]]
+            "", good[2]]
 
 
 def _strip(x: Any) -> Any:
@@ -96,19 +96,45 @@ def test_batch_process_and_dask_agree(tmp_path: Path) -> None:
     inp = tmp_path / "in.jsonl"
     inp.write_text("\n".join(lines) + "\n")
     out = _cli("batch", str(inp), "-o", str(tmp_path / "proc.jsonl"), "--workers", "2")
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == 2, out.stderr  # bad lines are bad input
     assert "it/s" not in out.stderr and "plan/s" not in out.stderr  # no bar when piped
+    summary = json.loads(out.stderr.splitlines()[0])
+    assert summary["error_lines"] == [2, 4, 5] and (summary["total"], summary["ok"]) == (6, 3)
+    assert out.stderr.splitlines()[1].startswith("phaseplan: batch: 3 of 6 lines failed: 2, 4, 5")
     proc = [json.loads(x) for x in (tmp_path / "proc.jsonl").read_text().splitlines()]
-    assert [r["status"] for r in proc] == ["ok", "error", "ok", "error", "ok"]
+    assert [r["status"] for r in proc] == ["ok", "error", "ok", "error", "error", "ok"]
     assert proc[1]["error"]["code"] == "malformed_json"
     assert proc[3]["error"]["code"] == "unknown_robot"
-    assert [r["line"] for r in proc] == [1, 2, 3, 4, 5]
+    assert proc[4]["error"]["code"] == "validation_error" and "blank" in proc[4]["error"]["detail"]
+    assert [r["line"] for r in proc] == [1, 2, 3, 4, 5, 6]
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:
         batch.run(lines, tmp_path / "dask.jsonl", executor="dask",
                   address=cluster.scheduler_address)
     dsk = [json.loads(x) for x in (tmp_path / "dask.jsonl").read_text().splitlines()]
     assert _strip(dsk) == _strip(proc)
+
+
+def test_batch_all_good_exits_0(tmp_path: Path) -> None:
+    inp = tmp_path / "in.jsonl"
+    inp.write_text(json.dumps(cases.switching()) + "\n")
+    out = _cli("batch", str(inp), "-o", str(tmp_path / "out.jsonl"), "--workers", "1")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stderr.splitlines()[-1])["error_lines"] == []
+
+
+def test_batch_dask_address_that_does_not_answer(tmp_path: Path) -> None:
+    from tests.service_fixtures import free_port
+
+    inp = tmp_path / "in.jsonl"
+    inp.write_text(json.dumps(cases.switching()) + "\n")
+    out = _cli("batch", str(inp), "-o", str(tmp_path / "out.jsonl"), "--executor", "dask",
+               "--address", f"tcp://127.0.0.1:{free_port()}")
+    assert out.returncode == 1, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("phaseplan: dask_unreachable: no dask "
+                                                   "scheduler answers at "), out.stderr
+    assert "within 5 s" in lines[0] and "Traceback" not in out.stderr
 
 
 def test_opcount_table() -> None:

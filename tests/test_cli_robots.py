@@ -112,7 +112,7 @@ def test_batch_with_a_json_robot_file(tmp_path: Path) -> None:
     inp.write_text("\n".join(lines) + "\n")
     out = _cli("batch", str(inp), "-o", str(tmp_path / "out.jsonl"), "--workers", "1",
                "--robot-file", str(robot), "--robot-name", "mine")
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == 2, out.stderr  # line 3 names an unknown robot: bad input
     res = [json.loads(x) for x in (tmp_path / "out.jsonl").read_text().splitlines()]
     assert [r["status"] for r in res] == ["ok", "ok", "error"], res
     np.testing.assert_allclose(_end(res[0]["response"]), [0.5, -0.4], atol=1e-9)
@@ -133,7 +133,7 @@ def test_plan_and_batch_with_the_robots_of_a_service(server: Server, tmp_path: P
     inp.write_text(_line("stored", [0.2, 0.1]) + "\n" + _line("elsewhere", [0.1, 0.1]) + "\n")
     out = _cli("batch", str(inp), "-o", str(tmp_path / "out.jsonl"), "--workers", "1",
                "--url", server.url)
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == 2, out.stderr  # line 2: an unknown robot
     res = [json.loads(x) for x in (tmp_path / "out.jsonl").read_text().splitlines()]
     assert res[0]["response"]["robot_hash"] == r.json()["content_hash"]
     assert res[1]["error"]["code"] == "unknown_robot"
