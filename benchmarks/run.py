@@ -17,7 +17,7 @@ import time
 import traceback
 from pathlib import Path
 
-ORDER = ["dynamics", "rates", "planner", "baselines", "servo", "service", "store"]
+ORDER = ["dynamics", "rates", "planner", "baselines", "servo", "service", "store", "startup"]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -27,6 +27,7 @@ from service.retention import Sweeper
 from service.routes import dynamics, jobs, kinematics, plan_store, plans, robots
 from service.schemas import Health, Ready
 from service.settings import Settings
+from service.startup import Startup, ensure_log_handler
 from service.store import Store, StoredRobot
 
 log = logging.getLogger("phaseplan.service")
@@ -126,20 +127,6 @@ class MetricsMiddleware:
                                          time.perf_counter() - start)
 
 
-def _warm_up(done: threading.Event) -> None:
-    """``planners.pipeline.warm_up`` (no request pays numba's compile or load time)."""
-    try:
-        from planners import pipeline
-
-        start = time.perf_counter()
-        backend = pipeline.warm_up()
-        log.info("planner kernels ready (%s) in %.2f s", backend, time.perf_counter() - start)
-    except Exception:
-        log.exception("planner warm-up failed (requests compile on first use)")
-    finally:
-        done.set()
-
-
 def _meta_routes(app: FastAPI) -> None:
     @app.get("/health", response_model=Health, tags=["service"])
     async def health() -> Health:
@@ -157,9 +144,10 @@ def _meta_routes(app: FastAPI) -> None:
         db = st.store.ping()
         workers = st.jobs.workers_ready
         want = st.settings.job_workers if st.settings.start_workers else 0
-        ok = db and workers >= want and st.warm.is_set()
+        reason = st.startup.reason(db, workers, want)
+        ok = not reason
         body = Ready(status="ok" if ok else "starting", database=db, workers=workers,
-                     queued=st.jobs.queue.qsize())
+                     queued=st.jobs.queue.qsize(), reason=reason)
         return body if ok else JSONResponse(body.model_dump(), status_code=503,
                                             headers={"Retry-After": "1"})
 
@@ -225,7 +213,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     runner = JobRunner(settings, store, on_solves, robot_def)
     sweeper = Sweeper(store, settings)
 
-    warm = threading.Event()
+    startup = Startup()
+    stopped = threading.Event()
+    warm = startup.kernels
+    want = settings.job_workers if settings.start_workers else 0
 
     @asynccontextmanager
     async def lifespan(_: FastAPI) -> AsyncIterator[None]:
@@ -235,12 +226,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             except Exception:
                 log.exception("stored robot %s no longer loads", stored["name"])
         # the planner's compiled kernels load (or compile, in a fresh checkout) in the
-        # background: the service answers at once, /ready says "starting" until done
-        threading.Thread(target=_warm_up, args=(warm,), daemon=True,
-                         name="phaseplan-warm-up").start()
+        # background: the service answers at once, /ready says why it is not ready
+        ensure_log_handler()
+        threading.Thread(target=startup.watch, daemon=True, name="phaseplan-warm-up",
+                         args=(lambda: runner.workers_ready >= want, stopped)).start()
         runner.start()
         sweeper.start()
         yield
+        stopped.set()
         sweeper.stop()
         runner.stop()
 
@@ -252,6 +245,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                       "Errors are RFC 9457 application/problem+json with a stable `code`."))
     app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
     app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, warm
+    app.state.startup = startup
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]

@@ -45,9 +45,9 @@ def _timeout_line(line_no: int, timeout: float) -> dict[str, Any]:
 
 def _warm() -> None:
     """Load the planner's compiled kernels in each pool process before its first item."""
-    from planners import pipeline
+    from service import startup
 
-    pipeline.warm_up()
+    startup.warm_up()  # one process compiles a fresh cache, the others load it
 
 
 def _process(items: list[tuple[int, str]], workers: int, timeout: float,

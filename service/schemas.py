@@ -303,6 +303,8 @@ class Ready(BaseModel):
     database: bool
     workers: int
     queued: int
+    reason: str = Field(default="", description="why the process is not ready yet "
+                        "(empty when ready)")
 
 
 class ProblemDetails(BaseModel):

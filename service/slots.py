@@ -33,10 +33,11 @@ def _warm(prebuild: tuple[tuple[str, int], ...]) -> None:
     solvers named in ``settings.prebuild`` ((robot, waypoints) pairs): before "ready",
     so that no job's time limit pays for them. Failures are logged, never fatal."""
     from dynamics import robots
-    from planners import optimal, pipeline
+    from planners import optimal
+    from service import startup
 
     try:
-        pipeline.warm_up()
+        startup.warm_up()  # one process compiles a fresh cache, the others load it
     except Exception:
         log.exception("planner warm-up failed in a job worker")
     for name, n_waypoints in prebuild:
