@@ -3,10 +3,12 @@
 ``kind="phase"``: the paper's Fig. III.1 — for every joint the phase plane
 q against v²·sign(v), the limit box (position limits × ±v_max²), the
 constant-acceleration lines of slope ±2·a_max through every switching point
-(on this plane constant acceleration is a straight line, slope 2a), and the
-switching points themselves. ``kind="time"``: q, q̇, q̈ (and τ when the plan
-carries dynamics) against time, limits dashed, waypoint times dotted, every
-method overlaid.
+(on this plane constant acceleration is a straight line, slope 2a), and every
+method's switching points (its segment starts) marked. ``kind="time"``: q, q̇, q̈
+(and τ when the plan carries dynamics) against time, limits dashed, waypoint
+times dotted, every method overlaid. Both: every axis labelled with its unit
+(rad or m per joint type, when the robot is known), one legend for the figure;
+``method`` draws that method only.
 """
 
 from __future__ import annotations
@@ -24,9 +26,46 @@ COLORS = {"switching": "#1f77b4", "optimal": "#d62728", "topp": "#2ca02c"}
 SAMPLES = 400
 
 
-def _ok_plans(stored: dict[str, Any]) -> dict[str, Plan]:
+def _ok_plans(stored: dict[str, Any], method: str | None = None) -> dict[str, Plan]:
     return {m: plan_from_dict(m, p) for m, p in stored["plans"].items()
-            if p["status"] == "ok" and p["segments"]}
+            if p["status"] == "ok" and p["segments"] and method in (None, m)}
+
+
+def units(stored: dict[str, Any], arm: Arm | None) -> list[str]:
+    """The position unit of every joint: "rad", "m", or "rad|m" when the robot is
+    not known here (a user robot deleted since)."""
+    from dynamics import robots
+
+    if arm is None and stored["robot"] in robots.builtin_names():
+        arm = robots.get(stored["robot"])
+    if arm is None or arm.dof != len(stored["joint_names"]):
+        return ["rad|m"] * len(stored["joint_names"])
+    return ["m" if p else "rad" for p in arm.prismatic]
+
+
+def _unit(base: str, row: int) -> str:
+    """The unit of row ``row`` (q, q̇, q̈, τ) for a joint whose position is in ``base``."""
+    if row == 3:
+        return {"rad": "N·m", "m": "N"}.get(base, "N·m|N")
+    return base + ("", "/s", "/s²")[row] if "|" not in base else \
+        "|".join(b + ("", "/s", "/s²")[row] for b in base.split("|"))
+
+
+def _legend(fig: Any, axes: Any, extra: list[tuple[str, dict[str, Any]]]) -> None:
+    """One legend for the figure: the methods drawn, then ``extra`` (label, line style)."""
+    from matplotlib.lines import Line2D
+
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    for lab, style in extra:
+        handles.append(Line2D([], [], **style))
+        labels.append(lab)
+    fig.legend(handles, labels, loc="upper right", fontsize=7, ncol=len(labels),
+               frameon=False)
 
 
 def _limits(stored: dict[str, Any], dof: int) -> dict[str, np.ndarray]:
@@ -67,9 +106,10 @@ def _figure(rows: int, cols: int) -> Any:
     return fig, axes
 
 
-def time_figure(stored: dict[str, Any], arm: Arm | None = None) -> Any:
-    plans = _ok_plans(stored)
-    names = stored["joint_names"]
+def time_figure(stored: dict[str, Any], arm: Arm | None = None,
+                method: str | None = None) -> Any:
+    plans = _ok_plans(stored, method)
+    names, base = stored["joint_names"], units(stored, arm)
     dof = len(names)
     lim = _limits(stored, dof)
     sampled = {}
@@ -78,6 +118,7 @@ def time_figure(stored: dict[str, Any], arm: Arm | None = None) -> Any:
         sampled[m] = (t, q, qd, qdd, _torques(stored, p, q, qd, qdd, arm))
     with_tau = any(s[4] is not None for s in sampled.values())
     labels = ["q", "q̇", "q̈"] + (["τ"] if with_tau else [])
+    first: set[str] = set()
     bounds = [("min_position", "max_position"), ("min_velocity", "max_velocity"),
               ("min_acceleration", "max_acceleration"), (None, "max_effort")]
     fig, axes = _figure(len(labels), dof)
@@ -93,6 +134,7 @@ def time_figure(stored: dict[str, Any], arm: Arm | None = None) -> Any:
                             color=COLORS.get(m), lw=1.2, label=m)
                 elif series is not None:
                     ax.plot(t, series[:, j], color=COLORS.get(m), lw=1.2, label=m)
+                first.add(m)
             lo, hi = bounds[r]
             for key, sign in ((lo, 1.0), (hi, 1.0)):
                 if key and key in lim:
@@ -104,19 +146,21 @@ def time_figure(stored: dict[str, Any], arm: Arm | None = None) -> Any:
                     ax.axvline(wt, color=COLORS.get(m), ls=":", lw=0.6)
             if r == 0:
                 ax.set_title(names[j], fontsize=9)
-            if j == 0:
-                ax.set_ylabel(label)
+            ax.set_ylabel(f"{label} ({_unit(base[j], r)})", fontsize=8)
             if r == len(labels) - 1:
-                ax.set_xlabel("t (s)")
+                ax.set_xlabel("t (s)", fontsize=8)
             ax.tick_params(labelsize=7)
-    axes[0][0].legend(fontsize=7, loc="best")
-    fig.suptitle(f"{stored['robot']} plan {stored['id'][:8]}: joint motion vs time", fontsize=10)
+    _legend(fig, axes, [("limits", {"color": "k", "ls": "--", "lw": 0.7}),
+                        ("waypoint times", {"color": "0.3", "ls": ":", "lw": 0.6})])
+    fig.suptitle(f"{stored['robot']} plan {stored['id'][:8]}: joint motion vs time",
+                 fontsize=10, x=0.01, ha="left")
     return fig
 
 
-def phase_figure(stored: dict[str, Any]) -> Any:
-    plans = _ok_plans(stored)
-    names = stored["joint_names"]
+def phase_figure(stored: dict[str, Any], arm: Arm | None = None,
+                 method: str | None = None) -> Any:
+    plans = _ok_plans(stored, method)
+    names, base = stored["joint_names"], units(stored, arm)
     dof = len(names)
     lim = _limits(stored, dof)
     cols = min(dof, 4)
@@ -135,23 +179,30 @@ def phase_figure(stored: dict[str, Any]) -> Any:
             ax.plot(q[:, j], y, color=COLORS.get(m), lw=1.2, label=m)
             xs.append(q[:, j])
             ys.append(y)
-            if m == "switching":  # the switching points
-                sq = np.array([s.q[j] for s in p.segments])
-                sv = np.array([s.qd[j] for s in p.segments])
-                ax.plot(sq, sv * np.abs(sv), "o", color=COLORS[m], ms=3)
+            # the switching points: where the plan's accelerations change
+            sv = p.qd[:, j]
+            ax.plot(p.q[:, j], sv * np.abs(sv), "o", color=COLORS.get(m), ms=3, mfc="white",
+                    gid=f"switching-{m}-{j}")
         _zoom(ax, np.concatenate(xs), np.concatenate(ys))
-        if "switching" in plans:
-            _accel_lines(ax, plans["switching"], j)
+        lines = plans.get("switching") or next(iter(plans.values()))
+        _accel_lines(ax, lines, j)
         ax.set_title(names[j], fontsize=9)
-        ax.set_xlabel("q", fontsize=8)
-        ax.set_ylabel("v²·sign(v)", fontsize=8)
+        ax.set_xlabel(f"q ({base[j]})", fontsize=8)
+        ax.set_ylabel(f"q̇·|q̇| ({_squared(base[j])})", fontsize=8)
         ax.tick_params(labelsize=7)
     for k in range(dof, rows * cols):
         axes[k // cols][k % cols].set_visible(False)
-    axes[0][0].legend(fontsize=7, loc="best")
+    _legend(fig, axes, [("switching points", {"marker": "o", "ls": "", "color": "0.3",
+                                              "mfc": "white", "ms": 3}),
+                        ("limit box", {"color": "k", "ls": "--", "lw": 0.7}),
+                        ("constant-acceleration lines", {"color": "0.8", "lw": 0.6})])
     fig.suptitle(f"{stored['robot']} plan {stored['id'][:8]}: phase planes (Fig. III.1)",
-                 fontsize=10)
+                 fontsize=10, x=0.01, ha="left")
     return fig
+
+
+def _squared(base: str) -> str:
+    return "|".join(f"{b}²/s²" for b in base.split("|"))
 
 
 def _zoom(ax: Any, x: np.ndarray, y: np.ndarray) -> None:
@@ -185,9 +236,11 @@ def _accel_lines(ax: Any, plan: Plan, j: int) -> None:
 
 
 def render(stored: dict[str, Any], kind: str = "time", fmt: str = "png",
-           arm: Arm | None = None) -> bytes:
-    """The figure as PNG or SVG bytes; ``arm``: the plan's robot, for τ (a user robot)."""
-    fig = phase_figure(stored) if kind == "phase" else time_figure(stored, arm)
+           arm: Arm | None = None, method: str | None = None) -> bytes:
+    """The figure as PNG or SVG bytes; ``arm``: the plan's robot (for τ and the
+    units; a user robot); ``method``: that method's plan only (None: every ok one)."""
+    fig = (phase_figure(stored, arm, method) if kind == "phase"
+           else time_figure(stored, arm, method))
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=90)
     return buf.getvalue()

@@ -192,29 +192,33 @@ def _robot(request: Request, stored: dict[str, Any]) -> Arm | None:
     return arm
 
 
-def _plot(request: Request, plan_id: str, fmt: str, kind: str) -> Response:
+def _plot(request: Request, plan_id: str, fmt: str, kind: str,
+          method: str | None) -> Response:
     from service import plots
 
     stored = _stored(request, plan_id)
-    _method(stored, None)
-    data = _cached((plan_id, kind, fmt),
-                   lambda: plots.render(stored, kind, fmt, _robot(request, stored)))
+    _method(stored, method)
+    data = _cached((plan_id, kind, f"{fmt}:{method or ''}"),
+                   lambda: plots.render(stored, kind, fmt, _robot(request, stored), method))
     return Response(data, media_type="image/png" if fmt == "png" else "image/svg+xml")
 
 
 @router.get("/plans/{plan_id}/plot.png", response_class=Response,
             responses={200: {"content": {"image/png": {"schema": BINARY}}}, **PLOT_ERRORS})
-def plot_png(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
+def plot_png(plan_id: str, request: Request, kind: PlotKind = "time",
+             method: Methods | None = None) -> Response:
     """q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
-    Fig. III.1 phase planes (``kind=phase``), every method overlaid."""
-    return _plot(request, plan_id, "png", kind)
+    Fig. III.1 phase planes with the switching points (``kind=phase``), every ok
+    method overlaid, or only ``method``'s plan."""
+    return _plot(request, plan_id, "png", kind, method)
 
 
 @router.get("/plans/{plan_id}/plot.svg", response_class=Response,
             responses={200: {"content": {"image/svg+xml": {"schema": BINARY}}}, **PLOT_ERRORS})
-def plot_svg(plan_id: str, request: Request, kind: PlotKind = "time") -> Response:
+def plot_svg(plan_id: str, request: Request, kind: PlotKind = "time",
+             method: Methods | None = None) -> Response:
     """The same plots as SVG."""
-    return _plot(request, plan_id, "svg", kind)
+    return _plot(request, plan_id, "svg", kind, method)
 
 
 @router.get("/plans/{plan_id}/view", response_class=HTMLResponse,
