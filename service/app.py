@@ -20,7 +20,7 @@ from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service import docs, errors, userarms
+from service import docs, errors, examples, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
 from service.retention import Sweeper
@@ -190,6 +190,7 @@ def _openapi(app: FastAPI) -> Any:
         schemas = spec.get("components", {}).get("schemas", {})
         for name in ("HTTPValidationError", "ValidationError"):
             schemas.pop(name, None)
+        examples.install(spec)  # every request body's examples (service/examples.py)
         app.openapi_schema = spec
         return spec
 

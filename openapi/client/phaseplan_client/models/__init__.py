@@ -1,5 +1,13 @@
 """Contains all the data models used in inputs/outputs"""
 
+from .branch_in import BranchIn
+from .branch_in_arm_type_0 import BranchInArmType0
+from .branch_in_elbow_type_0 import BranchInElbowType0
+from .branch_in_wrist_type_0 import BranchInWristType0
+from .branch_out import BranchOut
+from .branch_out_arm import BranchOutArm
+from .branch_out_elbow_type_0 import BranchOutElbowType0
+from .branch_out_wrist import BranchOutWrist
 from .dh_row import DHRow
 from .dh_row_type import DHRowType
 from .dh_table import DHTable
@@ -24,8 +32,10 @@ from .limits_in import LimitsIn
 from .method_plan import MethodPlan
 from .method_plan_info import MethodPlanInfo
 from .method_plan_verification_type_0 import MethodPlanVerificationType0
+from .method_summary import MethodSummary
 from .opcount_route_response_opcount_route import OpcountRouteResponseOpcountRoute
 from .payload import Payload
+from .plan_list import PlanList
 from .plan_options import PlanOptions
 from .plan_options_topp_path import PlanOptionsToppPath
 from .plan_request import PlanRequest
@@ -34,8 +44,12 @@ from .plan_response import PlanResponse
 from .plan_response_comparison import PlanResponseComparison
 from .plan_response_limits import PlanResponseLimits
 from .plan_response_plans import PlanResponsePlans
+from .plan_summary import PlanSummary
+from .plan_summary_methods import PlanSummaryMethods
 from .plot_png_kind import PlotPngKind
+from .plot_png_method_type_0 import PlotPngMethodType0
 from .plot_svg_kind import PlotSvgKind
+from .plot_svg_method_type_0 import PlotSvgMethodType0
 from .problem_details import ProblemDetails
 from .problem_details_errors_item import ProblemDetailsErrorsItem
 from .ready import Ready
@@ -51,12 +65,23 @@ from .robot_spec_max_acceleration_type_1 import RobotSpecMaxAccelerationType1
 from .segment_dynamics_out import SegmentDynamicsOut
 from .segment_out import SegmentOut
 from .torque_out import TorqueOut
+from .trajectory_header import TrajectoryHeader
+from .trajectory_header_effort_type_0 import TrajectoryHeaderEffortType0
 from .trajectory_method_type_0 import TrajectoryMethodType0
 from .trajectory_point import TrajectoryPoint
 from .trajectory_response import TrajectoryResponse
 from .waypoint_in import WaypointIn
+from .waypoint_out import WaypointOut
 
 __all__ = (
+    "BranchIn",
+    "BranchInArmType0",
+    "BranchInElbowType0",
+    "BranchInWristType0",
+    "BranchOut",
+    "BranchOutArm",
+    "BranchOutElbowType0",
+    "BranchOutWrist",
     "DHRow",
     "DHRowType",
     "DHTable",
@@ -81,8 +106,10 @@ __all__ = (
     "MethodPlan",
     "MethodPlanInfo",
     "MethodPlanVerificationType0",
+    "MethodSummary",
     "OpcountRouteResponseOpcountRoute",
     "Payload",
+    "PlanList",
     "PlanOptions",
     "PlanOptionsToppPath",
     "PlanRequest",
@@ -91,8 +118,12 @@ __all__ = (
     "PlanResponseComparison",
     "PlanResponseLimits",
     "PlanResponsePlans",
+    "PlanSummary",
+    "PlanSummaryMethods",
     "PlotPngKind",
+    "PlotPngMethodType0",
     "PlotSvgKind",
+    "PlotSvgMethodType0",
     "ProblemDetails",
     "ProblemDetailsErrorsItem",
     "Ready",
@@ -108,8 +139,11 @@ __all__ = (
     "SegmentDynamicsOut",
     "SegmentOut",
     "TorqueOut",
+    "TrajectoryHeader",
+    "TrajectoryHeaderEffortType0",
     "TrajectoryMethodType0",
     "TrajectoryPoint",
     "TrajectoryResponse",
     "WaypointIn",
+    "WaypointOut",
 )

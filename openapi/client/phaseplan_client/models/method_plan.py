@@ -23,7 +23,7 @@ class MethodPlan:
     """
     Attributes:
         compute_time (float):
-        duration (float):
+        duration (float | None): s; null when status is not "ok"
         segments (list[SegmentOut]):
         status (str):
         waypoint_times (list[float]):
@@ -35,7 +35,7 @@ class MethodPlan:
     """
 
     compute_time: float
-    duration: float
+    duration: float | None
     segments: list[SegmentOut]
     status: str
     waypoint_times: list[float]
@@ -52,6 +52,7 @@ class MethodPlan:
 
         compute_time = self.compute_time
 
+        duration: float | None
         duration = self.duration
 
         segments = []
@@ -125,7 +126,12 @@ class MethodPlan:
         d = dict(src_dict)
         compute_time = d.pop("compute_time")
 
-        duration = d.pop("duration")
+        def _parse_duration(data: object) -> float | None:
+            if data is None:
+                return data
+            return cast(float | None, data)
+
+        duration = _parse_duration(d.pop("duration"))
 
         segments = []
         _segments = d.pop("segments")

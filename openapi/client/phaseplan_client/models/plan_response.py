@@ -12,6 +12,7 @@ if TYPE_CHECKING:
     from ..models.plan_response_comparison import PlanResponseComparison
     from ..models.plan_response_limits import PlanResponseLimits
     from ..models.plan_response_plans import PlanResponsePlans
+    from ..models.waypoint_out import WaypointOut
 
 
 T = TypeVar("T", bound="PlanResponse")
@@ -29,6 +30,8 @@ class PlanResponse:
         limits (PlanResponseLimits | Unset): the limits the plan was made under
         robot_hash (None | str | Unset): the content hash of the robot the plan was made for (GET /robots/{name}:
             content_hash)
+        waypoints (list[WaypointOut] | Unset): what was decided at every waypoint (q, qd as planned, the chosen
+            components, the IK branch of hand waypoints)
     """
 
     comparison: PlanResponseComparison
@@ -38,6 +41,7 @@ class PlanResponse:
     robot: str
     limits: PlanResponseLimits | Unset = UNSET
     robot_hash: None | str | Unset = UNSET
+    waypoints: list[WaypointOut] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -61,6 +65,13 @@ class PlanResponse:
         else:
             robot_hash = self.robot_hash
 
+        waypoints: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.waypoints, Unset):
+            waypoints = []
+            for waypoints_item_data in self.waypoints:
+                waypoints_item = waypoints_item_data.to_dict()
+                waypoints.append(waypoints_item)
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -76,6 +87,8 @@ class PlanResponse:
             field_dict["limits"] = limits
         if robot_hash is not UNSET:
             field_dict["robot_hash"] = robot_hash
+        if waypoints is not UNSET:
+            field_dict["waypoints"] = waypoints
 
         return field_dict
 
@@ -84,6 +97,7 @@ class PlanResponse:
         from ..models.plan_response_comparison import PlanResponseComparison
         from ..models.plan_response_limits import PlanResponseLimits
         from ..models.plan_response_plans import PlanResponsePlans
+        from ..models.waypoint_out import WaypointOut
 
         d = dict(src_dict)
         comparison = PlanResponseComparison.from_dict(d.pop("comparison"))
@@ -112,6 +126,15 @@ class PlanResponse:
 
         robot_hash = _parse_robot_hash(d.pop("robot_hash", UNSET))
 
+        _waypoints = d.pop("waypoints", UNSET)
+        waypoints: list[WaypointOut] | Unset = UNSET
+        if _waypoints is not UNSET:
+            waypoints = []
+            for waypoints_item_data in _waypoints:
+                waypoints_item = WaypointOut.from_dict(waypoints_item_data)
+
+                waypoints.append(waypoints_item)
+
         plan_response = cls(
             comparison=comparison,
             id=id,
@@ -120,6 +143,7 @@ class PlanResponse:
             robot=robot,
             limits=limits,
             robot_hash=robot_hash,
+            waypoints=waypoints,
         )
 
         plan_response.additional_properties = d

@@ -6,6 +6,8 @@ from typing import Any, Self, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 T = TypeVar("T", bound="Ready")
 
 
@@ -17,12 +19,14 @@ class Ready:
         queued (int):
         status (str):
         workers (int):
+        reason (str | Unset): why the process is not ready yet (empty when ready) Default: ''.
     """
 
     database: bool
     queued: int
     status: str
     workers: int
+    reason: str | Unset = ""
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -34,6 +38,8 @@ class Ready:
 
         workers = self.workers
 
+        reason = self.reason
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -44,6 +50,8 @@ class Ready:
                 "workers": workers,
             }
         )
+        if reason is not UNSET:
+            field_dict["reason"] = reason
 
         return field_dict
 
@@ -58,11 +66,14 @@ class Ready:
 
         workers = d.pop("workers")
 
+        reason = d.pop("reason", UNSET)
+
         ready = cls(
             database=database,
             queued=queued,
             status=status,
             workers=workers,
+            reason=reason,
         )
 
         ready.additional_properties = d

@@ -6,6 +6,8 @@ from typing import Any, Self, TypeVar, cast
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 T = TypeVar("T", bound="TrajectoryPoint")
 
 
@@ -17,12 +19,14 @@ class TrajectoryPoint:
         positions (list[float]):
         time_from_start (float):
         velocities (list[float]):
+        effort (list[float] | None | Unset): N·m (N: prismatic); with options.dynamics only
     """
 
     accelerations: list[float]
     positions: list[float]
     time_from_start: float
     velocities: list[float]
+    effort: list[float] | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -34,6 +38,15 @@ class TrajectoryPoint:
 
         velocities = self.velocities
 
+        effort: list[float] | None | Unset
+        if isinstance(self.effort, Unset):
+            effort = UNSET
+        elif isinstance(self.effort, list):
+            effort = self.effort
+
+        else:
+            effort = self.effort
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -44,6 +57,8 @@ class TrajectoryPoint:
                 "velocities": velocities,
             }
         )
+        if effort is not UNSET:
+            field_dict["effort"] = effort
 
         return field_dict
 
@@ -58,11 +73,29 @@ class TrajectoryPoint:
 
         velocities = cast(list[float], d.pop("velocities"))
 
+        def _parse_effort(data: object) -> list[float] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                effort_type_0 = cast(list[float], data)
+
+                return effort_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[float] | None | Unset, data)
+
+        effort = _parse_effort(d.pop("effort", UNSET))
+
         trajectory_point = cls(
             accelerations=accelerations,
             positions=positions,
             time_from_start=time_from_start,
             velocities=velocities,
+            effort=effort,
         )
 
         trajectory_point.additional_properties = d

@@ -7,6 +7,7 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
+    from ..models.trajectory_header import TrajectoryHeader
     from ..models.trajectory_point import TrajectoryPoint
 
 
@@ -17,17 +18,21 @@ T = TypeVar("T", bound="TrajectoryResponse")
 class TrajectoryResponse:
     """
     Attributes:
+        header (TrajectoryHeader): Where the samples come from: the stored plan, its method, the time base.
         joint_names (list[str]):
         method (str):
         points (list[TrajectoryPoint]):
     """
 
+    header: TrajectoryHeader
     joint_names: list[str]
     method: str
     points: list[TrajectoryPoint]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        header = self.header.to_dict()
+
         joint_names = self.joint_names
 
         method = self.method
@@ -41,6 +46,7 @@ class TrajectoryResponse:
         field_dict.update(self.additional_properties)
         field_dict.update(
             {
+                "header": header,
                 "joint_names": joint_names,
                 "method": method,
                 "points": points,
@@ -51,9 +57,12 @@ class TrajectoryResponse:
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.trajectory_header import TrajectoryHeader
         from ..models.trajectory_point import TrajectoryPoint
 
         d = dict(src_dict)
+        header = TrajectoryHeader.from_dict(d.pop("header"))
+
         joint_names = cast(list[str], d.pop("joint_names"))
 
         method = d.pop("method")
@@ -66,6 +75,7 @@ class TrajectoryResponse:
             points.append(points_item)
 
         trajectory_response = cls(
+            header=header,
             joint_names=joint_names,
             method=method,
             points=points,

@@ -8,6 +8,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.plot_png_kind import PlotPngKind
+from ...models.plot_png_method_type_0 import PlotPngMethodType0
 from ...models.problem_details import ProblemDetails
 from ...types import UNSET, File, Response, Unset
 
@@ -16,6 +17,7 @@ def _get_kwargs(
     plan_id: str,
     *,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
+    method: None | PlotPngMethodType0 | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
@@ -25,6 +27,15 @@ def _get_kwargs(
         json_kind = kind.value
 
     params["kind"] = json_kind
+
+    json_method: None | str | Unset
+    if isinstance(method, Unset):
+        json_method = UNSET
+    elif isinstance(method, PlotPngMethodType0):
+        json_method = method.value
+    else:
+        json_method = method
+    params["method"] = json_method
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -79,15 +90,18 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
+    method: None | PlotPngMethodType0 | Unset = UNSET,
 ) -> Response[File | ProblemDetails]:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
-    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+    Fig. III.1 phase planes with the switching points (``kind=phase``), every ok
+    method overlaid, or only ``method``'s plan.
 
     Args:
         plan_id (str):
         kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+        method (None | PlotPngMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -100,6 +114,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         plan_id=plan_id,
         kind=kind,
+        method=method,
     )
 
     response = client.get_httpx_client().request(
@@ -114,15 +129,18 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
+    method: None | PlotPngMethodType0 | Unset = UNSET,
 ) -> File | ProblemDetails | None:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
-    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+    Fig. III.1 phase planes with the switching points (``kind=phase``), every ok
+    method overlaid, or only ``method``'s plan.
 
     Args:
         plan_id (str):
         kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+        method (None | PlotPngMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -136,6 +154,7 @@ def sync(
         plan_id=plan_id,
         client=client,
         kind=kind,
+        method=method,
     ).parsed
 
 
@@ -144,15 +163,18 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
+    method: None | PlotPngMethodType0 | Unset = UNSET,
 ) -> Response[File | ProblemDetails]:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
-    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+    Fig. III.1 phase planes with the switching points (``kind=phase``), every ok
+    method overlaid, or only ``method``'s plan.
 
     Args:
         plan_id (str):
         kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+        method (None | PlotPngMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -165,6 +187,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         plan_id=plan_id,
         kind=kind,
+        method=method,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -177,15 +200,18 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotPngKind | Unset = PlotPngKind.TIME,
+    method: None | PlotPngMethodType0 | Unset = UNSET,
 ) -> File | ProblemDetails | None:
     """Plot Png
 
      q, q̇, q̈ (τ with dynamics) against time (``kind=time``) or the paper's
-    Fig. III.1 phase planes (``kind=phase``), every method overlaid.
+    Fig. III.1 phase planes with the switching points (``kind=phase``), every ok
+    method overlaid, or only ``method``'s plan.
 
     Args:
         plan_id (str):
         kind (PlotPngKind | Unset):  Default: PlotPngKind.TIME.
+        method (None | PlotPngMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -200,5 +226,6 @@ async def asyncio(
             plan_id=plan_id,
             client=client,
             kind=kind,
+            method=method,
         )
     ).parsed

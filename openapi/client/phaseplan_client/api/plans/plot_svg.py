@@ -8,6 +8,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.plot_svg_kind import PlotSvgKind
+from ...models.plot_svg_method_type_0 import PlotSvgMethodType0
 from ...models.problem_details import ProblemDetails
 from ...types import UNSET, File, Response, Unset
 
@@ -16,6 +17,7 @@ def _get_kwargs(
     plan_id: str,
     *,
     kind: PlotSvgKind | Unset = PlotSvgKind.TIME,
+    method: None | PlotSvgMethodType0 | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
@@ -25,6 +27,15 @@ def _get_kwargs(
         json_kind = kind.value
 
     params["kind"] = json_kind
+
+    json_method: None | str | Unset
+    if isinstance(method, Unset):
+        json_method = UNSET
+    elif isinstance(method, PlotSvgMethodType0):
+        json_method = method.value
+    else:
+        json_method = method
+    params["method"] = json_method
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -79,6 +90,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotSvgKind | Unset = PlotSvgKind.TIME,
+    method: None | PlotSvgMethodType0 | Unset = UNSET,
 ) -> Response[File | ProblemDetails]:
     """Plot Svg
 
@@ -87,6 +99,7 @@ def sync_detailed(
     Args:
         plan_id (str):
         kind (PlotSvgKind | Unset):  Default: PlotSvgKind.TIME.
+        method (None | PlotSvgMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -99,6 +112,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         plan_id=plan_id,
         kind=kind,
+        method=method,
     )
 
     response = client.get_httpx_client().request(
@@ -113,6 +127,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotSvgKind | Unset = PlotSvgKind.TIME,
+    method: None | PlotSvgMethodType0 | Unset = UNSET,
 ) -> File | ProblemDetails | None:
     """Plot Svg
 
@@ -121,6 +136,7 @@ def sync(
     Args:
         plan_id (str):
         kind (PlotSvgKind | Unset):  Default: PlotSvgKind.TIME.
+        method (None | PlotSvgMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -134,6 +150,7 @@ def sync(
         plan_id=plan_id,
         client=client,
         kind=kind,
+        method=method,
     ).parsed
 
 
@@ -142,6 +159,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotSvgKind | Unset = PlotSvgKind.TIME,
+    method: None | PlotSvgMethodType0 | Unset = UNSET,
 ) -> Response[File | ProblemDetails]:
     """Plot Svg
 
@@ -150,6 +168,7 @@ async def asyncio_detailed(
     Args:
         plan_id (str):
         kind (PlotSvgKind | Unset):  Default: PlotSvgKind.TIME.
+        method (None | PlotSvgMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -162,6 +181,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         plan_id=plan_id,
         kind=kind,
+        method=method,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -174,6 +194,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     kind: PlotSvgKind | Unset = PlotSvgKind.TIME,
+    method: None | PlotSvgMethodType0 | Unset = UNSET,
 ) -> File | ProblemDetails | None:
     """Plot Svg
 
@@ -182,6 +203,7 @@ async def asyncio(
     Args:
         plan_id (str):
         kind (PlotSvgKind | Unset):  Default: PlotSvgKind.TIME.
+        method (None | PlotSvgMethodType0 | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -196,5 +218,6 @@ async def asyncio(
             plan_id=plan_id,
             client=client,
             kind=kind,
+            method=method,
         )
     ).parsed

@@ -89,7 +89,8 @@ def sync_detailed(
 ) -> Response[ProblemDetails | TrajectoryResponse]:
     """Trajectory
 
-     Uniform samples of one method's plan (the first ok method by default).
+     Uniform samples of one method's plan (the first ok method by default), with
+    ``effort`` when the plan was made with ``options.dynamics``.
 
     Args:
         plan_id (str):
@@ -126,7 +127,8 @@ def sync(
 ) -> ProblemDetails | TrajectoryResponse | None:
     """Trajectory
 
-     Uniform samples of one method's plan (the first ok method by default).
+     Uniform samples of one method's plan (the first ok method by default), with
+    ``effort`` when the plan was made with ``options.dynamics``.
 
     Args:
         plan_id (str):
@@ -158,7 +160,8 @@ async def asyncio_detailed(
 ) -> Response[ProblemDetails | TrajectoryResponse]:
     """Trajectory
 
-     Uniform samples of one method's plan (the first ok method by default).
+     Uniform samples of one method's plan (the first ok method by default), with
+    ``effort`` when the plan was made with ``options.dynamics``.
 
     Args:
         plan_id (str):
@@ -193,7 +196,8 @@ async def asyncio(
 ) -> ProblemDetails | TrajectoryResponse | None:
     """Trajectory
 
-     Uniform samples of one method's plan (the first ok method by default).
+     Uniform samples of one method's plan (the first ok method by default), with
+    ``effort`` when the plan was made with ``options.dynamics``.
 
     Args:
         plan_id (str):

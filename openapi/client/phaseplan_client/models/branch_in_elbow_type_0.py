@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class BranchInElbowType0(StrEnum):
+    DOWN = "down"
+    UP = "up"
+
+    def __str__(self) -> str:
+        return str(self.value)
