@@ -23,6 +23,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from service import docs, errors, examples, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
+from service.metrics import folder as metrics_folder
 from service.retention import Sweeper
 from service.routes import dynamics, jobs, kinematics, plan_store, plans, robots
 from service.schemas import Health, Ready
@@ -154,11 +155,20 @@ def _meta_routes(app: FastAPI) -> None:
     @app.get("/metrics", response_class=PlainTextResponse, tags=["service"],
              responses={200: {"content": {"text/plain": {}}}})
     def metrics(request: Request) -> PlainTextResponse:
-        """Prometheus text exposition (hand-written; no prometheus-client)."""
+        """Prometheus text exposition: the totals of every process of this service
+        (prometheus-client, multiprocess mode)."""
         st = request.app.state
-        text = st.metrics.render({"phaseplan_jobs_queued": st.jobs.queue.qsize(),
-                                  "phaseplan_job_workers_alive": st.jobs.workers_alive})
+        text = st.metrics.render(_job_state(st.jobs, st.settings))
         return PlainTextResponse(text, media_type=CONTENT_TYPE)
+
+
+def _job_state(runner: JobRunner, settings: Settings) -> dict[str, float]:
+    """This process's job queue depth and job workers by state (for the gauges)."""
+    alive, ready, busy = runner.workers_alive, runner.workers_ready, len(runner.running)
+    want = settings.job_workers if settings.start_workers else alive
+    return {"queued": runner.queue.qsize(), "alive": alive, "busy": busy,
+            "ready": max(ready - busy, 0), "starting": max(alive - ready, 0),
+            "dead": max(want - alive, 0)}
 
 
 def _own_error_body(resp: dict[str, Any]) -> bool:
@@ -201,7 +211,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     """A service instance; nothing starts until the ASGI lifespan runs."""
     settings = settings or Settings()
     store = Store(settings.db_path)
-    metrics = Metrics()
+    metrics = Metrics(metrics_folder(settings.db_path, settings.metrics_dir))
     def robot_def(name: str) -> StoredRobot | None:
         """A user robot as stored now (a primary-key query, never a cached copy: another
         service process may have replaced it); handed to the job worker with the job."""
@@ -233,8 +243,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                          args=(lambda: runner.workers_ready >= want, stopped)).start()
         runner.start()
         sweeper.start()
+        metrics.keep_updated(lambda: _job_state(runner, settings))
         yield
         stopped.set()
+        metrics.stop()
         sweeper.stop()
         runner.stop()
 

@@ -143,6 +143,12 @@ def cmd_serve(args: argparse.Namespace) -> int:
     host = args.host or settings.host
     port = settings.port if args.port is None else args.port
     workers = args.workers or settings.workers or os.cpu_count() or 1
+    from service import metrics
+
+    # one metrics folder for every process of this service, emptied: counters start at 0
+    folder = metrics.folder(settings.db_path, settings.metrics_dir)
+    metrics.clear(folder)
+    os.environ[metrics.ENV] = str(folder)
     # uvicorn's "auto" picks httptools and uvloop (dependencies): its fastest parser/loop
     uvicorn.run("service.app:app", host=host, port=port, workers=workers, log_level="info")
     return 0

@@ -86,6 +86,12 @@ class Settings(BaseSettings):
     retention_interval: float = Field(
         default=60.0, gt=0, le=86400,
         description="Seconds between retention sweeps (each service process sweeps).")
+    metrics_dir: Path | None = Field(
+        default=None,
+        description="Folder where every service process writes its Prometheus values "
+                    "(prometheus-client multiprocess mode; /metrics sums them). Default: "
+                    "PROMETHEUS_MULTIPROC_DIR if set, else '<db_path>.metrics'. 'phaseplan "
+                    "serve' empties it at start.")
     start_workers: bool = Field(
         default=True,
         description="Start the job worker processes at startup (otherwise on the first job).")

@@ -247,8 +247,10 @@ def test_metrics_and_opcount(api: TestClient) -> None:
     api.post("/plans", json=cases.switching())
     text = api.get("/metrics").text
     assert 'phaseplan_solves_total{method="switching",status="ok"}' in text
-    bucket = 'phaseplan_http_request_duration_seconds_bucket{method="POST",route="/plans"'
-    assert bucket + ',le="600.0"}' in text
+    buckets = [line for line in text.splitlines()
+               if line.startswith("phaseplan_http_request_duration_seconds_bucket{")
+               and 'method="POST"' in line and 'route="/plans"' in line]
+    assert any('le="600.0"' in line for line in buckets), buckets  # labels in any order
     oc = api.get("/dynamics/opcount", params={"robot": "puma560"})
     assert oc.status_code == 200 and {"recurrence", "lagrange"} <= set(oc.json())
 
