@@ -15,8 +15,10 @@ and gauges summed over the live processes: ``phaseplan_jobs_queued``,
 The folder: ``PROMETHEUS_MULTIPROC_DIR`` if set (``phaseplan serve`` sets it
 and empties it before starting its processes), else ``PHASEPLAN_METRICS_DIR``,
 else ``<db_path>.metrics``. It must be chosen before prometheus-client is first
-imported in the process; if it was imported earlier without it (a library did),
-this process's own values are exported instead.
+imported in the process, and a process has one: prometheus-client keeps its
+files open, so a second app created in the same process (tests) writes to the
+first one's folder and reads it. If prometheus-client was imported earlier
+without the variable (a library did), this process's own values are exported.
 """
 
 from __future__ import annotations
@@ -62,11 +64,13 @@ class Metrics:
     """This process's metrics; :meth:`render` gives every process's totals."""
 
     def __init__(self, directory: Path) -> None:
-        directory.mkdir(parents=True, exist_ok=True)
-        os.environ.setdefault(ENV, str(directory))  # before prometheus_client's import
+        if not os.environ.get(ENV):  # before prometheus_client's import; kept for the process
+            directory.mkdir(parents=True, exist_ok=True)
+            os.environ[ENV] = str(directory)
         from prometheus_client import CollectorRegistry, Counter, Gauge, Histogram, values
 
         self.directory = Path(os.environ[ENV])
+        self.directory.mkdir(parents=True, exist_ok=True)
         self.multiprocess = hasattr(values.ValueClass, "_multiprocess")
         self._forget_dead()
         self.registry = CollectorRegistry()

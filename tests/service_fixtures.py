@@ -43,6 +43,8 @@ class Server:
 
     def start(self, timeout: float = 60.0) -> None:
         env = {**os.environ, "PHASEPLAN_DB_PATH": str(self.db), **self.env}
+        # the metrics folder of an app made in this process is not this server's
+        env.pop("PROMETHEUS_MULTIPROC_DIR", None)
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "uvicorn", "service.app:app", "--host", "127.0.0.1",
              "--port", str(self.port), "--log-level", "warning"],

@@ -66,6 +66,11 @@ def test_ready_says_why_until_it_is(tmp_path: Path) -> None:
         for status, body in answers[:-1]:
             assert status == 503 and body["status"] == "starting" and body["reason"], body
         log = srv.log.read_text()
-        assert "planner kernels ready" in log and "ready in " in log, log[-2000:]
+        for _ in range(100):  # the watcher logs within its 0.1 s poll of the workers
+            if "] ready in " in log:
+                break
+            time.sleep(0.1)
+            log = srv.log.read_text()
+        assert "planner kernels ready" in log and "] ready in " in log, log[-2000:]
     finally:
         srv.stop()

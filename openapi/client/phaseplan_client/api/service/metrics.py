@@ -48,7 +48,8 @@ def sync_detailed(
 ) -> Response[str]:
     """Metrics
 
-     Prometheus text exposition (hand-written; no prometheus-client).
+     Prometheus text exposition: the totals of every process of this service
+    (prometheus-client, multiprocess mode).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -73,7 +74,8 @@ def sync(
 ) -> str | None:
     """Metrics
 
-     Prometheus text exposition (hand-written; no prometheus-client).
+     Prometheus text exposition: the totals of every process of this service
+    (prometheus-client, multiprocess mode).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -94,7 +96,8 @@ async def asyncio_detailed(
 ) -> Response[str]:
     """Metrics
 
-     Prometheus text exposition (hand-written; no prometheus-client).
+     Prometheus text exposition: the totals of every process of this service
+    (prometheus-client, multiprocess mode).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -117,7 +120,8 @@ async def asyncio(
 ) -> str | None:
     """Metrics
 
-     Prometheus text exposition (hand-written; no prometheus-client).
+     Prometheus text exposition: the totals of every process of this service
+    (prometheus-client, multiprocess mode).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
