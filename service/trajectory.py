@@ -22,6 +22,7 @@ from planners.motion import Plan
 from service.codec import plan_from_dict
 
 MAX_POINTS = 100_000
+CHUNK = 4096  # samples per batched recurrence call (bounds its memory)
 
 
 def _effort(plan: Plan, arm: Arm | None, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
@@ -33,7 +34,11 @@ def _effort(plan: Plan, arm: Arm | None, t: np.ndarray, q: np.ndarray, qd: np.nd
     if arm is not None:
         from dynamics import recurrence
 
-        return "recurrence", np.asarray(recurrence.torques(arm, q, qd, qdd))
+        # in chunks: the batched recurrence holds (m, n, n, 4, 4) arrays
+        tau = np.concatenate([np.asarray(recurrence.torques(arm, q[i:i + CHUNK],
+                                                            qd[i:i + CHUNK], qdd[i:i + CHUNK]))
+                              for i in range(0, len(q), CHUNK)])
+        return "recurrence", tau
     k = plan.trajectory().segment_index(t)
     return "segment_terms", np.einsum("kij,kj->ki", terms.D[k], qdd) + terms.E[k]
 

@@ -19,7 +19,7 @@ with warnings.catch_warnings():
 
 from dynamics import oracle, payload, robots
 from dynamics.model import Arm
-from service import userarms
+from service import trajectory, userarms
 from service.app import create_app
 from service.settings import Settings
 from tests import service_cases as cases
@@ -42,8 +42,9 @@ def _rnea(arm: Arm, pts: list[dict[str, Any]]) -> np.ndarray:
 
 
 @pytest.mark.parametrize("with_payload", [False, True])
-def test_effort_is_inverse_dynamics_at_every_sample(api: TestClient,
-                                                    with_payload: bool) -> None:
+def test_effort_is_inverse_dynamics_at_every_sample(api: TestClient, with_payload: bool,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(trajectory, "CHUNK", 7)  # several batched calls, joined
     opts = {"dynamics": True, **({"payload": PAYLOAD} if with_payload else {})}
     pid = api.post("/plans", json=cases.switching(**opts)).json()["id"]
     r = api.get(f"/plans/{pid}/trajectory", params={"dt": 0.05})
