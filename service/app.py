@@ -207,6 +207,37 @@ def _openapi(app: FastAPI) -> Any:
     return build
 
 
+def _lifespan(settings: Settings, store: Store, runner: JobRunner, metrics: Metrics,
+              startup: Startup) -> Any:
+    """The ASGI lifespan: stored robots built, the planner's kernels loaded in the
+    background (the service answers at once; /ready says why it is not ready), the
+    job workers, the retention sweep and the metrics gauges started; all stopped."""
+    sweeper = Sweeper(store, settings)
+    stopped = threading.Event()
+    want = settings.job_workers if settings.start_workers else 0
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        for stored in store.robots():  # built once here, so a broken one is logged at start
+            try:
+                userarms.cached(stored)
+            except Exception:
+                log.exception("stored robot %s no longer loads", stored["name"])
+        ensure_log_handler()
+        threading.Thread(target=startup.watch, daemon=True, name="phaseplan-warm-up",
+                         args=(lambda: runner.workers_ready >= want, stopped)).start()
+        runner.start()
+        sweeper.start()
+        metrics.keep_updated(lambda: _job_state(runner, settings))
+        yield
+        stopped.set()
+        metrics.stop()
+        sweeper.stop()
+        runner.stop()
+
+    return lifespan
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A service instance; nothing starts until the ASGI lifespan runs."""
     settings = settings or Settings()
@@ -222,33 +253,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             metrics.observe_solve(m, s, sec)
 
     runner = JobRunner(settings, store, on_solves, robot_def)
-    sweeper = Sweeper(store, settings)
 
     startup = Startup()
-    stopped = threading.Event()
-    warm = startup.kernels
-    want = settings.job_workers if settings.start_workers else 0
-
-    @asynccontextmanager
-    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
-        for stored in store.robots():  # built once here, so a broken one is logged at start
-            try:
-                userarms.cached(stored)
-            except Exception:
-                log.exception("stored robot %s no longer loads", stored["name"])
-        # the planner's compiled kernels load (or compile, in a fresh checkout) in the
-        # background: the service answers at once, /ready says why it is not ready
-        ensure_log_handler()
-        threading.Thread(target=startup.watch, daemon=True, name="phaseplan-warm-up",
-                         args=(lambda: runner.workers_ready >= want, stopped)).start()
-        runner.start()
-        sweeper.start()
-        metrics.keep_updated(lambda: _job_state(runner, settings))
-        yield
-        stopped.set()
-        metrics.stop()
-        sweeper.stop()
-        runner.stop()
+    lifespan = _lifespan(settings, store, runner, metrics, startup)
 
     app = FastAPI(title="phaseplan", version="0.1.0", lifespan=lifespan, docs_url=None,
                   redoc_url=None, generate_unique_id_function=lambda route: route.name,
@@ -257,7 +264,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                       "(after R. C. Waters, Mechanical Arm Control, 1973). SI units. "
                       "Errors are RFC 9457 application/problem+json with a stable `code`."))
     app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
-    app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, warm
+    app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, startup.kernels
     app.state.startup = startup
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
