@@ -10,6 +10,7 @@ import warnings
 from collections.abc import Iterator
 from typing import Any
 
+import httpx
 import numpy as np
 import pytest
 
@@ -25,6 +26,7 @@ from service import codec
 from service.app import create_app
 from service.schemas import MethodPlan
 from service.settings import Settings
+from tests.service_fixtures import Server
 
 START = [0.0, 0.8, -1.6, 0.0, 0.6, 0.0]
 GOAL = [1.0, 0.4, -1.2, 0.5, 0.2, 1.0]
@@ -150,3 +152,26 @@ def test_a_method_without_a_plan_has_no_duration(status: str) -> None:
     entry = codec.method_plan(MethodResult(plan))
     assert entry["duration"] is None and entry["status"] == status
     assert MethodPlan.model_validate(entry).duration is None
+
+
+@pytest.mark.integration
+def test_a_timed_out_method_has_no_duration_over_http(tmp_path_factory: pytest.TempPathFactory
+                                                      ) -> None:
+    srv = Server(tmp_path_factory.mktemp("timeout") / "db.sqlite3", PHASEPLAN_JOB_WORKERS="1")
+    srv.start()
+    try:
+        srv.wait_ready(120)
+        req = {"robot": "puma560", "waypoints": [{"q": START}, {"q": GOAL}],
+               "methods": ["switching", "optimal"],
+               "options": {"allowed_planning_time": 0.001}}
+        r = httpx.post(srv.url + "/plans", params={"wait": 60}, json=req, timeout=90)
+        assert r.status_code == 201, r.text
+        plans = r.json()["plans"]
+        assert plans["optimal"]["status"] == "timeout" and plans["optimal"]["duration"] is None
+        assert plans["switching"]["duration"] == pytest.approx(0.9)
+        again = httpx.get(srv.url + f"/plans/{r.json()['id']}", timeout=10).json()
+        assert again["plans"]["optimal"]["duration"] is None
+        listed = httpx.get(srv.url + "/plans", timeout=10).json()["items"][0]["methods"]
+        assert listed["optimal"] == {"status": "timeout", "duration": None}
+    finally:
+        srv.stop()
