@@ -36,6 +36,7 @@ def _warm(prebuild: tuple[tuple[str, int], ...]) -> None:
     from planners import optimal
     from service import startup
 
+    startup.ensure_log_handler()  # the prebuild lines below reach stderr
     try:
         startup.warm_up()  # one process compiles a fresh cache, the others load it
     except Exception:
