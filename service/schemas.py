@@ -269,6 +269,7 @@ class TrajectoryHeader(BaseModel):
     robot: str
     robot_hash: str | None
     method: str
+    joint_names: list[str]
     time_base: str
     dt: float = Field(description="sample period, s")
     duration: float = Field(description="s; the last point's time_from_start")

@@ -60,6 +60,7 @@ def sample(stored: dict[str, Any], method: str, dt: float, arm: Arm | None) -> d
             "time_from_start": float(t[k])} for k in range(len(t))]
     header = {"plan_id": stored["id"], "robot": stored["robot"],
               "robot_hash": stored.get("robot_hash"), "method": method,
+              "joint_names": stored["joint_names"],
               "time_base": "time_from_start: s since the start of the plan", "dt": dt,
               "duration": plan.duration, "effort": source}
     return {"header": header, "method": method, "joint_names": stored["joint_names"],

@@ -54,6 +54,7 @@ def test_effort_is_inverse_dynamics_at_every_sample(api: TestClient, with_payloa
     assert (head["plan_id"], head["method"], head["dt"], head["effort"]) == \
         (pid, "switching", 0.05, "recurrence")
     assert head["duration"] == doc["points"][-1]["time_from_start"]
+    assert head["joint_names"] == doc["joint_names"] == robots.get("puma560").joint_names
     arm = robots.get("puma560")
     if with_payload:
         arm = arm.with_payload(payload.from_inertia(PAYLOAD["mass"], PAYLOAD["com"],

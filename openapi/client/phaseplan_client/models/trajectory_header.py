@@ -21,6 +21,7 @@ class TrajectoryHeader:
         effort (None | TrajectoryHeaderEffortType0): how effort was computed: the recurrence at every sample (the plan's
             robot with its payload), Paul's D q̈ + E of each segment's start (the robot has changed since), or null: no
             effort (the plan was made without options.dynamics)
+        joint_names (list[str]):
         method (str):
         plan_id (str):
         robot (str):
@@ -31,6 +32,7 @@ class TrajectoryHeader:
     dt: float
     duration: float
     effort: None | TrajectoryHeaderEffortType0
+    joint_names: list[str]
     method: str
     plan_id: str
     robot: str
@@ -48,6 +50,8 @@ class TrajectoryHeader:
             effort = self.effort.value
         else:
             effort = self.effort
+
+        joint_names = self.joint_names
 
         method = self.method
 
@@ -67,6 +71,7 @@ class TrajectoryHeader:
                 "dt": dt,
                 "duration": duration,
                 "effort": effort,
+                "joint_names": joint_names,
                 "method": method,
                 "plan_id": plan_id,
                 "robot": robot,
@@ -99,6 +104,8 @@ class TrajectoryHeader:
 
         effort = _parse_effort(d.pop("effort"))
 
+        joint_names = cast(list[str], d.pop("joint_names"))
+
         method = d.pop("method")
 
         plan_id = d.pop("plan_id")
@@ -118,6 +125,7 @@ class TrajectoryHeader:
             dt=dt,
             duration=duration,
             effort=effort,
+            joint_names=joint_names,
             method=method,
             plan_id=plan_id,
             robot=robot,
