@@ -72,3 +72,25 @@ def test_docs_render_offline(server: Server, page: Any, tmp_path: Path) -> None:
     page.goto(f"{server.url}/redoc")
     assert page.locator("section.op").count() >= 17
     assert page.outside == []  # type: ignore[attr-defined]
+
+
+def test_try_it_out_sends_an_example_that_works(server: Server, page: Any) -> None:
+    """Swagger UI's "Try it out" on POST /plans offers the spec's examples and sends
+    the chosen one as it stands: 201 with a plan (it used to send a 422 body)."""
+    page.goto(f"{server.url}/docs")
+    op = page.locator("#operations-plans-create_plan")
+    op.wait_for(timeout=20_000)
+    op.locator(".opblock-summary").click()
+    op.locator(".try-out__btn").click()
+    choose = op.locator(".opblock-section-request-body .examples-select select").first
+    choose.wait_for(timeout=10_000)
+    names = choose.locator("option").all_inner_texts()
+    assert any("hand coordinates" in n for n in names), names
+    choose.select_option(index=next(i for i, n in enumerate(names) if "free components" in n))
+    body = op.locator("textarea.body-param__text").input_value()
+    assert '"robot": "puma560"' in body and "null" in body, body
+    op.locator("button.execute").click()
+    status = op.locator(".live-responses-table tr.response .response-col_status").first
+    status.wait_for(timeout=30_000)
+    assert status.inner_text().strip().startswith("201"), status.inner_text()
+    assert page.outside == []  # type: ignore[attr-defined]
