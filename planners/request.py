@@ -227,7 +227,8 @@ def _hand(arm: Arm, spec: WaypointSpec, near: np.ndarray | None,
         return q, np.asarray(ik.resolved_rate(arm, q, vel, rates), dtype=float)
     except PhaseplanError as exc:
         if not exc.pointer.startswith("/waypoints"):
-            exc.pointer = where + ("/branch" if exc.pointer == "/branch" else "/hand")
+            exc.pointer = where + (exc.pointer if exc.pointer.startswith("/branch")
+                                   else "/hand")
         raise
 
 

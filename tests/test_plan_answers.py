@@ -120,6 +120,18 @@ def test_branch_and_near_errors(api: TestClient, waypoint: dict[str, Any], point
     assert r.json()["errors"][0]["pointer"] == pointer, r.json()
 
 
+def test_no_elbow_choice_on_the_stanford_arm(api: TestClient) -> None:
+    stan = robots.get("stanford")
+    q = np.array([0.3, -0.2, 0.6, 0.2, 0.1, 0.0])
+    s = hand_state(stan, q)
+    r = api.post("/plans", json={"robot": "stanford", "waypoints": [
+        {"q": [0.0, 0.0, 0.5, 0.0, 0.0, 0.0]},
+        {"hand": {"position": s.position.tolist(), "angles": s.angles.tolist()},
+         "branch": {"elbow": "up"}}, {"q": q.tolist()}]})
+    assert r.status_code == 422, r.text
+    assert r.json()["errors"][0]["pointer"] == "/waypoints/1/branch/elbow"
+
+
 def test_unreachable_branch_names_the_reachable_ones(api: TestClient) -> None:
     arm = robots.get("puma560")
     pose = _pose(Q_HAND)
