@@ -40,8 +40,9 @@ def _summary(stored: dict[str, Any]) -> str:
     for m, p in stored["plans"].items():
         ver = p.get("verification") or {}
         cls = "ok" if p["status"] == "ok" else "bad"
+        dur = "—" if p["duration"] is None else f"{p['duration']:.4f}"  # null: no plan
         rows.append(f"<tr><td>{m}</td><td class='{cls}'>{p['status']}</td>"
-                    f"<td>{p['duration']:.4f}</td><td>{len(p['segments'])}</td>"
+                    f"<td>{dur}</td><td>{len(p['segments'])}</td>"
                     f"<td>{p['compute_time']:.4f}</td><td>{_fmt(ver.get('ok', '-'))}</td>"
                     f"<td style='text-align:left'>{html.escape(p.get('reason', ''))}</td></tr>")
     return "<table id='summary'>" + "".join(rows) + "</table>"

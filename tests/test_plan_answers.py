@@ -187,3 +187,12 @@ def test_a_timed_out_method_has_no_duration_over_http(tmp_path_factory: pytest.T
         assert listed["optimal"] == {"status": "timeout", "duration": None}
     finally:
         srv.stop()
+
+
+def test_the_view_shows_a_method_without_a_plan() -> None:
+    from service import view
+
+    entry = codec.method_plan(MethodResult(Plan.failed("optimal", "timeout", "why", 0.25)))
+    page = view.page({"id": "x", "robot": "puma560", "joint_names": ["j"] * 6,
+                      "plans": {"optimal": entry}, "comparison": {}})
+    assert "<td class='bad'>timeout</td><td>—</td>" in page
