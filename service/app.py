@@ -20,12 +20,24 @@ from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service import docs, errors, userarms
+from service import docs, errors, examples, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
-from service.routes import dynamics, jobs, kernel, kinematics, plans, robots, typical
+from service.metrics import folder as metrics_folder
+from service.retention import Sweeper
+from service.routes import (
+    dynamics,
+    jobs,
+    kernel,
+    kinematics,
+    plan_store,
+    plans,
+    robots,
+    typical,
+)
 from service.schemas import Health, Ready
 from service.settings import Settings
+from service.startup import Startup, ensure_log_handler
 from service.store import Store, StoredRobot
 
 log = logging.getLogger("phaseplan.service")
@@ -125,20 +137,6 @@ class MetricsMiddleware:
                                          time.perf_counter() - start)
 
 
-def _warm_up(done: threading.Event) -> None:
-    """``planners.pipeline.warm_up`` (no request pays numba's compile or load time)."""
-    try:
-        from planners import pipeline
-
-        start = time.perf_counter()
-        backend = pipeline.warm_up()
-        log.info("planner kernels ready (%s) in %.2f s", backend, time.perf_counter() - start)
-    except Exception:
-        log.exception("planner warm-up failed (requests compile on first use)")
-    finally:
-        done.set()
-
-
 def _meta_routes(app: FastAPI) -> None:
     @app.get("/health", response_model=Health, tags=["service"])
     async def health() -> Health:
@@ -156,20 +154,30 @@ def _meta_routes(app: FastAPI) -> None:
         db = st.store.ping()
         workers = st.jobs.workers_ready
         want = st.settings.job_workers if st.settings.start_workers else 0
-        ok = db and workers >= want and st.warm.is_set()
+        reason = st.startup.reason(db, workers, want)
+        ok = not reason
         body = Ready(status="ok" if ok else "starting", database=db, workers=workers,
-                     queued=st.jobs.queue.qsize())
+                     queued=st.jobs.queue.qsize(), reason=reason)
         return body if ok else JSONResponse(body.model_dump(), status_code=503,
                                             headers={"Retry-After": "1"})
 
     @app.get("/metrics", response_class=PlainTextResponse, tags=["service"],
              responses={200: {"content": {"text/plain": {}}}})
     def metrics(request: Request) -> PlainTextResponse:
-        """Prometheus text exposition (hand-written; no prometheus-client)."""
+        """Prometheus text exposition: the totals of every process of this service
+        (prometheus-client, multiprocess mode)."""
         st = request.app.state
-        text = st.metrics.render({"phaseplan_jobs_queued": st.jobs.queue.qsize(),
-                                  "phaseplan_job_workers_alive": st.jobs.workers_alive})
+        text = st.metrics.render(_job_state(st.jobs, st.settings))
         return PlainTextResponse(text, media_type=CONTENT_TYPE)
+
+
+def _job_state(runner: JobRunner, settings: Settings) -> dict[str, float]:
+    """This process's job queue depth and job workers by state (for the gauges)."""
+    alive, ready, busy = runner.workers_alive, runner.workers_ready, len(runner.running)
+    want = settings.job_workers if settings.start_workers else alive
+    return {"queued": runner.queue.qsize(), "alive": alive, "busy": busy,
+            "ready": max(ready - busy, 0), "starting": max(alive - ready, 0),
+            "dead": max(want - alive, 0)}
 
 
 def _own_error_body(resp: dict[str, Any]) -> bool:
@@ -201,17 +209,49 @@ def _openapi(app: FastAPI) -> Any:
         schemas = spec.get("components", {}).get("schemas", {})
         for name in ("HTTPValidationError", "ValidationError"):
             schemas.pop(name, None)
+        examples.install(spec)  # every request body's examples (service/examples.py)
         app.openapi_schema = spec
         return spec
 
     return build
 
 
+def _lifespan(settings: Settings, store: Store, runner: JobRunner, metrics: Metrics,
+              startup: Startup) -> Any:
+    """The ASGI lifespan: stored robots built, the planner's kernels loaded in the
+    background (the service answers at once; /ready says why it is not ready), the
+    job workers, the retention sweep and the metrics gauges started; all stopped."""
+    sweeper = Sweeper(store, settings)
+    stopped = threading.Event()
+    want = settings.job_workers if settings.start_workers else 0
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        for stored in store.robots():  # built once here, so a broken one is logged at start
+            try:
+                userarms.cached(stored)
+            except Exception:
+                log.exception("stored robot %s no longer loads", stored["name"])
+        ensure_log_handler()
+        threading.Thread(target=startup.watch, daemon=True, name="phaseplan-warm-up",
+                         args=(lambda: runner.workers_ready >= want, stopped)).start()
+        runner.start()
+        sweeper.start()
+        metrics.keep_updated(lambda: _job_state(runner, settings))
+        yield
+        stopped.set()
+        metrics.stop()
+        sweeper.stop()
+        runner.stop()
+
+    return lifespan
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A service instance; nothing starts until the ASGI lifespan runs."""
     settings = settings or Settings()
     store = Store(settings.db_path)
-    metrics = Metrics()
+    metrics = Metrics(metrics_folder(settings.db_path, settings.metrics_dir))
     def robot_def(name: str) -> StoredRobot | None:
         """A user robot as stored now (a primary-key query, never a cached copy: another
         service process may have replaced it); handed to the job worker with the job."""
@@ -223,22 +263,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     runner = JobRunner(settings, store, on_solves, robot_def)
 
-    warm = threading.Event()
-
-    @asynccontextmanager
-    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
-        for stored in store.robots():  # built once here, so a broken one is logged at start
-            try:
-                userarms.cached(stored)
-            except Exception:
-                log.exception("stored robot %s no longer loads", stored["name"])
-        # the planner's compiled kernels load (or compile, in a fresh checkout) in the
-        # background: the service answers at once, /ready says "starting" until done
-        threading.Thread(target=_warm_up, args=(warm,), daemon=True,
-                         name="phaseplan-warm-up").start()
-        runner.start()
-        yield
-        runner.stop()
+    startup = Startup()
+    lifespan = _lifespan(settings, store, runner, metrics, startup)
 
     app = FastAPI(title="phaseplan", version="0.1.0", lifespan=lifespan, docs_url=None,
                   redoc_url=None, generate_unique_id_function=lambda route: route.name,
@@ -247,11 +273,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                       "(after R. C. Waters, Mechanical Arm Control, 1973). SI units. "
                       "Errors are RFC 9457 application/problem+json with a stable `code`."))
     app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
-    app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, warm
+    app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, startup.kernels
+    app.state.startup = startup
     app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]
-    for r in (robots, kernel, kinematics, dynamics, plans, typical, jobs):
+    for r in (robots, kernel, kinematics, dynamics, plans, plan_store, typical, jobs):
         app.include_router(r.router)
     _meta_routes(app)
     docs.install(app)

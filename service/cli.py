@@ -113,10 +113,20 @@ def cmd_batch(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise CliError("io_error", f"cannot read {args.input}: {exc.strerror}") from None
     rows = robotfile.rows_for_lines(lines, robotfile.file_rows(args), args.url)
-    summary = batch.run(lines, args.output, workers=args.workers, executor=args.executor,
-                        address=args.address, timeout=args.timeout, robots=rows)
+    try:
+        summary = batch.run(lines, args.output, workers=args.workers, executor=args.executor,
+                            address=args.address, timeout=args.timeout, robots=rows)
+    except batch.SchedulerUnreachable as exc:
+        raise CliError("dask_unreachable", str(exc), exit_code=1) from None
     print(json.dumps(summary), file=sys.stderr)
-    return 0
+    if not summary["error"]:
+        return 0
+    bad = summary["error_lines"]
+    shown = ", ".join(map(str, bad[:20])) + (f" and {len(bad) - 20} more" if len(bad) > 20
+                                               else "")
+    print(f"phaseplan: batch: {len(bad)} of {summary['total']} lines failed: {shown} "
+          f"(their errors are in {args.output})", file=sys.stderr)
+    return 2 if summary["bad_input"] else 1
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -135,6 +145,12 @@ def cmd_serve(args: argparse.Namespace) -> int:
     host = args.host or settings.host
     port = settings.port if args.port is None else args.port
     workers = args.workers or settings.workers or os.cpu_count() or 1
+    from service import metrics
+
+    # one metrics folder for every process of this service, emptied: counters start at 0
+    folder = metrics.folder(settings.db_path, settings.metrics_dir)
+    metrics.clear(folder)
+    os.environ[metrics.ENV] = str(folder)
     # uvicorn's "auto" picks httptools and uvloop (dependencies): its fastest parser/loop
     uvicorn.run("service.app:app", host=host, port=port, workers=workers, log_level="info")
     return 0

@@ -102,13 +102,27 @@ class InverseDynamicsResponse(BaseModel):
 
 # ---- plans --------------------------------------------------------------------------------
 
+class BranchIn(Strict_):
+    """The paper's arm/elbow/wrist choices of a closed-form inverse (Puma 560,
+    Stanford, DH arms with a spherical wrist): each one or omitted (either).
+    Geometric definitions: docs/service.md, dynamics/ik_branch.py."""
+
+    arm: Literal["right", "left"] | None = None
+    elbow: Literal["up", "down"] | None = None
+    wrist: Literal["noflip", "flip"] | None = None
+
+
 class WaypointIn(Strict_):
     """A joint waypoint (``q``, ``null`` = free component) or a hand pose;
-    ``qd`` omitted = free (start and goal default to rest)."""
+    ``qd`` omitted = free (start and goal default to rest). A hand waypoint may
+    name its IK ``branch`` and ``near``, joint values the solution stays closest
+    to (default: the previous waypoint's)."""
 
     q: FreeVector | None = None
     qd: FreeVector | None = None
     hand: HandPose | None = None
+    branch: BranchIn | None = None
+    near: JointVector | None = None
 
     @model_validator(mode="after")
     def _one_kind(self) -> WaypointIn:
@@ -191,7 +205,7 @@ class TorqueOut(BaseModel):
 class MethodPlan(BaseModel):
     status: str
     reason: str = ""
-    duration: float
+    duration: float | None = Field(description="s; null when status is not \"ok\"")
     waypoint_times: list[float]
     segments: list[SegmentOut]
     compute_time: float
@@ -199,6 +213,32 @@ class MethodPlan(BaseModel):
     verification: dict[str, Any] | None = None
     torque: TorqueOut | None = None
     info: dict[str, Any] = Field(default_factory=dict)
+
+
+class BranchOut(BaseModel):
+    """The IK branch of a solution; ``elbow`` null for an arm without that choice
+    (joint 3 prismatic: the Stanford arm)."""
+
+    arm: Literal["right", "left"]
+    elbow: Literal["up", "down"] | None
+    wrist: Literal["noflip", "flip"]
+
+
+class WaypointOut(BaseModel):
+    """One waypoint as planned: ``q`` (rad or m), ``qd`` (/s) at time ``t`` (s) of
+    ``method``'s plan (the switching plan's, else the first ok plan's; without a
+    plan: the request's values, null where free, and ``t`` null); ``free_q``,
+    ``free_qd``: the joints whose value the planner chose; ``branch``: the IK branch
+    of a hand waypoint (null for joint waypoints and arms without branches)."""
+
+    t: float | None
+    q: list[float | None]
+    qd: list[float | None]
+    free_q: list[int]
+    free_qd: list[int]
+    hand: bool
+    branch: BranchOut | None
+    method: str | None
 
 
 class PlanResponse(BaseModel):
@@ -209,6 +249,9 @@ class PlanResponse(BaseModel):
     comparison: dict[str, Any]
     limits: dict[str, list[float]] = Field(default_factory=dict,
                                            description="the limits the plan was made under")
+    waypoints: list[WaypointOut] = Field(
+        default_factory=list, description="what was decided at every waypoint (q, qd as "
+        "planned, the chosen components, the IK branch of hand waypoints)")
     robot_hash: str | None = Field(default=None, description="the content hash of the robot "
                                    "the plan was made for (GET /robots/{name}: content_hash)")
 
@@ -217,10 +260,30 @@ class TrajectoryPoint(BaseModel):
     positions: list[float]
     velocities: list[float]
     accelerations: list[float]
+    effort: list[float] | None = Field(
+        default=None, description="N·m (N: prismatic); with options.dynamics only")
     time_from_start: float
 
 
+class TrajectoryHeader(BaseModel):
+    """Where the samples come from: the stored plan, its method, the time base."""
+
+    plan_id: str
+    robot: str
+    robot_hash: str | None
+    method: str
+    joint_names: list[str]
+    time_base: str
+    dt: float = Field(description="sample period, s")
+    duration: float = Field(description="s; the last point's time_from_start")
+    effort: Literal["recurrence", "segment_terms"] | None = Field(
+        description="how effort was computed: the recurrence at every sample (the plan's "
+        "robot with its payload), Paul's D q̈ + E of each segment's start (the robot has "
+        "changed since), or null: no effort (the plan was made without options.dynamics)")
+
+
 class TrajectoryResponse(BaseModel):
+    header: TrajectoryHeader
     method: str
     joint_names: list[str]
     points: list[TrajectoryPoint]
@@ -244,6 +307,8 @@ class Ready(BaseModel):
     database: bool
     workers: int
     queued: int
+    reason: str = Field(default="", description="why the process is not ready yet "
+                        "(empty when ready)")
 
 
 class ProblemDetails(BaseModel):
