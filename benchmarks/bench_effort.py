@@ -3,15 +3,16 @@ limits on the same requests, torque feasibility by Pinocchio, compute time again
 Ruckig, the robots' default limits, and a saturating servo.
 
 - quality: seeded 3-6 waypoint moves (free via velocities) for puma560, ur5,
-  panda and stanford, without and with a 2 kg payload, ``torque_limits`` on (the
-  acceleration box then defaults to ``recurrence.peak_acceleration``: the effort
-  binds); switching duration ÷ ``optimal`` (IPOPT warm-started from it, which can
-  only improve it) on the same request; every switching plan's largest |tau| /
+  panda and stanford, without and with a 2 kg payload, ``torque_limits`` on and
+  the acceleration limits widened tenfold (the effort binds on the large joints);
+  switching duration ÷ ``optimal`` (IPOPT warm-started from it, which can only
+  improve it) on the same request; every switching plan's largest |tau| /
   max_effort by Pinocchio's RNEA at 101 points per segment;
 - speed: 6-DOF (Puma 560), 5 waypoints, free vias, torque limits: median compute
   time, beside Ruckig's ``calculate()`` (6-DOF, two points, 2nd order) in the same
   run; times are also given scaled to the machine where Ruckig takes 1.2 µs;
-- defaults: the robots' default limits, kinematic plans against torque-limited ones;
+- defaults: the robots' default limits, kinematic plans against torque-limited ones
+  (whose acceleration box defaults to ``recurrence.peak_acceleration``);
 - servo: the plant with saturating actuators following plans made with
   ``effort_scaling`` 0.9 (computed torque, the exact controller), against the
   default (kinematic) Panda plan.
@@ -38,6 +39,7 @@ ROBOTS = ("puma560", "ur5", "panda", "stanford")
 PAYLOAD = Payload(2.0, (0.0, 0.0, 0.05), (0.002, 0.002, 0.002))
 CASES = 3
 IPOPT_LIMIT = 300.0
+WIDEN = 10.0
 RUCKIG_US = 1.2
 
 
@@ -81,7 +83,10 @@ def ruckig_us() -> float:
 
 
 def _problem(arm: Arm, wps: list[dict[str, Any]], payload: bool, **options: Any) -> Problem:
-    return request.build(arm, wps, torque_limits=True,
+    """Torque limits on, acceleration limits ``WIDEN`` times the nominal ones (IPOPT
+    struggles with the default box under torque limits, hundreds of times wider)."""
+    limits = {"max_acceleration": (WIDEN * arm.max_acceleration).tolist()}
+    return request.build(arm, wps, limits, torque_limits=True,
                          payload=PAYLOAD if payload else None, **options)
 
 

@@ -61,9 +61,10 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
     cap = capacity.static(problem, dynamics.terms, kin)
     best: Best | None = None
     durations: list[float] = []
+    guess: np.ndarray | None = None
     for _ in range(rounds):
         q, v, search = freevia.choose(problem, cap, levels=levels)
-        ev = timing.shortest(q, v, lim, cap, dynamics, problem.effort)
+        ev = timing.shortest(q, v, lim, cap, dynamics, problem.effort, guess)
         if ev is None:
             break
         durations.append(float(ev.T.sum()))
@@ -71,6 +72,7 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
             best = (ev, q, v, search, cap)
         if len(durations) > 1 and durations[-2] - durations[-1] < GAIN * durations[-1]:
             break
+        guess = ev.T
         d, _ = dynamics.terms(ev.xs, ev.vs)
         cap = capacity.refined(cap, kin, ev.segment, ev.qdd, d, ev.tau, problem.effort)
     if best is None:

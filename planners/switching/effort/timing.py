@@ -32,14 +32,14 @@ from planners.switching.freevia.search import segment_times
 from planners.switching.segments import segment_arrays
 
 #: Samples per plan piece while searching, and for the certificate.
-SAMPLES = 3
+SAMPLES = 2
 DENSE = 17
 #: The search aims this far below the effort (relative); the capacities' own
 #: minimum times and the certificate may reach it to rounding (ROUNDING relative).
 TARGET = 1.0 - 2e-4
 ROUNDING = 1e-9
 #: Relative precision of every segment's duration, and the search's step budget.
-PRECISION = 1e-4
+PRECISION = 1e-3
 STEPS = 12
 
 
@@ -114,11 +114,13 @@ def _ratios(tau: np.ndarray, effort: np.ndarray, segment: np.ndarray, K: int, co
 
 def evaluate(T: np.ndarray, q: np.ndarray, v: np.ndarray, lim: np.ndarray,
              cap: np.ndarray, dynamics: Dynamics, effort: np.ndarray,
-             active: np.ndarray | None = None, count: int = SAMPLES,
+             active: np.ndarray | None = None, count: int | None = None,
              curvature: bool = False) -> Evaluation:
     """The plan of durations T through the states q, v (W, n) and its torques on
-    the ``active`` segments (all by default; the others' rho is 0)."""
+    the ``active`` segments (all by default; the others' rho is 0), ``count``
+    samples per piece (default ``SAMPLES``)."""
     act = np.ones(T.shape[0], dtype=np.bool_) if active is None else active
+    count = SAMPLES if count is None else count
     prof, ok, td, states, times, xs, vs, qdd, seg = _prepare(
         np.ascontiguousarray(T, dtype=float), q, v, lim, cap, act, count)
     tau = (np.asarray(dynamics.torques(xs, vs, qdd)) if len(xs)
@@ -133,9 +135,10 @@ def _step(t: np.ndarray, rho: np.ndarray, todo: np.ndarray, bt: np.ndarray, br: 
           gt: np.ndarray, gr: np.ndarray, target: float, precision: float) -> np.ndarray:
     """Record the evaluation (t, rho) in the brackets (in place; NaN: no end yet)
     and return the next trials; ``todo`` (in place) says which segments go on.
-    Without a feasible end the infeasible one grows as if the torques scaled with
-    1/T² (5 % more); with both ends, the secant in u = 1/T² for rho = target, kept
-    in the middle 80 % of the bracket (else its middle)."""
+    Without a feasible end the infeasible one grows half as much as if the torques
+    scaled with 1/T² (they do not: gravity does not, and the profiles change with
+    T); with both ends, the secant in u = 1/T² for rho = target, kept in the middle
+    80 % of the bracket (else its middle)."""
     out = gt.copy()
     for k in range(t.shape[0]):
         if todo[k]:
@@ -148,7 +151,7 @@ def _step(t: np.ndarray, rho: np.ndarray, todo: np.ndarray, bt: np.ndarray, br: 
             continue
         r = br[k] if np.isfinite(br[k]) else 4.0
         if gt[k] != gt[k]:
-            out[k] = bt[k] * np.sqrt(r / target) * 1.05
+            out[k] = bt[k] * max(1.0 + 0.5 * (np.sqrt(r / target) - 1.0), 1.002)
             continue
         w = (target - gr[k]) / (r - gr[k]) if r > gr[k] else 0.5
         w = w if 0.1 < w < 0.9 else 0.5
@@ -158,9 +161,12 @@ def _step(t: np.ndarray, rho: np.ndarray, todo: np.ndarray, bt: np.ndarray, br: 
 
 
 def shortest(q: np.ndarray, v: np.ndarray, lim: np.ndarray, cap: np.ndarray,
-             dynamics: Dynamics, effort: np.ndarray) -> Evaluation | None:
+             dynamics: Dynamics, effort: np.ndarray,
+             guess: np.ndarray | None = None) -> Evaluation | None:
     """The shortest torque-feasible durations (to PRECISION) with every joint's
-    gentlest profile; None when some segment has none within STEPS steps."""
+    gentlest profile; None when some segment has none within STEPS steps.
+    ``guess`` (K,): durations to try second where the capacities' own are too
+    short (the previous round's)."""
     t = segment_times(q, v, lim, cap) * (1.0 + 1e-12)  # the capacities' minimum times
     K = t.shape[0]
     bt, br, gt, gr = (np.full(K, np.nan) for _ in range(4))
@@ -169,7 +175,10 @@ def shortest(q: np.ndarray, v: np.ndarray, lim: np.ndarray, cap: np.ndarray,
     at_capacity = ev.rho <= 1.0 + ROUNDING  # the capacities themselves fit: no search
     gt[at_capacity], gr[at_capacity] = t[at_capacity], ev.rho[at_capacity]
     todo &= ~at_capacity
+    low = t
     t = _step(t, ev.rho, todo, bt, br, gt, gr, TARGET, PRECISION)
+    if guess is not None:  # a better second trial than the growth rule, where it is longer
+        t = np.where(todo & (guess > low * (1.0 + PRECISION)), guess, t)
     for _ in range(STEPS):
         if not todo.any():
             break
