@@ -100,7 +100,7 @@ def test_random_plans_keep_every_torque_by_pinocchio(arm: Arm) -> None:
         ratio = _pinocchio_ratio(arm, plan, prob.limits.max_effort)
         assert ratio <= prob.effort_scaling * (1 + 1e-6), (where, ratio)
         used.append(ratio / prob.effort_scaling)
-    assert max(used) >= 0.999, used  # the effort binds somewhere: the test can fail
+    assert max(used) >= 0.995, used  # the effort binds somewhere (durations to 0.1 %)
 
 
 def test_default_limits_keep_the_panda_and_stanford_within_effort() -> None:

@@ -42,14 +42,14 @@ from planners.switching.segments import path_deviation_arrays
 
 ROUNDS = 3
 #: Rounds stop when one gains less than this (relative) on the round before.
-GAIN = 1e-3
+GAIN = 2e-3
 DEVIATION_SAMPLES = 16
 #: A round's result: its evaluation, via states q, v (W, n), search facts, capacities.
 Best = tuple[timing.Evaluation, np.ndarray, np.ndarray, dict[str, Any], np.ndarray]
 
 
 def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
-         rounds: int = ROUNDS) -> Plan:
+         rounds: int | None = None) -> Plan:
     """The effort-limited switching plan (method "switching" with torque limits).
     ``info["effort"]``: the rounds' durations, the certified max |tau| / effort
     and the effort scaling; status "infeasible" (with the reason) when no segment
@@ -62,7 +62,7 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
     best: Best | None = None
     durations: list[float] = []
     guess: np.ndarray | None = None
-    for _ in range(rounds):
+    for _ in range(ROUNDS if rounds is None else rounds):
         q, v, search = freevia.choose(problem, cap, levels=levels)
         ev = timing.shortest(q, v, lim, cap, dynamics, problem.effort, guess)
         if ev is None:
