@@ -7,6 +7,9 @@ a small driver loops it over a batch of states, and the system C compiler
 library is cached under ``$PHASEPLAN_CACHE`` (else ``$XDG_CACHE_HOME/phaseplan``,
 else ``~/.cache/phaseplan``), keyed by a hash of the arm's constants, the casadi
 version and this module's code version, so later processes load it in ~1 ms.
+The last link's pseudo-inertia is an *input* of the compiled functions (its 10
+entries), not a constant: an arm with a payload (``Arm.with_payload``) runs the
+same library as the bare arm, so a request's payload never waits for a compiler.
 Calls go through ctypes with preallocated buffers for single states.
 
 If no compiler is found or compilation fails, :class:`Compiled` falls back to the
@@ -33,7 +36,7 @@ from dynamics.cache import arm_cache
 from dynamics.config import CONFIG
 from dynamics.model import Arm
 
-CODE_VERSION = "fast-1"
+CODE_VERSION = "fast-2"
 
 _DRIVER = """
 #include <string.h>
@@ -41,22 +44,23 @@ extern int pp_tau(const double** arg, double** res, long long int* iw, double* w
 extern int pp_terms(const double** arg, double** res, long long int* iw, double* w, int mem);
 
 int pp_tau_batch(long long count, const double* q, const double* qd, const double* qdd,
-                 double* tau) {
+                 const double* hand, double* tau) {
   const double* arg[%(tau_arg)d]; double* res[%(tau_res)d];
   long long int iw[%(tau_iw)d + 1]; double w[%(tau_w)d + 1];
   for (long long k = 0; k < count; ++k) {
     arg[0] = q + k * %(n)d; arg[1] = qd + k * %(n)d; arg[2] = qdd + k * %(n)d;
-    res[0] = tau + k * %(n)d;
+    arg[3] = hand; res[0] = tau + k * %(n)d;
     if (pp_tau(arg, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
-int pp_terms_batch(long long count, const double* q, const double* qd, double* d, double* e) {
+int pp_terms_batch(long long count, const double* q, const double* qd, const double* hand,
+                   double* d, double* e) {
   const double* arg[%(terms_arg)d]; double* res[%(terms_res)d];
   long long int iw[%(terms_iw)d + 1]; double w[%(terms_w)d + 1];
   for (long long k = 0; k < count; ++k) {
-    arg[0] = q + k * %(n)d; arg[1] = qd + k * %(n)d;
+    arg[0] = q + k * %(n)d; arg[1] = qd + k * %(n)d; arg[2] = hand;
     res[0] = d + k * %(n)d * %(n)d; res[1] = e + k * %(n)d;
     if (pp_terms(arg, res, iw, w, 0)) return 1;
   }
@@ -65,8 +69,19 @@ int pp_terms_batch(long long count, const double* q, const double* qd, double* d
 """
 
 
+#: The entries of the last link's pseudo-inertia J passed to the compiled code.
+HAND = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2), (0, 3), (1, 3), (2, 3), (3, 3))
+
+
+def hand_parameters(arm: Arm) -> np.ndarray:
+    """The last link's pseudo-inertia J_n as the compiled functions take it (10,)."""
+    j = arm.pseudo_inertias()[-1]
+    return np.array([j[a, b] for a, b in HAND])
+
+
 def arm_key(arm: Arm) -> str:
-    """A hash of everything the compiled code depends on."""
+    """A hash of everything the compiled code depends on (the last link's inertia
+    is an input, not part of it)."""
     import casadi
 
     version = getattr(casadi, "__version__", "?")
@@ -75,7 +90,7 @@ def arm_key(arm: Arm) -> str:
         h.update(j.kind.encode())
         for m in (j.C0, j.Cs, j.Cc, j.Q):
             h.update(np.ascontiguousarray(m, dtype=float).tobytes())
-    for m in (arm.pseudo_inertias(), arm.gravity, arm.base):
+    for m in (arm.pseudo_inertias()[:-1], arm.gravity, arm.base):
         h.update(np.ascontiguousarray(m, dtype=float).tobytes())
     return h.hexdigest()[:24]
 
@@ -94,14 +109,25 @@ def compiler() -> str | None:
 
 
 def _functions(arm: Arm) -> tuple[Any, Any]:
+    """(q, qd, qdd, hand) -> tau and (q, qd, hand) -> (D, E) on casadi symbols, the
+    last link's J (and so G) built from the 10 ``hand`` inputs."""
     import casadi as ca
 
-    f, g = recurrence.casadi_function(arm), recurrence.casadi_terms_function(arm)
-    q, qd, qdd = (ca.SX.sym(s, arm.dof) for s in ("q", "qd", "qdd"))
-    tau = ca.Function("pp_tau", [q, qd, qdd], [ca.densify(f(q, qd, qdd))])
-    d, e = g(q, qd)
-    terms = ca.Function("pp_terms", [q, qd], [ca.densify(d), ca.densify(e)])
-    return tau, terms
+    from dynamics import ops as O
+
+    cops = O.casadi_ops()
+    n = arm.dof
+    q, qd, qdd = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd"))
+    hand = ca.SX.sym("hand", len(HAND))
+    j = ca.SX.zeros(4, 4)
+    for i, (a, b) in enumerate(HAND):
+        j[a, b] = j[b, a] = hand[i]
+    g = ca.mtimes(ca.DM(arm.gravity_h()).reshape((4, 1)), j[:, 3].T)
+    last = (j, g)
+    tau = recurrence.torques(arm, q, qd, qdd, ops=cops, last=last)
+    d, e = recurrence.terms(arm, q, qd, ops=cops, last=last)
+    return (ca.Function("pp_tau", [q, qd, qdd, hand], [ca.densify(tau)]),
+            ca.Function("pp_terms", [q, qd, hand], [ca.densify(d), ca.densify(e)]))
 
 
 def build_library(arm: Arm, cc: str, directory: Path) -> Path:
@@ -160,10 +186,11 @@ class Compiled:
                           RuntimeWarning, stacklevel=2)
             return
         p = ctypes.c_void_p
+        self._hand = np.ascontiguousarray(hand_parameters(arm))
         self._tau_fn = self._lib.pp_tau_batch
-        self._tau_fn.argtypes = [ctypes.c_longlong, p, p, p, p]
+        self._tau_fn.argtypes = [ctypes.c_longlong, p, p, p, p, p]
         self._terms_fn = self._lib.pp_terms_batch
-        self._terms_fn.argtypes = [ctypes.c_longlong, p, p, p, p]
+        self._terms_fn.argtypes = [ctypes.c_longlong, p, p, p, p, p]
         self._buf = np.zeros((6, self.n))
         self._dbuf = np.zeros((self.n, self.n))
         self._ptr = [self._buf[i].ctypes.data for i in range(6)]
@@ -176,13 +203,14 @@ class Compiled:
         if _batch(q, qd, qdd, self.n):  # the planner's hot path: no copies, no checks
             out = np.empty(q.shape)
             self._tau_fn(q.shape[0], q.ctypes.data, qd.ctypes.data, qdd.ctypes.data,
-                         out.ctypes.data)
+                         self._hand.ctypes.data, out.ctypes.data)
             return out
         q = np.asarray(q, dtype=float)
         if q.shape == (self.n,):
             b = self._buf
             b[0], b[1], b[2] = q, qd, qdd
-            self._tau_fn(1, self._ptr[0], self._ptr[1], self._ptr[2], self._ptr[3])
+            self._tau_fn(1, self._ptr[0], self._ptr[1], self._ptr[2], self._hand.ctypes.data,
+                         self._ptr[3])
             return b[3].copy()
         shape = np.broadcast_shapes(q.shape, np.shape(qd), np.shape(qdd))
         args = [np.ascontiguousarray(np.broadcast_to(x, shape), dtype=float)
@@ -190,7 +218,8 @@ class Compiled:
         self.arm.check_q(args[0], "q")
         out = np.empty(shape)
         count = int(np.prod(shape[:-1]))
-        self._tau_fn(count, *(a.ctypes.data for a in args), out.ctypes.data)
+        self._tau_fn(count, *(a.ctypes.data for a in args), self._hand.ctypes.data,
+                     out.ctypes.data)
         return out
 
     def terms(self, q: Any, qd: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -204,8 +233,8 @@ class Compiled:
         d = np.empty((*shape, self.n))
         e = np.empty(shape)
         count = int(np.prod(shape[:-1]))
-        self._terms_fn(count, args[0].ctypes.data, args[1].ctypes.data, d.ctypes.data,
-                       e.ctypes.data)
+        self._terms_fn(count, args[0].ctypes.data, args[1].ctypes.data,
+                       self._hand.ctypes.data, d.ctypes.data, e.ctypes.data)
         return d, e
 
 

@@ -160,11 +160,23 @@ def collect(ops: O.Ops, values: Sequence[Any], like: Any) -> Any:
                      for x in values], axis=-1)
 
 
-def forces(arm: Arm, sw: Sweep, m: list[Any], ops: O.Ops, lock: frozenset[int]) -> list[Any]:
-    """F_i = Σ_{j≥i} tr(U_ji (M_j J_j − G_j)ᵀ) per joint (backend scalars; NaN
-    for locked i), given M_j (P_j + L_j for τ, L_j for E)."""
+def _inertias(arm: Arm, ops: O.Ops, last: tuple[Any, Any] | None) -> tuple[list[Any], list[Any]]:
+    """Every link's J_j and G_j for ``ops``; ``last`` = (J_n, G_n) replaces the last
+    link's (symbols: a payload as an input of a compiled function)."""
     c = constants(arm, ops)
-    nmat = [ops.sub(ops.mul(m[j], c.j[j]), c.g[j]) for j in range(arm.dof)]
+    js, gs = list(c.j), list(c.g)
+    if last is not None:
+        js[-1], gs[-1] = last
+    return js, gs
+
+
+def forces(arm: Arm, sw: Sweep, m: list[Any], ops: O.Ops, lock: frozenset[int],
+           last: tuple[Any, Any] | None = None) -> list[Any]:
+    """F_i = Σ_{j≥i} tr(U_ji (M_j J_j − G_j)ᵀ) per joint (backend scalars; NaN
+    for locked i), given M_j (P_j + L_j for τ, L_j for E); ``last`` as in
+    :func:`_inertias`."""
+    js, gs = _inertias(arm, ops, last)
+    nmat = [ops.sub(ops.mul(m[j], js[j]), gs[j]) for j in range(arm.dof)]
     out: list[Any] = []
     for i in range(arm.dof):
         if i in lock:
@@ -184,26 +196,29 @@ def _check(arm: Arm, ops: O.Ops, **arrays: Any) -> None:
 
 
 def torques(arm: Arm, q: Any, qd: Any, qdd: Any, *, ops: O.Ops = O.NUMPY,
-            locked: Iterable[int] = ()) -> Any:
+            locked: Iterable[int] = (), last: tuple[Any, Any] | None = None) -> Any:
     """Joint forces τ (..., n) in N·m (N for prismatic joints) for joint
     positions q, velocities q̇, accelerations q̈ of shape (..., n) — one state
     or a batch (numpy); SX columns for the casadi backend. ``locked``: 0-based
-    indices of locked joints (their entries are NaN: held by the brake)."""
+    indices of locked joints (their entries are NaN: held by the brake).
+    ``last``: the last link's (J, G) in place of the arm's (see :func:`_inertias`)."""
     _check(arm, ops, q=q, qd=qd, qdd=qdd)
     lock = locked_set(arm, locked)
     sw = sweep(arm, q, qd, qdd, ops, lock)
     m = [ops.add(sw.p[j], sw.lacc[j]) for j in range(arm.dof)]
-    return collect(ops, forces(arm, sw, m, ops, lock), q)
+    return collect(ops, forces(arm, sw, m, ops, lock, last), q)
 
 
-def terms(arm: Arm, q: Any, qd: Any, *, ops: O.Ops = O.NUMPY) -> tuple[Any, Any]:
+def terms(arm: Arm, q: Any, qd: Any, *, ops: O.Ops = O.NUMPY,
+          last: tuple[Any, Any] | None = None) -> tuple[Any, Any]:
     """Paul's D(q) (..., n, n) in kg·m² (mixed units for prismatic joints) and
-    E(q, q̇) (..., n) in N·m, with τ = D q̈ + E."""
+    E(q, q̇) (..., n) in N·m, with τ = D q̈ + E; ``last`` as in :func:`torques`."""
     _check(arm, ops, q=q, qd=qd)
-    n, c = arm.dof, constants(arm, ops)
+    n = arm.dof
+    js, _ = _inertias(arm, ops, last)
     sw = sweep(arm, q, qd, None, ops)
-    e = forces(arm, sw, sw.lacc, ops, frozenset())
-    y = [[ops.mul(sw.u[j][k], c.j[j]) for k in range(j + 1)] for j in range(n)]
+    e = forces(arm, sw, sw.lacc, ops, frozenset(), last)
+    y = [[ops.mul(sw.u[j][k], js[j]) for k in range(j + 1)] for j in range(n)]
     d: list[list[Any]] = [[O.ZERO] * n for _ in range(n)]
     for i in range(n):
         for k in range(i, n):

@@ -183,11 +183,29 @@ def test_compiled_falls_back_to_numpy_without_compiler(monkeypatch: pytest.Monke
     assert_close(broken.torques(q[0], qd[0], qdd[0])[None], ref[:1], q, "fallback single")
 
 
-def test_compiled_cache_key_depends_on_the_model() -> None:
+def test_compiled_cache_key_depends_on_the_model_not_the_payload() -> None:
+    """The library's key follows the model (a changed link changes it) but not the last
+    link's inertia, which is an input: a payload runs the bare arm's library, and its
+    torques and D, E are the payload arm's (Pinocchio, built from the payload arm)."""
     puma = robots.get("puma560")
     heavier = puma.with_payload(robots.get("stanford").bodies[-1])
-    assert fast.arm_key(puma) != fast.arm_key(heavier)
+    assert fast.arm_key(puma) == fast.arm_key(heavier)
     assert fast.arm_key(puma) == fast.arm_key(dataclasses.replace(puma))
+    moved = dataclasses.replace(puma, bodies=(*puma.bodies[:2],
+                                              puma.bodies[2].combined(puma.bodies[-1]),
+                                              *puma.bodies[3:]))
+    assert fast.arm_key(moved) != fast.arm_key(puma)
+    comp = fast.compiled(heavier)
+    assert comp.backend == "c" and comp.path == fast.compiled(puma).path
+    q, qd, qdd = states(heavier, 60, seed=17)
+    assert_close(comp.torques(q, qd, qdd), rnea(heavier, q, qd, qdd), q, "payload torques")
+    d, e = comp.terms(q, qd)
+    orc = oracle.for_arm(heavier)
+    for k in range(5):
+        np.testing.assert_allclose(d[k], orc.crba(q[k]), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(e[k], orc.nle(q[k], qd[k]), rtol=1e-9, atol=1e-9)
+    bare = fast.compiled(puma).torques(q, qd, qdd)
+    assert np.max(np.abs(bare - comp.torques(q, qd, qdd))) > 1e-3  # the payload counts
 
 
 def test_uicker_kahn_on_casadi_symbols() -> None:
