@@ -74,12 +74,18 @@ class PlanResult:
 
 
 def warm_up() -> str:
-    """Compile or load every compiled kernel of the pipeline's methods and checks;
+    """Compile or load every compiled kernel of the pipeline's methods and checks, and
+    the built-in arms' compiled recurrence (torque-limited plans, torque checks);
     returns ``jit.BACKEND``. Called once per process before the first plan."""
+    from dynamics import fast, robots
+
     methods.get("switching")
     from planners.checks import deviation  # noqa: F401  (registers its warm-up)
 
-    return jit.warm_up()
+    backend = jit.warm_up()
+    for name in robots.builtin_names():
+        fast.compiled(robots.get(name))
+    return backend
 
 
 def run_method(name: str, problem: Problem, context: methods.Context) -> Plan:
