@@ -78,26 +78,10 @@ def x_from_plan(plan: Plan, layout: Layout) -> np.ndarray:
     return layout.pack(h, a, q, qd)
 
 
-def fill_free(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
-    """Waypoint q (M+1, n) with free components linearly interpolated along the
-    waypoint index from the specified ones; free velocities set to 0."""
-    q = np.array([wp.q for wp in problem.waypoints], float)
-    qd = np.nan_to_num(np.array([wp.qd for wp in problem.waypoints], float))
-    idx = np.arange(len(q))
-    lim = problem.limits
-    for j in range(q.shape[1]):
-        known = ~np.isnan(q[:, j])
-        if known.any():
-            q[:, j] = np.interp(idx, idx[known], q[known, j])
-        else:
-            q[:, j] = 0.5 * (lim.min_position[j] + lim.max_position[j])
-    return q, qd
-
-
 def x_three_phase(problem: Problem, layout: Layout) -> np.ndarray:
     """A synchronised three-phase profile per interval (equal thirds), slow enough for
     the acceleration and velocity limits, stopping where a velocity is free."""
-    qw, vw = fill_free(problem)
+    qw, vw = problem.filled()
     lim = problem.limits
     hs, acc = [], []
     for m in range(layout.intervals):

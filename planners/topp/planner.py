@@ -35,7 +35,6 @@ import numpy as np
 
 from dynamics.errors import InvalidRequest
 from planners.motion import Plan
-from planners.optimal.starts import fill_free
 from planners.problem import Problem
 from planners.topp.adapter import METHOD, SOLVER, ToppFailure
 from planners.topp.paths import linear, spline
@@ -61,7 +60,7 @@ def fixed_waypoints(problem: Problem, reference: Plan | None,
         return np.where(np.isnan(q), rq, q), qd, notes
     notes.append("no reference plan: free via positions interpolated along the waypoint "
                  "index (toppra cannot choose them)")
-    return np.where(np.isnan(q), fill_free(problem)[0], q), qd, notes
+    return np.where(np.isnan(q), problem.filled()[0], q), qd, notes
 
 
 def plan(problem: Problem, *, reference: Plan | None = None, path: str | None = "linear",
