@@ -160,6 +160,20 @@ def defaults() -> list[str]:
     return rows
 
 
+def _exceeding(arm: Arm) -> list[dict[str, Any]]:
+    """The first of seeded 4-waypoint moves (the whole range) whose default plan
+    demands more than the arm's effort (Pinocchio, 21 points per segment)."""
+    rng = np.random.default_rng(17)
+    lo, hi = arm.min_position, arm.max_position
+    for _ in range(50):
+        wps = [{"q": (lo + (hi - lo) * rng.uniform(0.05, 0.95, arm.dof)).tolist()}
+               for _ in range(4)]
+        if pinocchio_ratio(arm, switching.plan(request.build(arm, wps)), arm.max_effort,
+                           21) > 1.0:
+            return wps
+    raise RuntimeError(f"no seeded default {arm.name} plan exceeds its effort")
+
+
 def servo_rows() -> list[str]:
     """Saturating plant, exact computed torque, along default and scaled plans."""
     from servo import methods
@@ -170,7 +184,8 @@ def servo_rows() -> list[str]:
     rows = []
     for name in ("panda", "puma560"):
         arm = robots.get(name)
-        wps = waypoints(arm, np.random.default_rng(16), 4)
+        wps = _exceeding(arm) if name == "panda" else waypoints(arm,
+                                                                np.random.default_rng(16), 4)
         cases = (("default limits", request.build(arm, wps)),
                  ("torque limits, effort_scaling 0.9",
                   request.build(arm, wps, torque_limits=True, effort_scaling=0.9)))
@@ -181,7 +196,9 @@ def servo_rows() -> list[str]:
             dt = float(log.times[1] - log.times[0])
             sat_s = float(log.saturated.any(axis=1).sum()) * dt
             err = float(np.max(np.abs(log.error)))
-            rows.append(f"| {name} | {label} | {plan.duration:.3f} | {sat_s:.3f} | {err:.2e} |")
+            peak = pinocchio_ratio(arm, plan, arm.max_effort, 21)
+            rows.append(f"| {name} | {label} | {plan.duration:.3f} | {peak:.3f} | {sat_s:.3f} | "
+                        f"{err:.2e} |")
     return rows
 
 
@@ -208,8 +225,10 @@ def main() -> str:
            "torque-limited ÷ kinematic duration (median, range) |", "|---|---|---|---|---|",
            *defaults(), "",
            "**Servo** (exact computed torque at 1 kHz on the Pinocchio plant with saturating "
-           "actuators):", "", "| robot | plan | duration s | saturated s | max tracking "
-           "error rad |", "|---|---|---|---|---|", *servo_rows()]
+           "actuators; the Panda's move: the first seeded one whose default plan exceeds "
+           "the effort):", "", "| robot | plan | duration s | plan's peak tau/effort | "
+           "saturated s | max tracking error rad |", "|---|---|---|---|---|---|",
+           *servo_rows()]
     return "\n".join(out) + "\n"
 
 

@@ -41,6 +41,8 @@ from planners.switching.effort.timing import Dynamics
 from planners.switching.segments import path_deviation_arrays
 
 ROUNDS = 3
+#: Free-via search levels after the first round (the capacities then change little).
+LATER_LEVELS = 2
 #: Rounds stop when one gains less than this (relative) on the round before.
 GAIN = 2e-3
 DEVIATION_SAMPLES = 16
@@ -62,8 +64,9 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
     best: Best | None = None
     durations: list[float] = []
     guess: np.ndarray | None = None
-    for _ in range(ROUNDS if rounds is None else rounds):
-        q, v, search = freevia.choose(problem, cap, levels=levels)
+    for r in range(ROUNDS if rounds is None else rounds):
+        q, v, search = freevia.choose(problem, cap, levels=levels if r == 0 else
+                                      min(levels, LATER_LEVELS))
         ev = timing.shortest(q, v, lim, cap, dynamics, problem.effort, guess)
         if ev is None:
             break
