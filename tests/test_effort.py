@@ -171,3 +171,21 @@ def test_effort_scaling_outside_zero_one_is_refused(value: float) -> None:
         request.build(robots.get("puma560"), [{"q": [0.0] * 6}, {"q": [0.1] * 6}],
                       torque_limits=True, effort_scaling=value)
     assert exc.value.pointer == "/options/effort_scaling"
+
+
+@pytest.mark.parametrize(("points", "seed"), [(2, 3), (2, 5), (5, 2)])
+def test_effort_just_above_gravity_still_plans(points: int, seed: int) -> None:
+    """Effort at half the kinematic plan's peak torques (at least 1.3x gravity along
+    it): the torques fall slowly as the motion slows (gravity does not scale), and the
+    plan is still found and verified (these found none before the search's growth
+    doubled its steps)."""
+    from benchmarks import bench_baselines as bb
+    from planners.problem import Limits
+
+    arm = robots.get("puma560")
+    kin = bb._problem(arm, Limits.from_arm(arm), seed, points)
+    prob = bb._tight(kin, switching.plan(kin))
+    plan = switching.plan(prob)
+    assert plan.ok, plan.reason
+    assert verify(plan, prob).ok
+    assert _pinocchio_ratio(arm, plan, prob.limits.max_effort) <= 1 + 1e-6

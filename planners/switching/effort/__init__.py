@@ -89,12 +89,16 @@ def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best
     """The best round's plan, checked densely; a segment over its effort between
     the search's samples is lengthened (the torques scale about as 1/T²)."""
     ev, q, v, search, cap = best
-    for _ in range(8):
+    grow = np.ones(ev.T.shape[0])
+    for _ in range(12):
         dense = timing.evaluate(ev.T, q, v, lim, cap, dynamics, problem.effort,
                                 count=timing.DENSE, curvature=True)
-        if dense.rho.max() <= 1.0 + timing.ROUNDING:
+        over = dense.rho > 1.0 + timing.ROUNDING
+        if not over.any():
             break
-        grow = np.where(dense.rho > 1.0 + timing.ROUNDING, np.sqrt(dense.rho) * (1 + 1e-6), 1.0)
+        # at least the 1/T² estimate; squared each time (near gravity's limit it falls slowly)
+        first = np.maximum(np.sqrt(np.where(np.isfinite(dense.rho), dense.rho, 4.0)), 1.0001)
+        grow = np.where(over, np.where(grow > 1.0, np.minimum(grow * grow, 4.0), first), 1.0)
         ev = timing.evaluate(ev.T * grow, q, v, lim, cap, dynamics, problem.effort)
     else:
         return Plan.failed("switching", "infeasible", "the plan's torques exceed the effort "

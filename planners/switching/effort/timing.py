@@ -40,7 +40,7 @@ TARGET = 1.0 - 2e-4
 ROUNDING = 1e-9
 #: Relative precision of every segment's duration, and the search's step budget.
 PRECISION = 1e-3
-STEPS = 12
+STEPS = 20
 
 
 class Dynamics(Protocol):
@@ -132,12 +132,15 @@ def evaluate(T: np.ndarray, q: np.ndarray, v: np.ndarray, lim: np.ndarray,
 
 @njit
 def _step(t: np.ndarray, rho: np.ndarray, todo: np.ndarray, bt: np.ndarray, br: np.ndarray,
-          gt: np.ndarray, gr: np.ndarray, target: float, precision: float) -> np.ndarray:
+          gt: np.ndarray, gr: np.ndarray, grow: np.ndarray, target: float,
+          precision: float) -> np.ndarray:
     """Record the evaluation (t, rho) in the brackets (in place; NaN: no end yet)
     and return the next trials; ``todo`` (in place) says which segments go on.
-    Without a feasible end the infeasible one grows half as much as if the torques
-    scaled with 1/T² (they do not: gravity does not, and the profiles change with
-    T); with both ends, the secant in u = 1/T² for rho = target, kept in the middle
+    Without a feasible end the infeasible one grows by ``grow`` (in place): first
+    half as much as if the torques scaled with 1/T² (they do not: gravity does
+    not, and the profiles change with T), at least 1 %, then by its square each
+    time (a doubling step in log T: near gravity's own limit rho falls slowly);
+    with both ends, the secant in u = 1/T² for rho = target, kept in the middle
     80 % of the bracket (else its middle)."""
     out = gt.copy()
     for k in range(t.shape[0]):
@@ -151,7 +154,9 @@ def _step(t: np.ndarray, rho: np.ndarray, todo: np.ndarray, bt: np.ndarray, br: 
             continue
         r = br[k] if np.isfinite(br[k]) else 4.0
         if gt[k] != gt[k]:
-            out[k] = bt[k] * max(1.0 + 0.5 * (np.sqrt(r / target) - 1.0), 1.002)
+            first = max(1.0 + 0.5 * (np.sqrt(r / target) - 1.0), 1.01)
+            grow[k] = first if grow[k] == 0.0 else min(grow[k] * grow[k], 4.0)
+            out[k] = bt[k] * grow[k]
             continue
         w = (target - gr[k]) / (r - gr[k]) if r > gr[k] else 0.5
         w = w if 0.1 < w < 0.9 else 0.5
@@ -170,20 +175,21 @@ def shortest(q: np.ndarray, v: np.ndarray, lim: np.ndarray, cap: np.ndarray,
     t = segment_times(q, v, lim, cap) * (1.0 + 1e-12)  # the capacities' minimum times
     K = t.shape[0]
     bt, br, gt, gr = (np.full(K, np.nan) for _ in range(4))
+    grow = np.zeros(K)
     todo = np.ones(K, dtype=np.bool_)
     ev = evaluate(t, q, v, lim, cap, dynamics, effort, todo)
     at_capacity = ev.rho <= 1.0 + ROUNDING  # the capacities themselves fit: no search
     gt[at_capacity], gr[at_capacity] = t[at_capacity], ev.rho[at_capacity]
     todo &= ~at_capacity
     low = t
-    t = _step(t, ev.rho, todo, bt, br, gt, gr, TARGET, PRECISION)
+    t = _step(t, ev.rho, todo, bt, br, gt, gr, grow, TARGET, PRECISION)
     if guess is not None:  # a better second trial than the growth rule, where it is longer
         t = np.where(todo & (guess > low * (1.0 + PRECISION)), guess, t)
     for _ in range(STEPS):
         if not todo.any():
             break
         ev = evaluate(t, q, v, lim, cap, dynamics, effort, todo)
-        t = _step(t, ev.rho, todo, bt, br, gt, gr, TARGET, PRECISION)
+        t = _step(t, ev.rho, todo, bt, br, gt, gr, grow, TARGET, PRECISION)
     if np.isnan(gt).any():
         return None
     return evaluate(gt, q, v, lim, cap, dynamics, effort)
