@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import oracle, robots
-from planners import optimal, switching, topp
+from planners import methods, optimal, switching, topp
 from planners.checks.torque import TORQUE_FRACTIONS, sampled_torques
 from planners.checks.verify import verify
 from planners.motion import Plan
@@ -112,7 +112,7 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool,
             sw = switching.plan(prob)
         plans = _run(prob, sw)
         row: dict[str, Any] = {"plans": plans,
-                               "verified": {k: verify(p, prob).ok for k, p in plans.items()},
+                               "verified": {k: _verified(k, p, prob) for k, p in plans.items()},
                                "violation": {k: verify(p, prob).max_violation
                                              for k, p in plans.items()}}
         if torque:
@@ -123,6 +123,12 @@ def _category(arm: Any, lim: Limits, points: int, torque: bool,
                                    for k, p in plans.items() if p.ok}
         rows.append(row)
     return {"points": points, "torque": torque, "free_positions": free_positions, "rows": rows}
+
+
+def _verified(name: str, plan: Plan, prob: Problem) -> bool:
+    """The verifier's verdict under the method's own tolerances (what makes it "ok")."""
+    caps = methods.get(name.split("_")[0]).capabilities
+    return verify(plan, prob, caps.tolerance, caps.torque_tolerance).ok
 
 
 def _quarter_excess(plan: Plan, prob: Problem) -> float:
