@@ -189,3 +189,28 @@ def test_effort_just_above_gravity_still_plans(points: int, seed: int) -> None:
     assert plan.ok, plan.reason
     assert verify(plan, prob).ok
     assert _pinocchio_ratio(arm, plan, prob.limits.max_effort) <= 1 + 1e-6
+
+
+@pytest.mark.parametrize(("name", "seed"), [("puma560", 3), ("stanford", 3), ("stanford", 5)])
+def test_rest_to_rest_on_the_line_is_as_fast_as_toppra(name: str, seed: int) -> None:
+    """Tight effort (bench_baselines' set), rest to rest: the segment is retimed on
+    its straight line (the phase plane in the path coordinate), and lands within
+    1 % of toppra's TOPP on the same line (which checks only its gridpoints), while
+    Pinocchio's torques at 101 points of every piece stay within the effort. The
+    gentle profiles alone were 13-39 % slower on the two Stanford cases."""
+    from benchmarks import bench_baselines as bb
+    from planners import topp
+    from planners.problem import Limits
+
+    arm = robots.get(name)
+    kin = bb._problem(arm, Limits.from_arm(arm), seed, 2)
+    prob = bb._tight(kin, switching.plan(kin))
+    plan = switching.plan(prob)
+    assert plan.ok, plan.reason
+    assert plan.info["effort"]["straight_segments"] == 1
+    assert verify(plan, prob).ok
+    assert _pinocchio_ratio(arm, plan, prob.limits.max_effort) <= 1 + 1e-6
+    ref = topp.plan(prob, reference=plan, path="linear")
+    assert ref.ok, ref.reason
+    assert 0.995 * ref.duration <= plan.duration <= 1.01 * ref.duration, (
+        plan.duration, ref.duration)

@@ -33,10 +33,11 @@ from typing import Any
 
 import numpy as np
 
+from planners import jit
 from planners.motion import Plan
 from planners.problem import Problem
 from planners.switching import freevia
-from planners.switching.effort import capacity, timing
+from planners.switching.effort import capacity, straight, timing
 from planners.switching.effort.timing import Dynamics
 from planners.switching.segments import path_deviation_arrays
 
@@ -103,12 +104,32 @@ def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best
     else:
         return Plan.failed("switching", "infeasible", "the plan's torques exceed the effort "
                            "between samples", time.perf_counter() - start)
-    worst, rel = path_deviation_arrays(q, v, dense.T, dense.prof, DEVIATION_SAMPLES)
+    st = straight.straighten(q, v, lim, freevia.kinematic_bounds(problem), dynamics,
+                             problem.effort, dense.T, dense.td, dense.states, dense.times,
+                             dense.rho)
+    # a straight segment stays on the polyline: zero duration measures it as 0
+    worst, rel = path_deviation_arrays(q, v, np.where(st.straight, 0.0, dense.T), dense.prof,
+                                       DEVIATION_SAMPLES)
     info: dict[str, Any] = {
         "search": search, "path_deviation": {"max": worst, "relative": rel},
-        "effort": {"rounds": durations, "max_torque_ratio": float(dense.rho.max()),
-                   "effort_scaling": problem.effort_scaling}}
-    td, states = dense.td, dense.states
+        "effort": {"rounds": durations, "max_torque_ratio": float(st.rho.max()),
+                   "effort_scaling": problem.effort_scaling,
+                   "straight_segments": int(st.straight.sum())}}
+    td, states = st.td, st.states
     return Plan.from_arrays("switching", "ok", td[0], td[1], states[0], states[1], states[2],
-                            dense.times, time.perf_counter() - start, "", info)
+                            st.times, time.perf_counter() - start, "", info)
 
+
+
+@jit.on_warm_up
+def warm_up() -> None:
+    """Compile (or load) the effort kernels (gentle profiles, the straight-line
+    phase plane) with a tiny torque-limited rest-to-rest plan."""
+    from dynamics import fast, robots
+    from planners.request import build
+
+    arm = robots.get("puma560")
+    prob = build(arm, [{"q": [0.0] * arm.dof}, {"q": [0.2] * arm.dof}], torque_limits=True)
+    p = plan(prob, fast.compiled(arm))
+    if not p.ok:
+        raise RuntimeError(f"effort warm-up plan failed: {p.reason}")
