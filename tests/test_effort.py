@@ -19,7 +19,7 @@ from dynamics.model import Arm
 from dynamics.robots import urdf, user
 from planners import optimal, request, switching
 from planners.checks.verify import verify
-from planners.motion import Plan
+from planners.motion import Plan, Trajectory
 
 G = 9.81
 URDF = Path(__file__).parent / "data" / "urdf"
@@ -214,3 +214,26 @@ def test_rest_to_rest_on_the_line_is_as_fast_as_toppra(name: str, seed: int) -> 
     assert ref.ok, ref.reason
     assert 0.995 * ref.duration <= plan.duration <= 1.01 * ref.duration, (
         plan.duration, ref.duration)
+
+
+@pytest.mark.parametrize("seed", [2, 3])
+def test_near_gravity_the_arm_may_stop_at_free_vias(seed: int) -> None:
+    """Stanford arm, 5 waypoints with free via velocities, effort just above gravity:
+    the velocities chosen for the capacities could not be made at all (seed 3: 422
+    before) or only slowly (seed 2: 19.6 s moving through the vias, 10.7 s stopping);
+    the plan stops at the vias, its segments straight, and holds the effort by
+    Pinocchio at 101 points of every piece."""
+    from benchmarks import bench_baselines as bb
+    from planners.problem import Limits
+
+    arm = robots.get("stanford")
+    kin = bb._problem(arm, Limits.from_arm(arm), seed, 5)
+    prob = bb._tight(kin, switching.plan(kin))
+    plan = switching.plan(prob)
+    assert plan.ok, plan.reason
+    assert plan.info["search"]["stops_at_vias"]
+    assert plan.info["effort"]["straight_segments"] >= 3
+    assert verify(plan, prob).ok
+    assert _pinocchio_ratio(arm, plan, prob.limits.max_effort, per=21) <= 1 + 1e-6
+    _, qd, _ = Trajectory(plan).at_time(np.asarray(plan.waypoint_times[1:-1]))
+    assert np.abs(qd).max() <= 1e-9  # at rest at every via

@@ -47,6 +47,10 @@ LATER_LEVELS = 2
 #: Rounds stop when one gains less than this (relative) on the round before.
 GAIN = 2e-3
 DEVIATION_SAMPLES = 16
+#: The arm at rest at every via is tried when a coarse straight timing of those
+#: segments (COARSE pieces each) is at most STOP_GATE times the chosen plan.
+STOP_GATE = 1.1
+COARSE = 10
 #: A round's result: its evaluation, via states q, v (W, n), search facts, capacities.
 Best = tuple[timing.Evaluation, np.ndarray, np.ndarray, dict[str, Any], np.ndarray]
 
@@ -79,10 +83,62 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
         guess = ev.T
         d, _ = dynamics.terms(ev.xs, ev.vs)
         cap = capacity.refined(cap, kin, ev.segment, ev.qdd, d, ev.tau, problem.effort)
-    if best is None:
-        return Plan.failed("switching", "infeasible", "no timing of the segments keeps the "
-                           "joint torques within the effort", time.perf_counter() - start)
-    return _certified(problem, dynamics, lim, best, durations, start)
+    if best is None:  # the vias' velocities may be what cannot be made: stop at them
+        rest = _rest(problem, v)
+        ev = None if rest is None else timing.shortest(q, rest, lim, cap, dynamics,
+                                                       problem.effort)
+        if ev is None or rest is None:
+            return Plan.failed("switching", "infeasible", "no timing of the segments keeps "
+                               "the joint torques within the effort",
+                               time.perf_counter() - start)
+        best = (ev, q, rest, {**search, "stops_at_vias": True}, cap)
+        return _certified(problem, dynamics, lim, best, [float(ev.T.sum())], start)
+    chosen = _certified(problem, dynamics, lim, best, durations, start)
+    stop = _stopping(problem, dynamics, lim, best, chosen)
+    if stop is not None:
+        other = _certified(problem, dynamics, lim, stop, durations, start)
+        if other.ok and (not chosen.ok or other.duration < chosen.duration):
+            return other
+    return chosen
+
+
+def _stopping(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,
+              chosen: Plan) -> Best | None:
+    """The best round's vias with the arm at rest at each, when every via velocity
+    is free (or zero) and a coarse straight timing of those rest-to-rest segments
+    is within STOP_GATE of the chosen plan: straight on their lines
+    (``straight``), they can beat moving through the vias where the effort is
+    close to gravity. None otherwise."""
+    _, q, v, search, cap = best
+    rest = _rest(problem, v)
+    if rest is None:
+        return None
+    if chosen.ok:  # a coarse straight timing of the stops first: most are far longer
+        kin = freevia.kinematic_bounds(problem)
+        coarse = 0.0
+        for k in range(q.shape[0] - 1):
+            r = straight.along(q[k], rest[k], q[k + 1], rest[k + 1], lim, kin[:, k], dynamics,
+                               problem.effort, pieces=COARSE)
+            if r is None:
+                return None
+            coarse += float(r[0].sum())
+            if coarse > STOP_GATE * chosen.duration:
+                return None
+    ev = timing.shortest(q, rest, lim, cap, dynamics, problem.effort)
+    if ev is None:
+        return None
+    return ev, q, rest, {**search, "stops_at_vias": True}, cap
+
+
+def _rest(problem: Problem, v: np.ndarray) -> np.ndarray | None:
+    """Via velocities v (W, n) with the arm at rest at every via, if every via
+    velocity is free or zero and some of v's are not; else None."""
+    given = problem.velocities()[1:-1]
+    if given.shape[0] == 0 or np.any(np.nan_to_num(given) != 0.0):
+        return None
+    rest = v.copy()
+    rest[1:-1] = 0.0
+    return None if np.array_equal(rest, v) else rest
 
 
 def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,

@@ -6,7 +6,8 @@ A waypoint segment qualifies when both its boundary velocities lie along its
 displacement Δ with ṡ >= 0 (rest to rest, or proportional): then the motion can
 stay on the straight line, every joint's acceleration Δ u constant per piece.
 Its pieces replace the segment's if they are shorter and pass the certificate
-(``timing.DENSE`` samples per piece plus the bound between them). Units: SI.
+(``DENSE`` samples per piece plus the bound between them, as ``timing.evaluate``
+certifies; the pieces are short, so fewer samples each). Units: SI.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 
 from planners.switching.effort import line
 from planners.switching.effort.gentle import samples
-from planners.switching.effort.timing import DENSE, ROUNDING, Dynamics
+from planners.switching.effort.timing import ROUNDING, Dynamics
 
 
 class Straightened(NamedTuple):
@@ -34,6 +35,11 @@ class Straightened(NamedTuple):
 
 #: Relative tolerance on a boundary velocity's component off the line.
 ALONG = 1e-9
+#: Certificate samples per piece (80 pieces: 400 per segment, ends included).
+DENSE = 5
+#: The first try holds the effort this much lower, over the pieces (the excess
+#: between the checks, measured: ~0.03 / pieces).
+SLACK = 0.04
 #: Tries with the effort held lower where the certificate finds it exceeded.
 MARGINS = 4
 
@@ -78,7 +84,7 @@ def along(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray, lim: n
     _, g = dynamics.terms(q, np.zeros_like(q))
     m = np.ascontiguousarray(np.einsum("pij,j->pi", d, delta))
     c, g = np.ascontiguousarray(e - g), np.ascontiguousarray(g)
-    held = effort.copy()
+    held = effort * (1.0 - SLACK / pieces)  # what the certificate finds between checks
     for _ in range(MARGINS):
         x, ok = line.profile(m, c, g, held, s0 * s0, s1 * s1, xv, ulo, uhi)
         if not ok:
