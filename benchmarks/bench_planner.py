@@ -122,7 +122,8 @@ def _split(problems: list[pb.Problem], total_s: float) -> str:
         lim = prob.limits
         parts["freevia.choose"].append(_timed_us(partial(freevia.choose, prob, acc)))
         parts["segments.plan_arrays"].append(_timed_us(partial(
-            segments.plan_arrays, q, v, lim.min_velocity, lim.max_velocity, acc[0], acc[1],
+            segments.plan_arrays, q, v, lim.min_position, lim.max_position, lim.min_velocity,
+            lim.max_velocity, acc[0], acc[1],
             switching.DEVIATION_SAMPLES)))
     med = {k: float(np.median(v)) for k, v in parts.items()}
     rest = total_s * 1e6 - sum(med.values())

@@ -6,12 +6,14 @@ request may tighten them, never widen them (``LimitsExceedRobot``, code
 carries none): a request may set them freely. Velocity and acceleration
 scaling (0, 1] apply after the overrides.
 
-A waypoint is checked for its positions and velocities against the limits and
-for the braking condition: a velocity must be brakable before the position
-limits, forward in time (and backward from rest at a via), under the
-acceleration limits (``problem.velocity_window``). All waypoints are checked in
-one pass of array operations; the first bad one is then checked alone for its
-exact error, the first bad joint (its position before its velocity) reported.
+A waypoint is checked for its positions and velocities against the limits.
+A given velocity at a free via position must be brakable both ways somewhere
+inside the position limits (``problem.velocity_window``: the planner places
+free positions there). All waypoints are checked in one pass of array
+operations; the first bad one is then checked alone for its exact error, the
+first bad joint (its position before its velocity) reported. Then every
+segment a joint fully gives is checked exactly (``planners.feasibility``): a
+request is infeasible only with a proof, stated in the error with its numbers.
 
 Units: SI; arrays (n,) per joint.
 """
@@ -22,6 +24,7 @@ import numpy as np
 
 from dynamics.errors import InfeasibleProblem, InvalidRequest, LimitsExceedRobot
 from dynamics.model import Arm
+from planners import feasibility
 from planners.problem import LIMIT_KIND, Limits, Problem, Waypoint, velocity_window
 
 #: Relative slack for limit checks on user input (rounding of JSON numbers).
@@ -190,20 +193,23 @@ def _check_one(wp: Waypoint, lim: Limits, i: int) -> None:
                              limit=float(limit))
     x = _braking_position(q, lim)
     lo, hi = velocity_window(x, lim, forward=True, backward=i > 0)
-    for jj in np.flatnonzero((qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))):
+    outside = (qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))
+    for jj in np.flatnonzero(outside & np.isnan(q)):
         j = int(jj)
         v = float(qd[j])
         raise InfeasibleProblem(
-            f"waypoint {i} joint {j}: velocity {v} at position {x[j]} cannot be reached or "
-            f"braked within the position limits [{lim.min_position[j]}, "
-            f"{lim.max_position[j]}] (allowed velocity here: [{lo[j]}, {hi[j]}])",
-            pointer=f"{where}/qd/{j}", waypoint=i, joint=j, value=v,
-            limit=float(lo[j] if v < 0 else hi[j]), position=float(x[j]))
+            f"waypoint {i} joint {j}: velocity {v} with a free position cannot be braked "
+            f"both ways within the position limits [{lim.min_position[j]}, "
+            f"{lim.max_position[j]}] under accelerations [{lim.min_acceleration[j]}, "
+            f"{lim.max_acceleration[j]}] at any position (at the best one, {x[j]}: "
+            f"[{lo[j]}, {hi[j]}])", pointer=f"{where}/qd/{j}", waypoint=i, joint=j,
+            value=v, limit=float(lo[j] if v < 0 else hi[j]), position=float(x[j]))
 
 
 def check_waypoints(wps: list[Waypoint], lim: Limits) -> None:
-    """Raise the error of the first waypoint that breaks a limit or cannot brake:
-    all waypoints tested at once, that one then alone for its exact error."""
+    """Raise the error of the first waypoint that breaks a limit (all waypoints
+    tested at once, that one then alone for its exact error), then of the first
+    segment without a motion inside the limits (``feasibility.check_segments``)."""
     q = np.array([w.q for w in wps])
     qd = np.array([w.qd for w in wps])
     pos, vel = _outside(q, qd, lim)
@@ -211,10 +217,11 @@ def check_waypoints(wps: list[Waypoint], lim: Limits) -> None:
     lo, hi = velocity_window(_braking_position(q, lim), lim, forward=True, backward=True)
     lo[0], hi[0] = velocity_window(_braking_position(q[0], lim), lim, forward=True,
                                    backward=False)
-    bad |= (qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))
+    bad |= ((qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))) & np.isnan(q)
     rows = np.flatnonzero(bad.any(axis=1))
     if rows.size:
         i = int(rows[0])
         _check_one(wps[i], lim, i)  # raises that waypoint's error
         raise InvalidRequest(f"waypoint {i} breaks a limit", pointer=f"/waypoints/{i}",
                              waypoint=i)
+    feasibility.check_segments(wps, lim)

@@ -110,15 +110,21 @@ def test_braking_impossible_is_infeasible() -> None:
     q[0] = ARM.max_position[0] - 0.01  # 1 cm from the stop, moving towards it
     qd = [0.0] * N
     qd[0] = 0.9 * ARM.max_velocity[0]  # needs v²/(2a) = 0.32 rad to stop
-    with pytest.raises(InfeasibleProblem) as exc:
+    with pytest.raises(InfeasibleProblem) as exc:  # the goal MID lies behind: it must turn
         request.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
     assert exc.value.pointer == "/waypoints/0/qd/0"
+    assert "takes 0.324 " in str(exc.value) and "0.01 away" in str(exc.value)
+    # ...but a goal beyond, still moving on, is reached without turning (issue 15)
+    goal, on = q.copy(), list(qd)
+    goal[0] += 0.005
+    request.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": goal.tolist(), "qd": on}])
     # the same velocity away from the stop is fine at the start...
     qd[0] = -qd[0]
     request.build(ARM, [{"q": q.tolist(), "qd": qd}, {"q": MID.tolist()}])
-    # ...but not at a via: it could not have been reached from rest (backward braking)
-    with pytest.raises(InfeasibleProblem):
+    # ...but not at a via after rest at MID: the motion must have turned beyond the stop
+    with pytest.raises(InfeasibleProblem) as exc:
         request.build(ARM, _wps({"q": q.tolist(), "qd": qd}))
+    assert exc.value.pointer == "/waypoints/1/qd/0"
 
 
 def test_the_first_bad_waypoint_is_reported() -> None:
@@ -142,7 +148,8 @@ def test_the_first_bad_waypoint_is_reported() -> None:
     edge[0] = ARM.max_position[0] - 0.01
     toward = [0.0] * N
     toward[0] = 0.9 * ARM.max_velocity[0]
-    cases.append((_wps({"q": edge.tolist(), "qd": toward}, {"q": far.tolist()}),
+    # a segment without a motion inside the limits: after every waypoint's own checks
+    cases.append((_wps({"q": edge.tolist(), "qd": toward}, {"q": MID.tolist()}),
                   InfeasibleProblem, "/waypoints/1/qd/0"))
     for k, (wps, kind, pointer) in enumerate(cases):
         with pytest.raises(kind) as exc:

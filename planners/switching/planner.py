@@ -82,6 +82,8 @@ def assemble(problem: Problem, q: np.ndarray, v: np.ndarray, acc: np.ndarray, st
     try:
         durations, td, states, times, worst, rel = segments.plan_arrays(
             np.ascontiguousarray(q, dtype=np.float64), np.ascontiguousarray(v, dtype=np.float64),
+            np.ascontiguousarray(lim.min_position, dtype=np.float64),
+            np.ascontiguousarray(lim.max_position, dtype=np.float64),
             np.ascontiguousarray(lim.min_velocity, dtype=np.float64),
             np.ascontiguousarray(lim.max_velocity, dtype=np.float64),
             np.ascontiguousarray(acc[0]), np.ascontiguousarray(acc[1]), DEVIATION_SAMPLES)

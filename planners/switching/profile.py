@@ -63,11 +63,13 @@ _EXACT, _RESID, _OFF, _VC = range(10, 14)
 
 
 @njit
-def _piece(k: int, buf: np.ndarray, T: float, D: float, v0: float, v1: float, lo: float,
-           hi: float, amin: float, amax: float) -> bool:
-    """Row k of ``buf``: piece k (vc in [lo, hi]) of phase.pieces and whether
-    it holds T strictly (phase.profile_from's ``strict``)."""
-    tol = DURATION_TOL * (1.0 + T)
+def piece_span(D: float, v0: float, v1: float, lo: float, hi: float, amin: float,
+               amax: float) -> tuple[bool, float, float, float, float, float, float, float,
+                                     float, float]:
+    """(ok, a1, a3, alpha, c, sigma, u_a, u_b, t_lo, t_hi) of the piece vc in
+    [lo, hi] of phase.pieces: whether some coast velocity there has a profile,
+    its ramps' accelerations, R(vc) = c - alpha vc², the feasible |vc| range
+    [u_a, u_b] (sign sigma) and the durations (s) it spans (T is monotone on it)."""
     mid = 0.5 * (lo + hi)
     a1 = amax if mid >= v0 else amin
     a3 = amin if mid >= v1 else amax
@@ -95,6 +97,17 @@ def _piece(k: int, buf: np.ndarray, T: float, D: float, v0: float, v1: float, lo
         t_hi = INF if u_a == 0.0 else _duration_at(sigma * u_a, v0, v1, a1, a3, alpha, c)
     else:
         t_lo, t_hi = INF, -INF
+    return ok, a1, a3, alpha, c, sigma, u_a, u_b, t_lo, t_hi
+
+
+@njit
+def _piece(k: int, buf: np.ndarray, T: float, D: float, v0: float, v1: float, lo: float,
+           hi: float, amin: float, amax: float) -> bool:
+    """Row k of ``buf``: piece k (vc in [lo, hi]) of phase.pieces and whether
+    it holds T strictly (phase.profile_from's ``strict``)."""
+    tol = DURATION_TOL * (1.0 + T)
+    ok, a1, a3, alpha, c, sigma, u_a, u_b, t_lo, t_hi = piece_span(D, v0, v1, lo, hi, amin,
+                                                                    amax)
     strict = ok and t_lo <= T and t_hi >= T
     inside = ok and t_lo - tol <= T and t_hi + tol >= T
     row = buf[k]
@@ -139,11 +152,19 @@ def _score(row: np.ndarray, T: float, D: float, v0: float, v1: float, target: fl
 
 @njit
 def profile(T: float, x0: float, v0: float, x1: float, v1: float, vmin: float, vmax: float,
-             amin: float, amax: float) -> tuple[float, float, float, float, float, float]:
+            amin: float, amax: float) -> tuple[float, float, float, float, float, float]:
     """(a1, a3, vc, t1, t2, t3) of the profile of duration T (phase.profile)."""
-    D = x1 - x0
     low, high = min(v0, v1), max(v0, v1)
     pts = (vmin, min(low, 0.0), min(max(0.0, low), high), max(high, 0.0), vmax)
+    return profile_on(T, x1 - x0, v0, v1, pts, amin, amax)
+
+
+@njit
+def profile_on(T: float, D: float, v0: float, v1: float,
+               pts: tuple[float, float, float, float, float], amin: float, amax: float
+               ) -> tuple[float, float, float, float, float, float]:
+    """:func:`profile` with the pieces' coast-velocity breakpoints ``pts`` given
+    (``box`` narrows them where a position limit forbids turning back)."""
     buf = np.empty((4, 14))
     any_strict = False
     for k in range(4):

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from planners.jit import njit
-from planners.switching.synchronize import A1, A3, T1, T2, VC, synchronize_arrays
+from planners.switching.synchronize import A1, A3, T1, T2, VC, synchronize_box
 
 #: Switching times closer than this (relative to the segment duration) merge.
 MERGE_TOL = 1e-15
@@ -147,15 +147,17 @@ def path_deviation_arrays(q: np.ndarray, v: np.ndarray, T: np.ndarray, prof: np.
 
 
 @njit
-def plan_arrays(q: np.ndarray, v: np.ndarray, vmin: np.ndarray, vmax: np.ndarray,
-                amin: np.ndarray, amax: np.ndarray, samples: int
+def plan_arrays(q: np.ndarray, v: np.ndarray, pmin: np.ndarray, pmax: np.ndarray,
+                vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray, amax: np.ndarray,
+                samples: int
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, float]:
     """Everything of ``switching.plan`` after the via choice in one call, through
-    waypoint states q, v (W, n) with velocity limits (n,) and acceleration limits
+    waypoint states q, v (W, n) with position and velocity limits (n,) and acceleration limits
     per waypoint segment (K, n): (durations (K,), segment starts and
     durations (2, S), segment q, qd, qdd (3, S, n), waypoint times (W,), path
     deviation max and relative). Few arrays: each one returned costs a box."""
-    T, prof = synchronize_arrays(q[:-1], v[:-1], q[1:], v[1:], vmin, vmax, amin, amax)
+    T, prof = synchronize_box(q[:-1], v[:-1], q[1:], v[1:], pmin, pmax, vmin, vmax, amin,
+                              amax)
     td, states, times = segment_arrays(q, v, T, prof)
     worst, rel = path_deviation_arrays(q, v, T, prof, samples)
     return T, td, states, times, worst, rel

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from planners.jit import njit
-from planners.switching.profile import min_time_gap, profile
+from planners.switching.box import coast_bounds, profile_in, time_gap
 
 A1, A3, VC, T1, T2, T3 = range(6)
 
@@ -98,22 +98,38 @@ def synchronize_arrays(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.nd
                        amax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Common durations T (K,) s and profiles (6, K, n) for K segments from
     states (q0, v0) to (q1, v1), (K, n) each; velocity limits (n,), acceleration
-    limits per segment (K, n)."""
+    limits per segment (K, n); no position limits."""
+    n = q0.shape[1]
+    return synchronize_box(q0, v0, q1, v1, np.full(n, -math.inf), np.full(n, math.inf),
+                           vmin, vmax, amin, amax)
+
+
+@njit
+def synchronize_box(q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray,
+                    pmin: np.ndarray, pmax: np.ndarray, vmin: np.ndarray, vmax: np.ndarray,
+                    amin: np.ndarray, amax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`synchronize_arrays` inside the position limits pmin, pmax (n,):
+    a joint whose turning back would pass a limit coasts on the other side of
+    0 (``box``); a segment no common duration exists for gets T = inf."""
     K, n = q0.shape
     T = np.empty(K)
     prof = np.empty((6, K, n))
     t_min, lo, hi = np.empty(n), np.empty(n), np.empty(n)
+    clo, chi = np.empty(n), np.empty(n)
     for k in range(K):
         for j in range(n):
-            t_min[j], lo[j], hi[j] = min_time_gap(q0[k, j], v0[k, j], q1[k, j], v1[k, j],
-                                                   vmin[j], vmax[j], amin[k, j], amax[k, j])
+            clo[j], chi[j] = coast_bounds(q0[k, j], v0[k, j], q1[k, j], v1[k, j], pmin[j],
+                                          pmax[j], vmin[j], vmax[j], amin[k, j], amax[k, j])
+            t_min[j], lo[j], hi[j] = time_gap(q0[k, j], v0[k, j], q1[k, j], v1[k, j],
+                                              pmin[j], pmax[j], vmin[j], vmax[j], amin[k, j],
+                                              amax[k, j])
         Tk = common_duration(t_min, lo, hi)
         T[k] = Tk
         for j in range(n):
-            p = profile(Tk, q0[k, j], v0[k, j], q1[k, j], v1[k, j], vmin[j], vmax[j],
-                         amin[k, j], amax[k, j])
+            p = profile_in(Tk, q0[k, j], v0[k, j], q1[k, j], v1[k, j], clo[j], chi[j],
+                           vmin[j], vmax[j], amin[k, j], amax[k, j])
             for i in range(6):
                 prof[i, k, j] = p[i]
-        follow_lead_row(prof, k, t_min, q0[k], v0[k], q1[k], v1[k], vmin, vmax, amin[k],
+        follow_lead_row(prof, k, t_min, q0[k], v0[k], q1[k], v1[k], clo, chi, amin[k],
                         amax[k])
     return T, prof

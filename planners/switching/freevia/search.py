@@ -5,7 +5,8 @@ of them, 0 where joint j ignores via w because both its components are
 free) joint j's edges run from each waypoint s it does not ignore to the
 next one e = span[1, s + 1, j]; the tables M[:, s, j, a, b] (3, K, n, m, m)
 hold the edge's minimum time and infeasible gap (t_min, gap_lo, gap_hi)
-from candidate a of s to candidate b of e (``profile.min_time_gap``).
+from candidate a of s to candidate b of e (``box.time_gap``: inside the
+position limits).
 The edge's duration is tau_s + ... + tau_{e-1}, feasible iff t_min <= it
 and not gap_lo < it < gap_hi (with a 1e-14 relative slack: the durations
 are sums). An ignored via costs nothing: any trajectory of that duration
@@ -29,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from planners.jit import njit
-from planners.switching.profile import min_time_gap
+from planners.switching.box import time_gap
 from planners.switching.synchronize import common_duration
 
 
@@ -55,9 +56,9 @@ def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray, acc: np.ndarray
     t_min, lo, hi = np.empty(n), np.empty(n), np.empty(n)
     for k in range(W - 1):
         for j in range(n):
-            t_min[j], lo[j], hi[j] = min_time_gap(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
-                                                  lim[2, j], lim[3, j], acc[0, k, j],
-                                                  acc[1, k, j])
+            t_min[j], lo[j], hi[j] = time_gap(q[k, j], v[k, j], q[k + 1, j], v[k + 1, j],
+                                              lim[0, j], lim[1, j], lim[2, j], lim[3, j],
+                                              acc[0, k, j], acc[1, k, j])
         out[k] = common_duration(t_min, lo, hi)
     return out
 
@@ -77,8 +78,9 @@ def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
             amin, amax = edge_acc(acc, k, e, j)
             for a in range(count[k, j]):
                 for b in range(count[e, j]):
-                    t, lo, hi = min_time_gap(X[k, a, j], V[k, a, j], X[e, b, j],
-                                             V[e, b, j], lim[2, j], lim[3, j], amin, amax)
+                    t, lo, hi = time_gap(X[k, a, j], V[k, a, j], X[e, b, j], V[e, b, j],
+                                         lim[0, j], lim[1, j], lim[2, j], lim[3, j], amin,
+                                         amax)
                     M[0, k, j, a, b], M[1, k, j, a, b], M[2, k, j, a, b] = t, lo, hi
                     gapped[k, j] |= hi > lo
     return M, gapped
