@@ -21,6 +21,11 @@ import numpy as np
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
 
+#: The most waypoints a request may have (the switching planner is linear in
+#: them: ~1 ms per waypoint for 6 joints with free via velocities); the HTTP
+#: schema reads it, and the service's body-size limit is set to match.
+MAX_WAYPOINTS = 10_000
+
 
 @dataclass(frozen=True, eq=False)
 class Limits:

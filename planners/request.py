@@ -27,7 +27,7 @@ from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.ik_branch import CHOICES, Branch
 from dynamics.model import Arm
 from planners.limits import check_effort, check_waypoints, resolve_limits
-from planners.problem import LIMIT_KEYS, PlanOptions, Problem, Waypoint
+from planners.problem import LIMIT_KEYS, MAX_WAYPOINTS, PlanOptions, Problem, Waypoint
 
 WAYPOINT_KEYS = ("q", "qd", "hand", "branch", "near")
 HAND_KEYS = ("position", "angles", "velocity", "angle_rates")
@@ -261,6 +261,9 @@ def build(arm: Arm, waypoints: Sequence[WaypointSpec | Mapping[str, Any]],
         raise InvalidRequest("at least two waypoints (start and goal) are needed",
                              pointer="/waypoints", got=len(waypoints)
                              if isinstance(waypoints, list | tuple) else 0)
+    if len(waypoints) > MAX_WAYPOINTS:
+        raise InvalidRequest(f"at most {MAX_WAYPOINTS} waypoints, got {len(waypoints)}",
+                             pointer="/waypoints", got=len(waypoints), limit=MAX_WAYPOINTS)
     last = len(waypoints) - 1
     raw: list[Waypoint] = []
     near: np.ndarray | None = None

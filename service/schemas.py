@@ -14,10 +14,11 @@ from typing import Annotated, Any, Literal
 from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, model_validator
 
 from planners import methods as plan_methods
+from planners.problem import MAX_WAYPOINTS as LIBRARY_MAX_WAYPOINTS
 from planners.problem import PlanOptions as LibraryPlanOptions
 
 MAX_DOF = 12
-MAX_WAYPOINTS = 200
+MAX_WAYPOINTS = LIBRARY_MAX_WAYPOINTS
 MAX_URDF_CHARS = 200_000
 
 Finite = Annotated[float, Strict(), AllowInfNan(False)]

@@ -49,7 +49,7 @@ class Settings(BaseSettings):
                                          "sync_solves slots before 503.")
     max_wait: float = Field(default=30.0, ge=0, le=600,
                             description="Largest ?wait= a POST /plans may ask for.")
-    max_body_bytes: int = Field(default=1_048_576, ge=1024,
+    max_body_bytes: int = Field(default=8_388_608, ge=1024,  # 10 000 waypoints of 12 joints
                                 description="Largest request body; larger answers 413.")
     retry_after: int = Field(default=1, ge=1, description="Retry-After (s) on 202 and 503 answers.")
     prebuild: str = Field(

@@ -18,7 +18,7 @@ __all__ = ["DEVIATION_SAMPLES", "MERGE_TOL", "METHOD", "plan", "warm_up"]
 
 
 def _run(problem: Problem, context: Context) -> Plan:
-    return plan(problem)
+    return plan(problem, time_limit=context.time_limit)
 
 
 METHOD = Method("switching", "the paper's phase-plane planner: bang-bang profiles, all "

@@ -46,7 +46,8 @@ MERGE_TOL = segments.MERGE_TOL
 DEVIATION_SAMPLES = 16
 
 
-def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
+def plan(problem: Problem, *, levels: int = freevia.LEVELS,
+         time_limit: float = math.inf) -> Plan:
     """Minimum-time plan through the waypoints (method "switching").
 
     ``info``: ``search`` (free-via search facts: levels, sweeps, the
@@ -58,14 +59,18 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS) -> Plan:
     hard problems with free positions).
     With ``problem.torque_limits`` the plan keeps every joint's torque within
     ``problem.effort`` at every instant (``planners.switching.effort``).
-    A validated problem always has a plan; anything else is reported as
-    status "failed" with the reason, never raised."""
+    ``time_limit`` (s): the free-via search stops by then with the best states
+    found (``info["search"]["late"]``; at worst the stop-at-every-via plan), and the
+    plan is made from them (linear in the waypoints, fast). A validated problem
+    always has a plan; anything else is reported as status "failed" with the
+    reason, never raised."""
     if problem.torque_limits:
         return effort.plan(problem, fast.compiled(problem.arm), levels=levels)
     start = time.perf_counter()
     acc = freevia.kinematic_bounds(problem)
     try:
-        q, v, search = freevia.choose(problem, acc, levels=levels)
+        q, v, search = freevia.choose(problem, acc, levels=levels,
+                                      deadline=start + time_limit)
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)

@@ -44,6 +44,7 @@ forms), ~100-150 us of descent. Quality against IPOPT:
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -88,12 +89,14 @@ def kinematic_bounds(problem: Problem) -> np.ndarray:
 
 
 def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
-           m: int = CANDIDATES) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+           m: int = CANDIDATES, deadline: float = math.inf
+           ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     """Waypoint positions and velocities (W, n), free components chosen under the
     acceleration bounds ``acc`` (2, K, n) of every segment (min, max), and facts
     about the search: levels, sweeps, free_velocities, free_positions, and with free
-    components stop_duration (s, stopping at every via with the start positions) and
-    duration (s, the result)."""
+    components stop_duration (s, stopping at every via with the start positions),
+    duration (s, the result) and late (the search stopped at ``deadline``, a
+    ``time.perf_counter()`` time, with the best states found by then)."""
     lim = problem.limits
     q = np.stack([w.q for w in problem.waypoints])
     v = np.stack([w.qd for w in problem.waypoints])
@@ -111,11 +114,11 @@ def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
                        lim.max_velocity))
     search = descend.Search(levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
                             np.array(RAISE), RAISE_FROM, second,
-                            np.array(LOWER if lower else (), dtype=float))
-    q, v, seg, sweeps, stop = descend.run_levels(q, v, free_q, free_v, bounds,
-                                                 np.ascontiguousarray(acc, dtype=float), search)
+                            np.array(LOWER if lower else (), dtype=float), float(deadline))
+    q, v, seg, sweeps, stop, late = descend.run_levels(
+        q, v, free_q, free_v, bounds, np.ascontiguousarray(acc, dtype=float), search)
     info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
-                duration=float(seg.sum()))
+                duration=float(seg.sum()), late=bool(late))
     return q, v, info
 
 

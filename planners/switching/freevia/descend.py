@@ -17,6 +17,8 @@ from typing import NamedTuple
 import numpy as np
 
 from planners.jit import njit
+from planners.switching.freevia import local
+from planners.switching.freevia.clock import now
 from planners.switching.freevia.grid import candidates, spans, states
 from planners.switching.freevia.search import (
     backward,
@@ -84,94 +86,14 @@ def _gauss_seidel(G: Graph, tau: np.ndarray, skip: int) -> None:
 
 
 @njit
-def _raise_one(G: Graph, tau: np.ndarray, factors: np.ndarray) -> None:
-    """For each k and factor: tau_k times the factor, every other tau
-    re-minimised (then all, once more); the best total is kept if shorter."""
-    best = tau.sum()
-    keep = tau.copy()
-    for k in range(tau.shape[0]):
-        for f in factors:
-            trial = keep.copy()
-            trial[k] *= f
-            _gauss_seidel(G, trial, k)
-            _gauss_seidel(G, trial, -1)
-            if trial.sum() < best:
-                best = trial.sum()
-                tau[:] = trial
-        keep[:] = tau
-
-
-@njit
-def _lower_one(G: Graph, tau: np.ndarray, factors: np.ndarray) -> None:
-    """For each k and factor: every other tau times the factor, tau_k
-    re-minimised first, then all (twice); the best total is kept if shorter
-    (the move to a shorter segment whose joints need both sides longer)."""
-    M, _, count, span = G
-    best = tau.sum()
-    keep = tau.copy()
-    for k in range(tau.shape[0]):
-        for f in factors:
-            trial = keep * f
-            trial[k] = keep[k]
-            Rf = forward(M, count, span, trial)
-            Rb = backward(M, count, span, trial)
-            trial[k] = min(trial[k], _least(G, k, Rf[k], Rb[k + 1], trial))
-            _gauss_seidel(G, trial, k)
-            _gauss_seidel(G, trial, -1)
-            if trial.sum() < best and _feasible(G, trial):
-                best = trial.sum()
-                tau[:] = trial
-        keep[:] = tau
-
-
-@njit
-def _collapse(G: Graph, tau: np.ndarray) -> None:
-    """For each segment k that every joint's edge spans beyond (each joint
-    ignores a via next to it): tau_k to 0 (two vias at one instant), its old
-    duration added to both neighbours (every edge over k keeps at least its
-    duration), every other tau re-minimised; the best total is kept if
-    shorter and feasible. Gauss–Seidel alone cannot get there: shrinking
-    tau_k needs both neighbours to grow at once."""
-    span = G[3]
-    K = tau.shape[0]
-    best = tau.sum()
-    keep = tau.copy()
-    for k in range(K):
-        if keep[k] == 0.0 or not _spanned(span, k):
-            continue
-        trial = keep.copy()
-        if k > 0:
-            trial[k - 1] += keep[k]
-        if k < K - 1:
-            trial[k + 1] += keep[k]
-        trial[k] = 0.0
-        if not _feasible(G, trial):
-            continue
-        _gauss_seidel(G, trial, k)
-        _gauss_seidel(G, trial, -1)
-        if trial.sum() <= best and _feasible(G, trial):  # a tie too: the next level gains
-            best = trial.sum()
-            tau[:] = trial
-        keep[:] = tau
-
-
-@njit
-def _spanned(span: np.ndarray, k: int) -> bool:
-    """Whether every joint's edge over segment k spans another segment too."""
-    for j in range(span.shape[2]):
-        if span[0, k, j] == k and span[1, k + 1, j] == k + 1:
-            return False
-    return True
-
-
-@njit
 def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
-            raise_by: np.ndarray, lower_by: np.ndarray) -> int:
+            raise_by: np.ndarray, lower_by: np.ndarray, deadline: float = np.inf) -> int:
     """Improve the feasible durations tau (K,) in place: per sweep, exact
     least tau_k forward, then pair exchanges backward and forward (stops when
-    a sweep gains less than 1e-12 relative); then :func:`_collapse`,
-    :func:`_raise_one` (factors raise_by) and :func:`_lower_one` (factors
-    lower_by; either empty: not made).
+    a sweep gains less than 1e-12 relative); then the local moves
+    (``freevia.local``: collapse, raise_one with factors raise_by, lower_one with
+    factors lower_by; either empty: not made), each linear in the segments.
+    Past ``deadline`` (perf_counter s) it stops between passes, tau feasible.
     Returns the sweeps run."""
     M, _, count, span = G
     K = tau.shape[0]
@@ -179,6 +101,8 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
     nxt, buf = np.zeros_like(Rf), np.zeros_like(Rf)
     done = 0
     for _ in range(sweeps):
+        if now() > deadline:
+            return done
         before = tau.sum()
         _gauss_seidel(G, tau, -1)
         Rf_all = forward(M, count, span, tau)  # valid below k while k decreases
@@ -195,11 +119,11 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
         done += 1
         if before - tau.sum() <= 1e-12 * before:
             break
-    _collapse(G, tau)
+    local.collapse(G, tau, deadline)
     if raise_by.shape[0]:
-        _raise_one(G, tau, raise_by)
+        local.raise_one(G, tau, raise_by, deadline)
     if lower_by.shape[0]:
-        _lower_one(G, tau, lower_by)
+        local.lower_one(G, tau, lower_by, deadline)
     return done
 
 
@@ -304,7 +228,7 @@ class Search(NamedTuple):
     levels, candidates per via and joint, grid half-widths per level, pair-exchange
     factors, Gauss–Seidel sweeps, RAISE factors and the first level using them,
     whether to descend from a second start on the first level, LOWER factors
-    (empty: no LOWER move)."""
+    (empty: no LOWER move), the deadline (perf_counter s; inf: none)."""
 
     levels: int
     candidates: int
@@ -315,36 +239,42 @@ class Search(NamedTuple):
     raise_from: int
     second_start: bool
     lower_by: np.ndarray
+    deadline: float = np.inf
 
 
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
                lim: np.ndarray, acc: np.ndarray, s: Search
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float]:
-    """(q, v, seg, sweeps run, stop duration): the waypoint states (W, n) after
-    ``s.levels`` levels from the given ones (free components already at a
-    start value), and their exact segment durations (K,) (s)."""
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float, bool]:
+    """(q, v, seg, sweeps run, stop duration, late): the waypoint states (W, n)
+    after ``s.levels`` levels from the given ones (free components already at a
+    start value), and their exact segment durations (K,) (s); late: the deadline
+    cut the search short (the states are the best found by then)."""
     q, v = q.copy(), v.copy()
     seg = segment_times(q, v, lim, acc)
     stop = seg.sum()
     total = 0
     for level in range(s.levels):
+        if now() > s.deadline:
+            return q, v, seg, total, stop, True
         X, V, count = candidates(q, v, free_q, free_v, lim, acc,
                                  s.widths[level % len(s.widths)], s.candidates)
         span = spans(count)
-        M, gapped = tables(X, V, count, span, lim, acc)
+        M, gapped, complete = tables(X, V, count, span, lim, acc, s.deadline)
+        if not complete:
+            return q, v, seg, total, stop, True
         G = (M, gapped, count, span)
         tau = seg.copy()
         raise_by = s.raise_by if level >= s.raise_from else s.raise_by[:0]
         lower = s.lower_by if level == s.levels - 1 else s.lower_by[:0]  # and the second start
-        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower)
+        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if s.second_start and level == 0 and _feasible(G, alt):
-            total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by)
+            total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline)
             if alt.sum() < tau.sum():
                 tau = alt
         q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim,
                                                   acc)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new
-    return q, v, seg, total, stop
+    return q, v, seg, total, stop, now() > s.deadline

@@ -31,6 +31,7 @@ import numpy as np
 
 from planners.jit import njit
 from planners.switching.box import time_gap
+from planners.switching.freevia.clock import now
 from planners.switching.synchronize import common_duration
 
 
@@ -65,14 +66,18 @@ def segment_times(q: np.ndarray, v: np.ndarray, lim: np.ndarray, acc: np.ndarray
 
 @njit
 def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
-           lim: np.ndarray, acc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(M, gapped): M (3, K, n, m, m) t_min, gap_lo, gap_hi of every candidate
-    edge (entries beyond ``count`` are not filled), gapped (K, n) whether
-    joint j's edge from waypoint s has a gap for some pair."""
+           lim: np.ndarray, acc: np.ndarray, deadline: float = np.inf
+           ) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(M, gapped, complete): M (3, K, n, m, m) t_min, gap_lo, gap_hi of every
+    candidate edge (entries beyond ``count`` are not filled), gapped (K, n)
+    whether joint j's edge from waypoint s has a gap for some pair; complete
+    False when the clock passed ``deadline`` (perf_counter s) first."""
     W, m, n = X.shape
     M = np.empty((3, W - 1, n, m, m))
     gapped = np.zeros((W - 1, n), dtype=np.bool_)
     for k in range(W - 1):
+        if k % 32 == 31 and now() > deadline:
+            return M, gapped, False
         for j in range(n):
             e = span[1, k + 1, j]
             amin, amax = edge_acc(acc, k, e, j)
@@ -83,7 +88,7 @@ def tables(X: np.ndarray, V: np.ndarray, count: np.ndarray, span: np.ndarray,
                                          amax)
                     M[0, k, j, a, b], M[1, k, j, a, b], M[2, k, j, a, b] = t, lo, hi
                     gapped[k, j] |= hi > lo
-    return M, gapped
+    return M, gapped, True
 
 
 @njit
