@@ -33,13 +33,32 @@ PARAMETERS = ("m", "mcx", "mcy", "mcz", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"
 _PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 
 
+def inertia_tensor(inertia: object, pointer: str = "/payload/inertia") -> np.ndarray:
+    """The 3x3 inertia tensor (kg·m²) of the documented forms: 3 principal moments
+    (xx, yy, zz), 6 values (xx, yy, zz, xy, yz, xz) or a 3x3 matrix. Any other shape
+    raises InvalidModel at ``pointer`` with the number of values given."""
+    values = np.asarray(inertia, dtype=float)
+    if values.shape == (3, 3):
+        return values
+    if values.shape == (3,):
+        return np.diag(values)
+    if values.shape == (6,):
+        xx, yy, zz, xy, yz, xz = values
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+    raise InvalidModel(f"inertia takes 3 values (principal moments), 6 (xx, yy, zz, xy, "
+                       f"yz, xz) or a 3x3 matrix, got shape {list(values.shape)}",
+                       pointer=pointer, field="inertia", shape=list(values.shape))
+
+
 def from_inertia(mass: float, com: object, inertia: object, name: str = "payload", *,
                  pointer: str = "/payload") -> Body:
     """A payload of ``mass`` (kg), centre of mass ``com`` (3,) in the last link's
-    frame (m) and inertia about its centre of mass (3,) or (3, 3) (kg·m²).
-    Raises InvalidModel at ``pointer``/<field> (the payload's place in the request)."""
+    frame (m) and inertia about its centre of mass (kg·m²: 3 principal moments, 6
+    values xx, yy, zz, xy, yz, xz, or 3x3: :func:`inertia_tensor`). Raises
+    InvalidModel at ``pointer``/<field> (the payload's place in the request)."""
+    tensor = inertia_tensor(inertia, f"{pointer}/inertia")
     try:
-        return Body(mass, np.asarray(com, float), np.asarray(inertia, float), name=name)
+        return Body(mass, np.asarray(com, float), tensor, name=name)
     except InvalidModel as exc:  # Body names its model place 'links/<name>/<field>'
         fld = exc.pointer.rsplit("/", 1)[-1]
         raise InvalidModel(exc.message.split(": ", 1)[-1], pointer=f"{pointer}/{fld}",

@@ -1,6 +1,6 @@
 """The ASGI application: ``create_app(settings)`` and the default ``app``.
 
-Middleware (outermost first): metrics (counts and latency per route
+Middleware (outermost first): request id (``X-Request-ID``), metrics (counts and latency per route
 template), API key (every route but /health when ``PHASEPLAN_API_KEY`` is
 set), body size limit (``PHASEPLAN_MAX_BODY_BYTES``, 413). /docs serves
 Swagger UI from the installed ``swagger-ui-bundle`` package, offline.
@@ -24,6 +24,7 @@ from service import docs, errors, examples, userarms
 from service.jobs import JobRunner
 from service.metrics import CONTENT_TYPE, Metrics
 from service.metrics import folder as metrics_folder
+from service.requestid import RequestIdMiddleware
 from service.retention import Sweeper
 from service.routes import (
     dynamics,
@@ -284,6 +285,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     docs.install(app)
     app.add_middleware(GuardMiddleware, settings=settings)
     app.add_middleware(MetricsMiddleware, metrics=metrics)
+    app.add_middleware(RequestIdMiddleware)  # outermost: every answer has X-Request-ID
     return app
 
 

@@ -6,6 +6,10 @@ found, unauthorized, body too large) all leave through :func:`problem`, so
 every error answer has ``type``, ``title``, ``status``, ``detail``, a stable
 ``code`` and ``errors: [{pointer, detail}]``. The codes are listed in
 ``CODES`` (and in docs/service.md); they never change meaning.
+
+A 5xx answer never carries an internal message (no exception text, no type name):
+it is logged with the request's id (``service.requestid``), and its body carries
+the same id as ``request_id``, so the log line that explains it can be found.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from dynamics.errors import PhaseplanError
+from service import requestid
 from service.codec import jsonable
 
 log = logging.getLogger("phaseplan.service")
@@ -82,6 +87,23 @@ def problem(code: str, detail: str, errors: Iterable[Mapping[str, Any]] = (),
                         headers=dict(headers or {}))
 
 
+def server_error(body: dict[str, Any], request_id: str, context: str) -> dict[str, Any]:
+    """``body`` with ``request_id`` if it is a 5xx answer, which is logged with the id
+    (``context``: what failed, e.g. the route or the job). Other bodies unchanged."""
+    if int(body.get("status", 0)) >= 500:
+        body["request_id"] = request_id
+        log.error("%s answered %s %s (request_id=%s): %s", context, body["status"],
+                  body.get("code"), request_id, body.get("detail"))
+    return body
+
+
+def internal_error(request_id: str, what: str = "the service") -> dict[str, Any]:
+    """The 500 body of an unexpected failure: no internal message, the request id
+    (the caller logs the exception with the same id)."""
+    return problem_body("internal_error", f"{what} failed unexpectedly; quote request id "
+                        f"{request_id} when reporting it", request_id=request_id)
+
+
 def library_problem(exc: PhaseplanError) -> dict[str, Any]:
     """problem+json body for a library error (also used for failed jobs)."""
     code = exc.code if exc.code in CODES else "phaseplan_error"
@@ -123,29 +145,48 @@ def _on_validation(_: Request, exc: Exception) -> JSONResponse:
     return problem("validation_error", detail, items)
 
 
-def _on_library(_: Request, exc: Exception) -> JSONResponse:
+def _answer(request: Request, body: dict[str, Any],
+            headers: Mapping[str, str] | None = None) -> JSONResponse:
+    """The problem response; a 5xx one logged with the request id and showing it."""
+    rid = requestid.of_scope(request.scope)
+    body = server_error(body, rid, f"{request.method} {request.url.path}")
+    return JSONResponse(body, status_code=body["status"], media_type=MEDIA_TYPE,
+                        headers=dict(headers or {}))
+
+
+def _on_library(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, PhaseplanError)
-    body = library_problem(exc)
-    return JSONResponse(body, status_code=body["status"], media_type=MEDIA_TYPE)
+    return _answer(request, library_problem(exc))
 
 
-def _on_service(_: Request, exc: Exception) -> JSONResponse:
+def _on_service(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, ServiceError)
-    return problem(exc.code, exc.detail, [{"pointer": exc.pointer, "detail": exc.detail}],
-                   headers=exc.headers, values=exc.values)
+    return _answer(request, problem_body(exc.code, exc.detail, [
+        {"pointer": exc.pointer, "detail": exc.detail}], values=exc.values), exc.headers)
 
 
-def _on_http(_: Request, exc: Exception) -> JSONResponse:
+#: HTTP errors raised by the framework (routing, methods), by status.
+_HTTP_CODES = {404: "not_found", 405: "method_not_allowed", 401: "unauthorized",
+               413: "body_too_large", 400: "malformed_json"}
+
+
+def _on_http(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, StarletteHTTPException)
-    code = {404: "not_found", 405: "method_not_allowed", 401: "unauthorized",
-            413: "body_too_large", 400: "malformed_json"}.get(exc.status_code, "internal_error")
-    return problem(code, str(exc.detail), status=exc.status_code,
-                   headers=getattr(exc, "headers", None))
+    code = _HTTP_CODES.get(exc.status_code)
+    if code is None:  # a framework 5xx or an unexpected status: nothing internal shown
+        log.error("HTTP %s from the framework: %s", exc.status_code, exc.detail)
+        return _answer(request, internal_error(requestid.of_scope(request.scope)))
+    return _answer(request, problem_body(code, str(exc.detail), status=exc.status_code),
+                   getattr(exc, "headers", None))
 
 
-def _on_unexpected(_: Request, exc: Exception) -> JSONResponse:
-    log.exception("unexpected error", exc_info=exc)
-    return problem("internal_error", f"{type(exc).__name__}: the service failed unexpectedly")
+def _on_unexpected(request: Request, exc: Exception) -> JSONResponse:
+    rid = requestid.of_scope(request.scope)
+    log.error("unexpected error in %s %s (request_id=%s)", request.method, request.url.path,
+              rid, exc_info=exc)
+    body = internal_error(rid)  # logged above, with the traceback
+    return JSONResponse(body, status_code=500, media_type=MEDIA_TYPE,
+                        headers={requestid.HEADER: rid})
 
 
 def install(app: FastAPI) -> None:

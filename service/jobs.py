@@ -22,7 +22,7 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
-from service.errors import ServiceError, problem_body
+from service.errors import ServiceError, problem_body, server_error
 from service.settings import Settings
 from service.slots import Slot, alive
 from service.store import Store, StoredRobot
@@ -56,8 +56,8 @@ class JobRunner:
         for job_id, owner in self.store.running_owners().items():
             if owner is not None and owner != os.getpid() and alive(owner):
                 continue  # another service process (uvicorn --workers N) is running it
-            self.store.update_job(job_id, "failed", error=problem_body(
-                "internal_error", INTERRUPTED, reason="interrupted"), only_if=("running",))
+            self.store.update_job(job_id, "failed", error=self._error(job_id, problem_body(
+                "internal_error", INTERRUPTED, reason="interrupted")), only_if=("running",))
         for slot in self.slots:
             if self.settings.start_workers:
                 slot.start()
@@ -153,8 +153,8 @@ class JobRunner:
                 self._run(slot, job_id)
             except Exception:
                 log.exception("job %s failed in the runner", job_id)
-                self.store.update_job(job_id, "failed", error=problem_body(
-                    "internal_error", "the job runner failed"), only_if=("running",))
+                self.store.update_job(job_id, "failed", error=self._error(job_id, problem_body(
+                    "internal_error", "the job runner failed")), only_if=("running",))
             finally:
                 with self._lock:
                     self.running.pop(job_id, None)
@@ -191,11 +191,17 @@ class JobRunner:
             self.on_solves(outcome.get("solves", []))
             self.store.update_job(job_id, "succeeded", plan_id=job_id, only_if=("running",))
         elif kind == "done":
-            self.store.update_job(job_id, "failed", error=outcome["error"], only_if=("running",))
+            self.store.update_job(job_id, "failed", error=self._error(job_id, outcome["error"]),
+                                  only_if=("running",))
         elif kind == "timeout":
-            self.store.update_job(job_id, "failed", error=problem_body(
+            self.store.update_job(job_id, "failed", error=self._error(job_id, problem_body(
                 "solver_timeout", f"the job ran past the hard limit of "
-                f"{self.settings.solve_time_limit} s and was killed"), only_if=("running",))
+                f"{self.settings.solve_time_limit} s and was killed")), only_if=("running",))
         elif kind == "crashed":
-            self.store.update_job(job_id, "failed", error=problem_body(
-                "internal_error", "the worker process died"), only_if=("running",))
+            self.store.update_job(job_id, "failed", error=self._error(job_id, problem_body(
+                "internal_error", "the worker process died")), only_if=("running",))
+
+    @staticmethod
+    def _error(job_id: str, body: dict[str, Any]) -> dict[str, Any]:
+        """A failed job's 5xx problem, logged with the job id as its request id."""
+        return server_error(body, body.get("request_id") or job_id, f"job {job_id}")

@@ -15,7 +15,7 @@ from dynamics.model import Arm
 from planners import pipeline
 from planners.problem import PlanOptions, Problem
 from service import codec, convert, typicals, userarms
-from service.errors import library_problem, problem_body
+from service.errors import internal_error, library_problem, problem_body
 from service.schemas import PlanRequest
 from service.store import StoredRobot, new_id
 
@@ -25,14 +25,16 @@ log = logging.getLogger("phaseplan.worker")
 def run_request(request: PlanRequest | dict[str, Any],
                 robot_def: StoredRobot | None = None, plan_id: str | None = None,
                 problem: tuple[Problem, PlanOptions] | None = None,
-                arm: Arm | None = None) -> dict[str, Any]:
+                arm: Arm | None = None, request_id: str | None = None) -> dict[str, Any]:
     """Solve ``request`` (a validated PlanRequest, or its JSON dict as stored for a
     job); never raises. Returns ``{"status": "ok", "response", "solves": [(method,
     status, seconds)]}`` or ``{"status": "error", "error": problem}``. The robot:
     ``arm``, else the stored row ``robot_def`` (a user robot), else the built-in
     the request names. ``problem``: ``convert.problem`` of this request on that
     arm, if the caller has built it. The response records the robot's content
-    hash (``robot_hash``; the robot as stored, without a request's payload)."""
+    hash (``robot_hash``; the robot as stored, without a request's payload). An
+    unexpected failure is logged with ``request_id`` (default: the plan id) and
+    answered as a 500 showing only that id."""
     try:
         body = request if isinstance(request, PlanRequest) else PlanRequest.model_validate(
             request)
@@ -51,10 +53,10 @@ def run_request(request: PlanRequest | dict[str, Any],
                 "typical": typicals.for_request(prob.arm, body.options.typical, response)}
     except PhaseplanError as exc:
         return {"status": "error", "error": library_problem(exc)}
-    except Exception as exc:
-        log.exception("request failed")
-        return {"status": "error",
-                "error": problem_body("internal_error", f"{type(exc).__name__}: {exc}")}
+    except Exception:
+        rid = request_id or plan_id or new_id()
+        log.exception("plan request failed (request_id=%s)", rid)
+        return {"status": "error", "error": internal_error(rid, "planning")}
 
 
 def batch_item(line_no: int, text: str,

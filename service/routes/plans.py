@@ -23,7 +23,7 @@ from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.model import Arm
 from planners import methods as plan_methods
 from planners.problem import PlanOptions, Problem
-from service import convert
+from service import convert, requestid
 from service.errors import ServiceError
 from service.routes.common import arm as arm_named
 from service.routes.common import not_found, problems, state
@@ -55,7 +55,8 @@ def _solve_switching(st: Any, request: Request, body: PlanRequest,
         raise ServiceError("busy", "too many plans are being solved",
                            headers={"Retry-After": str(st.settings.retry_after)})
     try:
-        outcome = run_request(body, None, problem=prob, arm=arm)
+        outcome = run_request(body, None, problem=prob, arm=arm,
+                              request_id=requestid.of_scope(request.scope))
     finally:
         st.sync_slots.release()
     return _finish(st, req, outcome)

@@ -1,0 +1,156 @@
+"""Issue 17: the service under hostile input. Each numbered finding of the issue is a
+regression test here with its reproducer input (in-process app, no job workers;
+the job-worker findings are in tests/test_hostile_jobs.py)."""
+
+from __future__ import annotations
+
+import logging
+import warnings
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import pytest
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    from fastapi.testclient import TestClient
+
+from dynamics import payload, robots
+from dynamics.errors import InvalidModel
+from service.app import create_app
+from service.routes import kinematics
+from service.settings import Settings
+from tests import service_cases as cases
+
+PROBLEM = "application/problem+json"
+Q = [0.0, 0.8, -1.6, 0.0, 0.6, 0.0]
+QD = [0.5, -0.3, 0.2, 1.0, -0.7, 0.9]
+QDD = [1.0, 2.0, -1.0, 3.0, -2.0, 4.0]
+
+
+@pytest.fixture(scope="module")
+def api(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    db = tmp_path_factory.mktemp("hostile") / "db.sqlite3"
+    app = create_app(Settings(db_path=db, start_workers=False))
+    with TestClient(app, raise_server_exceptions=False) as c:
+        yield c
+
+
+def _dyn(inertia: list[float], **extra: Any) -> dict[str, Any]:
+    return {"robot": "puma560", "q": Q, "qd": QD, "qdd": QDD,
+            "payload": {"mass": 1.5, "com": [0.0, 0.0, 0.05], "inertia": inertia, **extra}}
+
+
+# ---- finding 3: payload inertia forms -------------------------------------------------------
+
+def test_six_value_inertia_is_the_symmetric_tensor(api: TestClient) -> None:
+    """(xx, yy, zz, xy, yz, xz) means the tensor with those entries: the torques equal
+    those of the same payload given as the 3x3 matrix through the library (was 500,
+    'cannot reshape array of size 6 into shape (3,3)')."""
+    six = [0.02, 0.03, 0.04, 0.001, -0.002, 0.003]
+    r = api.post("/dynamics/inverse", json=_dyn(six))
+    assert r.status_code == 200, r.text
+    tensor = np.array([[0.02, 0.001, 0.003], [0.001, 0.03, -0.002], [0.003, -0.002, 0.04]])
+    body = payload.from_inertia(1.5, [0.0, 0.0, 0.05], tensor)
+    arm = robots.get("puma560").with_payload(body)
+    from dynamics import recurrence
+    want = recurrence.torques(arm, np.array(Q), np.array(QD), np.array(QDD))
+    assert np.allclose(r.json()["tau"], want, rtol=1e-12, atol=1e-12)
+    # and it is not the principal-moments reading of the first three values
+    diag = robots.get("puma560").with_payload(payload.from_inertia(
+        1.5, [0.0, 0.0, 0.05], [0.02, 0.03, 0.04]))
+    other = recurrence.torques(diag, np.array(Q), np.array(QD), np.array(QDD))
+    assert not np.allclose(want, other, rtol=1e-9, atol=1e-9)
+
+
+def test_six_value_inertia_in_a_plan(api: TestClient) -> None:
+    req = cases.switching(payload={"mass": 1.0, "inertia": [0.02, 0.03, 0.04, 0, 0, 0]},
+                          dynamics=True)
+    r = api.post("/plans", json=req)
+    assert r.status_code == 201, r.text
+    assert r.json()["plans"]["switching"]["status"] == "ok"
+    pid = r.json()["id"]
+    assert api.get(f"/plans/{pid}/trajectory").status_code == 200  # τ with the payload
+
+
+@pytest.mark.parametrize("n", [1, 2, 4, 5, 7, 9])
+def test_other_inertia_lengths_are_422_at_the_field(api: TestClient, n: int) -> None:
+    r = api.post("/dynamics/inverse", json=_dyn([0.01] * n))
+    assert r.status_code == 422 and r.headers["content-type"].startswith(PROBLEM)
+    doc = r.json()
+    assert doc["code"] == "validation_error"
+    assert {e["pointer"] for e in doc["errors"]} == {"/payload/inertia"}
+    r = api.post("/plans", json=cases.switching(payload={"mass": 1.0, "inertia": [0.01] * n}))
+    assert r.status_code == 422
+    assert {e["pointer"] for e in r.json()["errors"]} == {"/options/payload/inertia"}
+
+
+def test_library_inertia_shapes() -> None:
+    """The library takes the same three forms; any other is InvalidModel at the field."""
+    t = payload.inertia_tensor([1.0, 2.0, 3.0, 0.1, 0.2, 0.3])
+    assert t.tolist() == [[1.0, 0.1, 0.3], [0.1, 2.0, 0.2], [0.3, 0.2, 3.0]]
+    assert payload.inertia_tensor([1.0, 2.0, 3.0]).tolist() == np.diag([1.0, 2.0, 3.0]).tolist()
+    with pytest.raises(InvalidModel) as exc:
+        payload.from_inertia(1.0, [0, 0, 0], [0.1] * 5, pointer="/options/payload")
+    assert exc.value.pointer == "/options/payload/inertia"
+    assert exc.value.values["shape"] == [5]
+
+
+# ---- 5xx: no internal message, a request id in the body and the log ---------------------------
+
+def test_unexpected_error_shows_only_a_request_id(api: TestClient, monkeypatch: Any,
+                                                  caplog: pytest.LogCaptureFixture) -> None:
+    def broken(*_: Any, **__: Any) -> Any:
+        raise ValueError("cannot reshape array of size 6 into shape (3,3)")
+
+    monkeypatch.setattr(kinematics, "hand_state", broken)
+    with caplog.at_level(logging.ERROR, logger="phaseplan.service"):
+        r = api.post("/kinematics/forward", json={"robot": "puma560", "q": Q})
+    assert r.status_code == 500 and r.headers["content-type"].startswith(PROBLEM)
+    doc = r.json()
+    assert doc["code"] == "internal_error"
+    rid = doc["request_id"]
+    assert r.headers["x-request-id"] == rid and rid in doc["detail"]
+    assert "reshape" not in r.text and "ValueError" not in r.text
+    logged = [rec for rec in caplog.records if rid in rec.getMessage()]
+    assert logged and logged[0].exc_info is not None  # the traceback is in the log
+
+
+def test_client_request_id_is_kept(api: TestClient, monkeypatch: Any) -> None:
+    r = api.get("/health", headers={"X-Request-ID": "abc-123"})
+    assert r.headers["x-request-id"] == "abc-123"
+    r = api.get("/health", headers={"X-Request-ID": "bad id\twith spaces"})
+    assert len(r.headers["x-request-id"]) == 32
+
+
+def test_planning_failure_is_500_with_request_id(api: TestClient, monkeypatch: Any) -> None:
+    """An unexpected exception inside planning (sync path) answers no internal text."""
+    from planners import pipeline
+
+    def broken(*_: Any, **__: Any) -> Any:
+        raise ZeroDivisionError("float division by zero in secret_module")
+
+    monkeypatch.setattr(pipeline, "run", broken)
+    r = api.post("/plans", json=cases.switching())
+    assert r.status_code == 500
+    doc = r.json()
+    assert "secret_module" not in r.text and "ZeroDivisionError" not in r.text
+    assert doc["request_id"] == r.headers["x-request-id"]
+
+
+def test_busy_503_carries_request_id(api: TestClient) -> None:
+    slots = api.app.state.sync_slots  # type: ignore[attr-defined]
+    settings = api.app.state.settings  # type: ignore[attr-defined]
+    old = settings.sync_wait
+    taken = [slots.acquire(timeout=1) for _ in range(settings.sync_solves)]
+    settings.sync_wait = 0.0
+    try:
+        r = api.post("/plans", json=cases.switching())
+    finally:
+        settings.sync_wait = old
+        for t in taken:
+            if t:
+                slots.release()
+    assert r.status_code == 503 and r.json()["code"] == "busy"
+    assert r.json()["request_id"] == r.headers["x-request-id"]
