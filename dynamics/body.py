@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dynamics import ranges
 from dynamics.errors import InvalidModel
 from dynamics.joint import finite
 
@@ -42,6 +43,10 @@ class Body:
         if mass < 0:
             raise InvalidModel(f"{where}: mass must be >= 0, got {mass}",
                                pointer=f"{where}/mass", field="mass", value=mass)
+        for fld, value, largest, unit in (("mass", mass, ranges.MASS, "kg"),
+                                          ("com", com, ranges.LENGTH, "m"),
+                                          ("inertia", inertia, ranges.INERTIA, "kg·m²")):
+            ranges.within(value, largest, f"{where}/{fld}", f"{where}: {fld}", unit)
         if not np.allclose(inertia, inertia.T, atol=1e-12):
             raise InvalidModel(f"{where}: inertia must be symmetric",
                                pointer=f"{where}/inertia", field="inertia", value=inertia.tolist())

@@ -30,6 +30,7 @@ from typing import Literal
 
 import numpy as np
 
+from dynamics import ranges
 from dynamics.errors import InvalidModel
 
 JointKind = Literal["revolute", "prismatic"]
@@ -86,6 +87,9 @@ class JointLimits:
                 "effort": self.effort_known}
 
     def validate(self, where: str) -> None:
+        """Positions ordered and within ``dynamics.ranges.POSITION``; velocity,
+        acceleration and effort positive, finite and within their plausible
+        magnitudes; raises InvalidModel at ``where/<field>`` with the value."""
         for fld in ("min_position", "max_position", "max_velocity", "max_acceleration",
                     "max_effort"):
             value = getattr(self, fld)
@@ -95,11 +99,18 @@ class JointLimits:
             raise InvalidModel(f"{where}: min_position {self.min_position} > max_position "
                                f"{self.max_position}", pointer=f"{where}/min_position",
                                min_position=self.min_position, max_position=self.max_position)
-        for fld in ("max_velocity", "max_acceleration", "max_effort"):
+        for fld in ("min_position", "max_position"):
+            ranges.within(getattr(self, fld), ranges.POSITION, f"{where}/{fld}",
+                          f"{where}: {fld}", "rad or m")
+        for fld, kind, unit in (("max_velocity", "velocity", "rad/s or m/s"),
+                                ("max_acceleration", "acceleration", "rad/s² or m/s²"),
+                                ("max_effort", "effort", "N·m or N")):
             value = getattr(self, fld)
             if not (value > 0 and np.isfinite(value)):
                 raise InvalidModel(f"{where}: {fld} must be positive and finite, got {value}",
                                    pointer=f"{where}/{fld}", field=fld, value=value)
+            ranges.between(value, ranges.LIMITS[kind], f"{where}/{fld}", f"{where}: {fld}",
+                           unit)
 
 
 @dataclass(frozen=True)

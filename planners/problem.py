@@ -52,6 +52,16 @@ class Limits:
 
 
 LIMIT_KEYS = tuple(f.name for f in fields(Limits))
+#: Physically plausible magnitudes of a plan's limits, (least, largest) per kind, SI
+#: (rad or m; rad/s or m/s; rad/s² or m/s²; N·m or N): a request's limit outside them,
+#: or a limit in force (the robot's, scaled) below the least, is refused (HTTP 422 at
+#: the field; the HTTP schema reads these). No real arm is outside them; inside them
+#: every plan's durations and states are far from the edges of float.
+LIMIT_RANGES: dict[str, tuple[float, float]] = {
+    "position": (0.0, 1e3), "velocity": (1e-3, 1e3), "acceleration": (1e-3, 1e6),
+    "effort": (1e-3, 1e6)}
+#: The least velocity, acceleration and effort scaling (a share of the robot's limits).
+MIN_SCALING = 1e-3
 #: The kind of each request limit, as ``JointLimits.hard()`` names them (which kinds
 #: are the hardware's, per joint, is the arm's to say).
 LIMIT_KIND = {"min_position": "position", "max_position": "position",
@@ -167,15 +177,15 @@ class PlanOptions:
     allowed_planning_time: float = field(default=10.0, metadata=_meta(
         "s, per method", gt=0, le=600))
     velocity_scaling: float = field(default=1.0, metadata=_meta(
-        "share of the velocity limits to use", gt=0, le=1))
+        "share of the velocity limits to use", ge=MIN_SCALING, le=1))
     acceleration_scaling: float = field(default=1.0, metadata=_meta(
-        "share of the acceleration limits to use", gt=0, le=1))
+        "share of the acceleration limits to use", ge=MIN_SCALING, le=1))
     torque_limits: bool = field(default=False, metadata=_meta(
         "keep |tau| <= effort_scaling x max_effort at every instant, in every method "
         "that can"))
     effort_scaling: float = field(default=1.0, metadata=_meta(
         "share of max_effort a torque-limited plan may use (the rest is left to the "
-        "servo's feedback)", gt=0, le=1))
+        "servo's feedback)", ge=MIN_SCALING, le=1))
     payload: Payload | None = field(default=None, metadata=_meta(
         "a rigid payload held by the hand"))
     topp_path: Literal["linear", "spline"] = field(default="linear", metadata=_meta(

@@ -11,9 +11,20 @@ from __future__ import annotations
 import dataclasses
 from typing import Annotated, Any, Literal
 
-from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, model_validator
+from pydantic import (
+    AfterValidator,
+    AllowInfNan,
+    BaseModel,
+    ConfigDict,
+    Field,
+    Strict,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
 
+from dynamics import ranges
 from planners import methods as plan_methods
+from planners.problem import LIMIT_KIND, LIMIT_RANGES
 from planners.problem import PlanOptions as LibraryPlanOptions
 
 MAX_DOF = 12
@@ -26,8 +37,49 @@ Bool = Annotated[bool, Strict()]
 RobotName = Annotated[str, Field(min_length=1, max_length=64,
                                  pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")]
 JointVector = Annotated[list[Finite], Field(min_length=1, max_length=MAX_DOF)]
-FreeVector = Annotated[list[Finite | None], Field(min_length=1, max_length=MAX_DOF)]
 Vec3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
+
+
+#: Kinematic inputs within physically plausible magnitudes (``dynamics.ranges``: nothing
+#: near the edge of float reaches the kinematics or the dynamics): joint positions (rad
+#: or m), velocities, accelerations, hand positions (m) and angles (rad), payload numbers.
+Position = Annotated[float, Strict(), AllowInfNan(False),
+                     Field(ge=-ranges.POSITION, le=ranges.POSITION)]
+Velocity = Annotated[float, Strict(), AllowInfNan(False),
+                     Field(ge=-ranges.VELOCITY[1], le=ranges.VELOCITY[1])]
+Acceleration = Annotated[float, Strict(), AllowInfNan(False),
+                         Field(ge=-ranges.ACCELERATION[1], le=ranges.ACCELERATION[1])]
+Angle = Annotated[float, Strict(), AllowInfNan(False), Field(ge=-ranges.ANGLE, le=ranges.ANGLE)]
+Length = Annotated[float, Strict(), AllowInfNan(False),
+                   Field(ge=-ranges.LENGTH, le=ranges.LENGTH)]
+InertiaEntry = Annotated[float, Strict(), AllowInfNan(False),
+                         Field(ge=-ranges.INERTIA, le=ranges.INERTIA)]
+Positions = Annotated[list[Position], Field(min_length=1, max_length=MAX_DOF)]
+Velocities = Annotated[list[Velocity], Field(min_length=1, max_length=MAX_DOF)]
+Accelerations = Annotated[list[Acceleration], Field(min_length=1, max_length=MAX_DOF)]
+FreeVector = Annotated[list[Position | None], Field(min_length=1, max_length=MAX_DOF)]
+FreeVelocities = Annotated[list[Velocity | None], Field(min_length=1, max_length=MAX_DOF)]
+Point3 = Annotated[list[Position], Field(min_length=3, max_length=3)]
+Angles3 = Annotated[list[Angle], Field(min_length=3, max_length=3)]
+
+
+def _limit_vector(key: str) -> Any:
+    """A request limit (per joint): 0 or a magnitude within
+    ``planners.problem.LIMIT_RANGES`` (the sign and 0 are the library's to refuse,
+    naming the joint)."""
+    lo, hi = LIMIT_RANGES[LIMIT_KIND[key]]
+
+    def plausible(value: float) -> float:
+        if value != 0 and not lo <= abs(value) <= hi:
+            raise PydanticCustomError(
+                "limit_magnitude", "{key} {value} is outside the plausible magnitudes "
+                "[{lo}, {hi}] (SI)", {"key": key, "value": value, "lo": lo, "hi": hi})
+        return value
+
+    return Annotated[list[Annotated[Finite, AfterValidator(plausible)]], Field(
+        min_length=1, max_length=MAX_DOF,
+        description=f"per joint, SI; magnitudes within [{lo:g}, {hi:g}] (or 0, refused "
+                    "by the planner)")]
 Matrix = list[list[float]]
 #: The planning methods' names, from the library's registry.
 Method = Literal[plan_methods.NAMES]  # type: ignore[valid-type]
@@ -44,8 +96,8 @@ class Strict_(BaseModel):
 
 class ForwardRequest(Strict_):
     robot: RobotName
-    q: JointVector
-    qd: JointVector | None = None
+    q: Positions
+    qd: Velocities | None = None
 
 
 class Hand(BaseModel):
@@ -62,14 +114,14 @@ class ForwardResponse(BaseModel):
 
 
 class HandPose(Strict_):
-    position: Vec3
-    angles: Vec3 = Field(description="(phi, theta, psi) rad, R = Rz(psi) Ry(theta) Rx(phi)")
+    position: Point3
+    angles: Angles3 = Field(description="(phi, theta, psi) rad, R = Rz(psi) Ry(theta) Rx(phi)")
 
 
 class InverseRequest(Strict_):
     robot: RobotName
     hand: HandPose
-    near: JointVector | None = None
+    near: Positions | None = None
 
 
 class InverseResponse(BaseModel):
@@ -80,17 +132,19 @@ class Payload(Strict_):
     """A rigid payload in the last link frame: mass kg, com m, inertia about
     the com kg·m² (3 principal moments, or 6 = xx, yy, zz, xy, yz, xz)."""
 
-    mass: Finite = Field(ge=0, le=1e4)
-    com: Vec3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    inertia: Vec3 | Annotated[list[Finite], Field(min_length=6, max_length=6)] = Field(
+    mass: Finite = Field(ge=0, le=ranges.MASS)
+    com: Annotated[list[Length], Field(min_length=3, max_length=3)] = Field(
         default_factory=lambda: [0.0, 0.0, 0.0])
+    inertia: (Annotated[list[InertiaEntry], Field(min_length=3, max_length=3)]
+              | Annotated[list[InertiaEntry], Field(min_length=6, max_length=6)]
+              ) = Field(default_factory=lambda: [0.0, 0.0, 0.0])
 
 
 class InverseDynamicsRequest(Strict_):
     robot: RobotName
-    q: JointVector
-    qd: JointVector
-    qdd: JointVector
+    q: Positions
+    qd: Velocities
+    qdd: Accelerations
     method: DynMethod = "recurrence"
     payload: Payload | None = None
 
@@ -119,10 +173,10 @@ class WaypointIn(Strict_):
     to (default: the previous waypoint's)."""
 
     q: FreeVector | None = None
-    qd: FreeVector | None = None
+    qd: FreeVelocities | None = None
     hand: HandPose | None = None
     branch: BranchIn | None = None
-    near: JointVector | None = None
+    near: Positions | None = None
 
     @model_validator(mode="after")
     def _one_kind(self) -> WaypointIn:
@@ -132,13 +186,16 @@ class WaypointIn(Strict_):
 
 
 class LimitsIn(Strict_):
-    min_position: JointVector | None = None
-    max_position: JointVector | None = None
-    min_velocity: JointVector | None = None
-    max_velocity: JointVector | None = None
-    min_acceleration: JointVector | None = None
-    max_acceleration: JointVector | None = None
-    max_effort: JointVector | None = None
+    """Limits tightening the robot's (per joint, SI); magnitudes within
+    ``planners.problem.LIMIT_RANGES``."""
+
+    min_position: _limit_vector("min_position") | None = None  # type: ignore[valid-type]
+    max_position: _limit_vector("max_position") | None = None  # type: ignore[valid-type]
+    min_velocity: _limit_vector("min_velocity") | None = None  # type: ignore[valid-type]
+    max_velocity: _limit_vector("max_velocity") | None = None  # type: ignore[valid-type]
+    min_acceleration: _limit_vector("min_acceleration") | None = None  # type: ignore[valid-type]
+    max_acceleration: _limit_vector("max_acceleration") | None = None  # type: ignore[valid-type]
+    max_effort: _limit_vector("max_effort") | None = None  # type: ignore[valid-type]
 
 
 _OPTION_FIELDS = {f.name: f for f in dataclasses.fields(LibraryPlanOptions)}

@@ -73,9 +73,9 @@ CASES: dict[str, tuple[dict[str, Any], int, str, str, str]] = {
     "infinite_velocity": ({"urdf": lim('lower="-1" upper="1" velocity="INF" effort="10"')},
                           422, "invalid_model", "/urdf/joints/j1/limit/velocity", "finite"),
     "negative_velocity": ({"urdf": lim('lower="-1" upper="1" velocity="-2" effort="10"')}, 422,
-                          "invalid_model", "/urdf/joints/j1/limit", "max_velocity"),
+                          "invalid_model", "/urdf/joints/j1/limit/velocity", "max_velocity"),
     "negative_effort": ({"urdf": lim('lower="-1" upper="1" velocity="2" effort="-10"')}, 422,
-                        "invalid_model", "/urdf/joints/j1/limit", "max_effort"),
+                        "invalid_model", "/urdf/joints/j1/limit/effort", "max_effort"),
     "min_above_max": ({"urdf": lim('lower="1" upper="-1" velocity="2" effort="10"')}, 422,
                       "invalid_model", "/urdf/joints/j1/limit", "min_position 1.0 > "
                       "max_position -1.0"),

@@ -14,12 +14,16 @@ import defusedxml.ElementTree as SafeET
 import numpy as np
 from defusedxml import DefusedXmlException
 
+from dynamics import ranges
 from dynamics.errors import InvalidModel
 from dynamics.model import Body, JointLimits
 
 MOVING = ("revolute", "continuous", "prismatic")
 KINDS = (*MOVING, "fixed")
 PTR = "/urdf"
+#: JointLimits fields -> the <limit> attributes they come from.
+URDF_ATTRIBUTE = {"min_position": "lower", "max_position": "upper", "max_velocity": "velocity",
+                  "max_effort": "effort"}
 CONTINUOUS_BOX = 2 * np.pi  # rad: the finite position box of a continuous joint (soft)
 
 
@@ -50,8 +54,14 @@ def floats(text: str | None, count: int, where: str, default: str) -> np.ndarray
 def origin(elem: Element | None, where: str) -> np.ndarray:
     t = np.eye(4)
     if elem is not None:
-        t[:3, :3] = rpy_matrix(floats(elem.get("rpy"), 3, f"{where}/origin/rpy", "0 0 0"))
-        t[:3, 3] = floats(elem.get("xyz"), 3, f"{where}/origin/xyz", "0 0 0")
+        rpy = floats(elem.get("rpy"), 3, f"{where}/origin/rpy", "0 0 0")
+        xyz = floats(elem.get("xyz"), 3, f"{where}/origin/xyz", "0 0 0")
+        ranges.within(rpy, ranges.ANGLE, f"{PTR}{where}/origin/rpy", f"{where}: origin rpy",
+                      "rad")
+        ranges.within(xyz, ranges.LENGTH, f"{PTR}{where}/origin/xyz", f"{where}: origin xyz",
+                      "m")
+        t[:3, :3] = rpy_matrix(rpy)
+        t[:3, 3] = xyz
     return t
 
 
@@ -219,8 +229,10 @@ def limits(j: Element, name: str, accel: float) -> JointLimits:
     limits = JointLimits(lo, hi, vel, accel, eff, continuous=kind == "continuous")
     try:
         limits.validate(f"joints/{name}")
-    except InvalidModel as exc:
-        raise bad(f"joint {name!r}: {exc.message}", where, **exc.values) from None
+    except InvalidModel as exc:  # at the URDF attribute when there is one
+        sub = URDF_ATTRIBUTE.get(str(exc.values.get("field")), "")
+        raise bad(f"joint {name!r}: {exc.message.split(': ', 1)[-1]}",
+                  f"{where}/{sub}" if sub else where, **exc.values) from None
     return limits
 
 

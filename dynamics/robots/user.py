@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from dynamics import ranges
 from dynamics.errors import InvalidModel
 from dynamics.ik_closed import wrist_point
 from dynamics.model import Arm, JointLimits
@@ -53,6 +54,9 @@ SCALARS = ("a", "d", "alpha", "theta", "mass", "min_position", "max_position", "
            "max_acceleration", "max_effort")
 KEYS = frozenset((*SCALARS, "type", "com", "inertia", "name"))
 MAX_LINKS = 32
+#: The row's geometry and its plausible magnitudes (``dynamics.ranges``).
+GEOMETRY = {"a": (ranges.LENGTH, "m"), "d": (ranges.LENGTH, "m"),
+            "alpha": (ranges.ANGLE, "rad"), "theta": (ranges.ANGLE, "rad")}
 
 
 def _number(value: object, ptr: str, fld: str) -> float:
@@ -89,6 +93,8 @@ def _row(raw: object, i: int, prefix: str) -> DHLink:
     for fld in SCALARS:
         if fld in raw:
             vals[fld] = _number(raw[fld], f"{ptr}/{fld}", fld)
+    for fld, (largest, unit) in GEOMETRY.items():  # limits and the body check their own
+        ranges.within(vals[fld], largest, f"{ptr}/{fld}", fld, unit)
     com = _array(raw.get("com", [0.0, 0.0, 0.0]), ((3,),), f"{ptr}/com", "com")
     inertia = _array(raw.get("inertia", [0.0, 0.0, 0.0]), ((3,), (3, 3)), f"{ptr}/inertia",
                      "inertia")
@@ -107,6 +113,8 @@ def _tool(tool: object) -> np.ndarray:
     if tool is None:
         return np.eye(4)
     arr = _array(tool, ((3,), (4, 4)), "/tool", "tool")
+    ranges.within(arr[:3] if arr.shape == (3,) else arr[:3, 3], ranges.LENGTH, "/tool",
+                  "tool offset", "m")
     if arr.shape == (3,):
         return trans(*arr)
     rot = arr[:3, :3]
@@ -150,6 +158,7 @@ def arm_from_dh_table(name: str, rows: Sequence[Any], *,
         raise InvalidModel(f"joint names must be unique, got {names}",
                            pointer=f"{pointer_prefix}/{dup[0]}/name", name=names[dup[0]])
     grav = tuple(_array(gravity, ((3,),), "/gravity", "gravity").tolist())
+    ranges.within(grav, ranges.GRAVITY, "/gravity", "gravity", "m/s²")
     tool_t = _tool(tool)
     try:
         arm = arm_from_dh(name, links, gravity=grav, tool=tool_t, strict=True)

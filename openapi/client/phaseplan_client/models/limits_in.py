@@ -12,15 +12,17 @@ T = TypeVar("T", bound="LimitsIn")
 
 @_attrs_define
 class LimitsIn:
-    """
-    Attributes:
-        max_acceleration (list[float] | None | Unset):
-        max_effort (list[float] | None | Unset):
-        max_position (list[float] | None | Unset):
-        max_velocity (list[float] | None | Unset):
-        min_acceleration (list[float] | None | Unset):
-        min_position (list[float] | None | Unset):
-        min_velocity (list[float] | None | Unset):
+    """Limits tightening the robot's (per joint, SI); magnitudes within
+    ``planners.problem.LIMIT_RANGES``.
+
+        Attributes:
+            max_acceleration (list[float] | None | Unset):
+            max_effort (list[float] | None | Unset):
+            max_position (list[float] | None | Unset):
+            max_velocity (list[float] | None | Unset):
+            min_acceleration (list[float] | None | Unset):
+            min_position (list[float] | None | Unset):
+            min_velocity (list[float] | None | Unset):
     """
 
     max_acceleration: list[float] | None | Unset = UNSET
