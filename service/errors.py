@@ -44,6 +44,7 @@ CODES: dict[str, tuple[int, str]] = {
     "job_finished": (409, "The job has already finished"),
     "robot_exists": (409, "A robot with this name exists"),
     "builtin_robot": (409, "Built-in robots cannot be replaced or deleted"),
+    "robot_changed": (409, "The robot is not the one the request was written for"),
     "invalid_model": (422, "The arm model is invalid"),
     "invalid_request": (422, "The request is invalid"),
     "unknown_robot": (404, "Unknown robot"),

@@ -103,11 +103,15 @@ class JobRunner:
         else:
             self.queue.put_nowait(job_id)
 
-    def submit(self, request: dict[str, Any]) -> dict[str, Any]:
-        """Queue a plan request; raises ServiceError("busy") when the queue is full."""
+    def submit(self, request: dict[str, Any],
+               robot: StoredRobot | None = None) -> dict[str, Any]:
+        """Queue a plan request; raises ServiceError("busy") when the queue is full.
+        ``robot``: the user robot's row the request was validated with; the job plans
+        with it, whatever happens to the robot afterwards (``request["robot_hash"]`` is
+        its content hash, checked again in the worker)."""
         if self.queue.full():
             raise self._busy()
-        job = self.store.create_job(request)
+        job = self.store.create_job(request, robot)
         try:
             self._enqueue(job["id"])
         except queue.Full:
@@ -173,7 +177,9 @@ class JobRunner:
         with self._lock:
             self.running[job_id] = True
         request = self.store.job_request(job_id)
-        robot_def = self.robot_defs(str(request.get("robot")))
+        # the definition as submitted; a job stored before robots were kept with jobs
+        # reads the current one (its robot_hash, if any, is still checked in the worker)
+        robot_def = self.store.job_robot(job_id) or self.robot_defs(str(request.get("robot")))
         cancelled = self.cancel_events.setdefault(job_id, threading.Event())
         watch = threading.Thread(target=self._watch_cancel, args=(job_id, cancelled),
                                  daemon=True)

@@ -231,6 +231,11 @@ class PlanRequest(Strict_):
                                            max_length=len(plan_methods.NAMES))] = Field(
         default_factory=lambda: list[Method](["switching"]))
     options: PlanOptions = Field(default_factory=PlanOptions)
+    robot_hash: Annotated[str, Field(pattern=r"^[0-9a-f]{8,64}$")] | None = Field(
+        default=None, description="the content_hash of the robot this request is meant "
+        "for (GET /robots/{name}); if the robot called `robot` has another one now, 409 "
+        "robot_changed and nothing is planned. A job records the hash of the robot it "
+        "was submitted for and plans with that definition")
 
     @model_validator(mode="after")
     def _unique_methods(self) -> PlanRequest:

@@ -38,8 +38,9 @@ CREATE TABLE IF NOT EXISTS typicals (
     plan_id TEXT PRIMARY KEY, created REAL NOT NULL, terms TEXT NOT NULL);
 """
 # Columns added after the first release: (table, column, type). Added to old files on open.
-_ADDED = (("plans", "robot_hash", "TEXT"), ("robots", "name_key", "TEXT"),
-          ("robots", "content_hash", "TEXT"), ("robots", "updated", "REAL"), *PLAN_COLUMNS)
+_ADDED = (("plans", "robot_hash", "TEXT"), ("jobs", "robot", "TEXT"),
+          ("robots", "name_key", "TEXT"), ("robots", "content_hash", "TEXT"),
+          ("robots", "updated", "REAL"), *PLAN_COLUMNS)
 
 
 class StoredRobot(TypedDict):
@@ -106,11 +107,16 @@ class Store(PlanRows):
             return False
 
     # jobs ----------------------------------------------------------------------------------
-    def create_job(self, request: dict[str, Any]) -> dict[str, Any]:
+    def create_job(self, request: dict[str, Any],
+                   robot: StoredRobot | None = None) -> dict[str, Any]:
+        """A queued job for ``request``; ``robot``: the user robot's row as it was when
+        the job was submitted (the job plans with exactly that definition)."""
         now, job_id = time.time(), new_id()
         with self._db() as db:
-            db.execute("INSERT INTO jobs VALUES (?, 'queued', ?, ?, ?, NULL, NULL, NULL)",
-                       (job_id, now, now, _dumps(request)))
+            db.execute("INSERT INTO jobs (id, status, created, updated, request, robot) "
+                       "VALUES (?, 'queued', ?, ?, ?, ?)",
+                       (job_id, now, now, _dumps(request),
+                        None if robot is None else _dumps(robot)))
         return {"id": job_id, "status": "queued", "created": now, "updated": now,
                 "plan_id": None, "error": None}
 
@@ -156,6 +162,16 @@ class Store(PlanRows):
         with self._db() as db:
             row = db.execute("SELECT request FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return json.loads(row[0])
+
+    def job_robot(self, job_id: str) -> StoredRobot | None:
+        """The user robot's row stored with the job at submit time (None: a built-in,
+        or a job from before robots were stored with jobs)."""
+        with self._db() as db:
+            row = db.execute("SELECT robot FROM jobs WHERE id = ?", (job_id,)).fetchone()
+        if row is None or row[0] is None:
+            return None
+        stored: StoredRobot = json.loads(row[0])
+        return stored
 
     def jobs_in(self, statuses: tuple[str, ...]) -> list[str]:
         with self._db() as db:

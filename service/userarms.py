@@ -4,10 +4,11 @@ A definition is the POST /robots body as a dict: ``{"name", "dh": {...}}`` or
 ``{"name", "urdf": "<robot ...>", "base_link"?, "tool_link"?, "locked_joints"?,
 "max_acceleration"?}``. Nothing here is a registry by name: every use looks the
 definition up in the store (a primary-key query) and takes the arm from a small
-cache keyed by (name, content hash), so a PUT in any service process is seen by
-the next request and the next job in every process — none plans with the old
-definition. The job worker processes get the stored row with each job and use
-the same cache.
+cache keyed by (name, content hash, update time), so a PUT in any service process is
+seen by the next request in every process. A job carries the stored row it was
+submitted with (and its request the content hash): the job worker builds that row, in
+the same cache, and ``check_hash`` refuses an arm whose hash is not the request's, so
+no job plans with a definition other than the one its request was validated against.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from dynamics.errors import InvalidModel
 from dynamics.model import Arm
 from dynamics.robots import urdf, user
 from dynamics.robots.urdf_chain import Chain
+from service.errors import ServiceError
 from service.schemas import MAX_DOF
 from service.store import StoredRobot
 
@@ -111,6 +113,16 @@ def resolve(name: str, stored: StoredRobot | None) -> Arm:
     if stored is not None and stored["name"] == name:
         return cached(stored).arm
     return robots.get(name)
+
+
+def check_hash(arm: Arm, robot_hash: str | None, pointer: str = "/robot_hash") -> None:
+    """Raise ``robot_changed`` (409) unless ``arm`` is the robot of ``robot_hash``
+    (its ``content_hash``; None: any)."""
+    if robot_hash is not None and robot_hash != arm.content_hash:
+        raise ServiceError("robot_changed", f"robot {arm.name!r} is now {arm.content_hash}, "
+                           f"not {robot_hash} as the request says (it was replaced)",
+                           pointer=pointer, robot=arm.name, robot_hash=robot_hash,
+                           current=arm.content_hash)
 
 
 def clear_cache() -> None:

@@ -15,7 +15,7 @@ from dynamics.model import Arm
 from planners import pipeline
 from planners.problem import PlanOptions, Problem
 from service import codec, convert, typicals, userarms
-from service.errors import internal_error, library_problem, problem_body
+from service.errors import ServiceError, internal_error, library_problem, problem_body
 from service.schemas import PlanRequest
 from service.store import StoredRobot, new_id
 
@@ -40,6 +40,7 @@ def run_request(request: PlanRequest | dict[str, Any],
             request)
         if arm is None:
             arm = userarms.resolve(body.robot, robot_def)
+        userarms.check_hash(arm, body.robot_hash)  # a job: the hash it was submitted with
         if problem is None:
             problem = convert.problem(arm, body)
         prob, opts = problem
@@ -53,6 +54,10 @@ def run_request(request: PlanRequest | dict[str, Any],
                 "typical": typicals.for_request(prob.arm, body.options.typical, response)}
     except PhaseplanError as exc:
         return {"status": "error", "error": library_problem(exc)}
+    except ServiceError as exc:
+        return {"status": "error", "error": problem_body(
+            exc.code, exc.detail, [{"pointer": exc.pointer, "detail": exc.detail}],
+            values=exc.values)}
     except Exception:
         rid = request_id or plan_id or new_id()
         log.exception("plan request failed (request_id=%s)", rid)

@@ -19,21 +19,24 @@ from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic_core import to_json
 
+from dynamics import robots
 from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.model import Arm
 from planners import methods as plan_methods
 from planners.problem import PlanOptions, Problem
-from service import convert, requestid
+from service import convert, requestid, userarms
 from service.errors import ServiceError
 from service.routes.common import arm as arm_named
-from service.routes.common import not_found, problems, state
+from service.routes.common import not_found, problems, state, unknown_robot
 from service.schemas import JobOut, Method, PlanRequest, PlanResponse, TrajectoryResponse
+from service.store import StoredRobot
 from service.worker import run_request
 
 router = APIRouter(tags=["plans"])
 BINARY = {"type": "string", "format": "binary"}
 PlanErrors = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
-                      "infeasible_problem", "busy", "body_too_large", "malformed_json")
+                      "infeasible_problem", "busy", "body_too_large", "malformed_json",
+                      "robot_changed", "limits_exceed_robot")
 
 
 def _request_dict(body: PlanRequest) -> dict[str, Any]:
@@ -42,9 +45,22 @@ def _request_dict(body: PlanRequest) -> dict[str, Any]:
 
 def _build(request: Request, body: PlanRequest) -> tuple[Arm, tuple[Problem, PlanOptions]]:
     """The robot and the validated problem (IK included); a stored user robot costs a
-    primary-key query (its version) and is built once per version."""
+    primary-key query (its version) and is built once per version. ``robot_changed``
+    if the request names another content hash."""
     arm = arm_named(request, body.robot)
+    userarms.check_hash(arm, body.robot_hash)
     return arm, convert.problem(arm, body)
+
+
+def _job_robot(request: Request, body: PlanRequest) -> tuple[Arm, StoredRobot | None]:
+    """The robot a job will plan with: a built-in, or the user robot's row as stored
+    now (kept with the job, so a later PUT, DELETE or re-POST changes nothing for it)."""
+    if body.robot in robots.builtin_names():
+        return robots.get(body.robot), None
+    row = state(request).store.robot(body.robot)
+    if row is None:
+        raise unknown_robot(request, body.robot)
+    return userarms.cached(row).arm, row
 
 
 def _solve_switching(st: Any, request: Request, body: PlanRequest,
@@ -72,8 +88,11 @@ def create_plan(body: PlanRequest, request: Request, response: Response,
     req = _request_dict(body)
     if all(plan_methods.get(m).capabilities.in_request for m in body.methods):
         return _solve_switching(st, request, body, req)
-    _build(request, body)  # validated (and so a 4xx at once) before anything is queued
-    job = st.jobs.submit(req)
+    arm, row = _job_robot(request, body)
+    userarms.check_hash(arm, body.robot_hash)
+    convert.problem(arm, body)  # validated (and so a 4xx at once) before anything is queued
+    req["robot_hash"] = arm.content_hash  # the worker plans this robot or refuses
+    job = st.jobs.submit(req, row)
     waited = min(wait, st.settings.max_wait)
     if waited > 0:
         job = st.jobs.wait(job["id"], waited)

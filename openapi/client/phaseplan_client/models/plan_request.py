@@ -26,6 +26,9 @@ class PlanRequest:
         limits (LimitsIn | None | Unset):
         methods (list[PlanRequestMethodsItem] | Unset):
         options (PlanOptions | Unset):
+        robot_hash (None | str | Unset): the content_hash of the robot this request is meant for (GET /robots/{name});
+            if the robot called `robot` has another one now, 409 robot_changed and nothing is planned. A job records the
+            hash of the robot it was submitted for and plans with that definition
     """
 
     robot: str
@@ -33,6 +36,7 @@ class PlanRequest:
     limits: LimitsIn | None | Unset = UNSET
     methods: list[PlanRequestMethodsItem] | Unset = UNSET
     options: PlanOptions | Unset = UNSET
+    robot_hash: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.limits_in import LimitsIn
@@ -63,6 +67,12 @@ class PlanRequest:
         if not isinstance(self.options, Unset):
             options = self.options.to_dict()
 
+        robot_hash: None | str | Unset
+        if isinstance(self.robot_hash, Unset):
+            robot_hash = UNSET
+        else:
+            robot_hash = self.robot_hash
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update(
@@ -77,6 +87,8 @@ class PlanRequest:
             field_dict["methods"] = methods
         if options is not UNSET:
             field_dict["options"] = options
+        if robot_hash is not UNSET:
+            field_dict["robot_hash"] = robot_hash
 
         return field_dict
 
@@ -129,12 +141,22 @@ class PlanRequest:
         else:
             options = PlanOptions.from_dict(_options)
 
+        def _parse_robot_hash(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        robot_hash = _parse_robot_hash(d.pop("robot_hash", UNSET))
+
         plan_request = cls(
             robot=robot,
             waypoints=waypoints,
             limits=limits,
             methods=methods,
             options=options,
+            robot_hash=robot_hash,
         )
 
         return plan_request
