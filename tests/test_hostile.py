@@ -154,3 +154,63 @@ def test_busy_503_carries_request_id(api: TestClient) -> None:
                 slots.release()
     assert r.status_code == 503 and r.json()["code"] == "busy"
     assert r.json()["request_id"] == r.headers["x-request-id"]
+
+
+# ---- finding 2: no unbounded robot from any source --------------------------------------------
+
+def _serial_urdf(n: int) -> str:
+    parts = ['<link name="l0"/>']
+    for k in range(1, n + 1):
+        parts.append(f'<link name="l{k}"><inertial><mass value="1"/><inertia ixx="0.01" '
+                     'ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>'
+                     f'<joint name="j{k}" type="revolute"><parent link="l{k - 1}"/>'
+                     f'<child link="l{k}"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/>'
+                     '<limit lower="-1" upper="1" velocity="2" effort="10"/></joint>')
+    return '<robot name="long">' + "".join(parts) + "</robot>"
+
+
+def test_six_hundred_joint_urdf_is_refused_and_not_stored(api: TestClient) -> None:
+    urdf = _serial_urdf(600)
+    assert 150_000 < len(urdf) < 200_000  # under the size limit, as in the issue
+    r = api.post("/robots", json={"name": "long", "urdf": urdf})
+    assert r.status_code == 422 and r.json()["code"] == "invalid_model"
+    assert r.json()["values"] == {"dof": 600, "limit": 12}
+    assert api.get("/robots/long").status_code == 404
+    dh = {"name": "long", "dh": {"rows": [{"a": 0.1}] * 13}}
+    assert api.post("/robots", json=dh).status_code == 422
+    assert api.get("/robots/long").status_code == 404
+
+
+def test_largest_robots_count_quickly(api: TestClient) -> None:
+    """At the cap (12 moving joints, URDF and DH) opcount answers (bounded work: the
+    counting backend runs the two formulations once, O(n^4) products at most)."""
+    assert api.post("/robots", json={"name": "twelve_u", "urdf": _serial_urdf(12)}
+                    ).status_code == 201
+    rows = [{"a": 0.3, "alpha": 0.3 * i, "mass": 1.0} for i in range(12)]
+    assert api.post("/robots", json={"name": "twelve_d", "dh": {"rows": rows}}
+                    ).status_code == 201
+    for name in ("twelve_u", "twelve_d"):
+        r = api.get("/dynamics/opcount", params={"robot": name})
+        assert r.status_code == 200 and r.json()["lagrange"]["matrix_products"] > 0
+
+
+def test_stored_oversized_robot_from_an_older_version(tmp_path: Any) -> None:
+    """A 600-joint robot stored before the cap: the service starts, logs it, lists the
+    other robots, and every use of it is a 422 at once (never minutes of opcount)."""
+    from service.store import Store
+
+    db = tmp_path / "old.sqlite3"
+    Store(db).add_robot("long", {"name": "long", "urdf": _serial_urdf(600)}, "00")
+    with TestClient(create_app(Settings(db_path=db, start_workers=False)),
+                    raise_server_exceptions=False) as c:
+        assert c.get("/health").status_code == 200
+        r = c.get("/dynamics/opcount", params={"robot": "long"})
+        assert r.status_code == 422 and r.json()["code"] == "invalid_model", r.text[:300]
+        r = c.post("/plans", json={"robot": "long", "waypoints": [{"q": [0.0] * 600},
+                                                                  {"q": [0.1] * 600}]})
+        assert r.status_code == 422
+        assert c.get("/robots/puma560").status_code == 200
+        listed = c.get("/robots")
+        assert listed.status_code == 200, listed.text[:300]
+        assert c.get("/robots/long").status_code in (404, 422)
+        assert c.post("/plans", json=cases.switching()).status_code == 201
