@@ -116,3 +116,23 @@ def test_worker_refuses_a_definition_that_builds_another_hash() -> None:
                        "robot_hash": "0123456789abcdef01234567"}, row, "job1")  # type: ignore[arg-type]
     assert out["status"] == "error"
     assert out["error"]["code"] == "robot_changed" and out["error"]["status"] == 409
+
+
+def test_job_with_a_long_solver_build_answers_within_its_time(api: TestClient) -> None:
+    """Finding 5: 40 waypoints, torque limits, 2 s allowed per method. The job used to
+    be killed at its hard limit (the IPOPT build, ~2 min, was not counted); now it
+    succeeds with the switching plan and an optimal "timeout" that says why."""
+    from tests.test_optimal_deadline import _waypoints
+
+    req = {"robot": "puma560", "waypoints": _waypoints("puma560", 40),
+           "methods": ["switching", "optimal"],
+           "options": {"torque_limits": True, "allowed_planning_time": 2.0}}
+    r = api.post("/plans", json=req)
+    assert r.status_code == 202, r.text[:300]
+    job = _finished(api, r.json()["id"], timeout=110.0)  # below the 120 s hard limit
+    assert job["status"] == "succeeded", job
+    plan = api.get(f"/plans/{job['plan_id']}").json()
+    assert plan["plans"]["switching"]["status"] == "ok"
+    opt = plan["plans"]["optimal"]
+    assert opt["status"] == "timeout" and opt["duration"] is None
+    assert "allowed_planning_time" in opt["reason"]

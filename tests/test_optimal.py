@@ -13,6 +13,7 @@ from dynamics.errors import InvalidRequest
 from planners import optimal, switching
 from planners.checks.verify import verify
 from planners.motion import chain
+from planners.optimal import solver
 from planners.optimal import starts as optimal_starts
 from planners.problem import Limits, Problem, Waypoint
 
@@ -143,10 +144,12 @@ def test_tiny_time_limit_times_out() -> None:
     p = optimal.plan(prob, time_limit=1e-4, segments=24)
     assert p.status == "timeout" and not p.segments
     assert "time limit" in p.reason
-    # Once the solver for this limit's bucket is built, IPOPT itself is stopped at the
-    # deadline: this shape needs ~100 iterations of ~1 ms from the three-phase start.
-    # 50 ms leaves room for building the first guess on a loaded machine (seen: 18 ms).
-    optimal.plan(prob, time_limit=0.05, segments=24)
+    assert p.info["solver_status"] == "not_built"  # the build counts: it could not fit
+    # Once the solver for this limit's bucket is built (here ahead of the request, as
+    # PHASEPLAN_PREBUILD does), IPOPT itself is stopped at the deadline: this shape
+    # needs ~100 iterations of ~1 ms from the three-phase start. 50 ms leaves room for
+    # building the first guess on a loaded machine (seen: 18 ms).
+    solver.solver(prob, 24, 0.05)
     p = optimal.plan(prob, time_limit=0.05, segments=24)
     assert p.status == "timeout", p.info
     assert p.info["solver_reused"]
@@ -160,7 +163,9 @@ def test_subprocess_kills_a_solve_that_ignores_the_limit() -> None:
     p = optimal.plan_in_subprocess(prob, time_limit=0.3, grace=0.3, graph="sx", segments=24,
                                    warm_start=None)
     assert p.status == "timeout", p.reason
-    assert p.info["solver_status"] == "killed"
+    # the child does not even start a build estimated beyond the limit (issue 17); the
+    # kill is the safety net for a build the estimate misjudges
+    assert p.info["solver_status"] in ("killed", "not_built")
 
 
 def test_subprocess_returns_the_in_process_answer() -> None:

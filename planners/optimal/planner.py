@@ -43,7 +43,7 @@ from planners.optimal.nlp import (
     ipopt_options,
 )
 from planners.optimal.polish import to_plan
-from planners.optimal.solver import solve_once, solver, wall_bucket
+from planners.optimal.solver import build_estimate, solve_once, solver, wall_bucket
 from planners.optimal.starts import initial_points, per_interval
 from planners.problem import Problem
 
@@ -109,7 +109,9 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     limited when the problem is) used as the first initial point (its duration in
     ``info["warm_start_duration"]``); without one under torque limits, the kinematic
     optimum is the start and its duration ``info["kinematic_lower_bound"]``.
-    ``time_limit`` (s) bounds build plus solves (IPOPT ``max_wall_time`` and an
+    ``time_limit`` (s) bounds build plus solves: a solver that is not cached is built
+    only if its estimated build time fits in what is left (else "timeout" at once,
+    ``info["build_estimate"]``), IPOPT stops at the deadline (``max_wall_time`` and an
     iteration callback); ``extra_starts`` more initial points are tried and the best
     is kept. ``segments``: pieces per interval (default:
     from the warm start; ``TORQUE_SEGMENTS`` with torque limits). ``graph``: "mx" or
@@ -126,7 +128,20 @@ def plan(problem: Problem, *, warm_start: Plan | None = None, time_limit: float 
     info: dict[str, Any] = {}
     warm = _warm_start(problem, warm_start, deadline, info)
     k = per_interval(problem, warm, segments)
-    built, fresh = solver(problem, k, time_limit, graph)
+    left = deadline - time.perf_counter()
+    built, fresh = solver(problem, k, time_limit, graph, budget=left)
+    if built is None:  # the build would not end before the deadline: not started
+        layout = Layout(problem.dof, len(problem.waypoints) - 1, k)
+        estimate = build_estimate(problem, layout, graph)
+        info.update(build_estimate=estimate, time_left=left, solver_status="not_built",
+                    segments_per_interval=k)
+        return Plan.failed(METHOD, "timeout", f"building the IPOPT solver for this shape "
+                           f"({layout.segments} segments, {problem.dof} joints"
+                           f"{', torque limits' if problem.torque_limits else ''}) takes "
+                           f"~{estimate:.3g} s here, more than the {max(left, 0.0):.3g} s left "
+                           "of the time limit, allowed_planning_time (allow more, or "
+                           "prebuild the shape: PHASEPLAN_PREBUILD)",
+                           time.perf_counter() - t_start, **info)
     info.update(build_time=built.build_time if fresh else 0.0, solver_reused=not fresh,
                 segments_per_interval=k, graph=graph if built.torque else "sx",
                 ipopt_options=dict(ipopt_options(built.torque),
