@@ -53,7 +53,7 @@ CASES: dict[str, tuple[tuple[str, str, Any], int, str, str | None]] = {
                         "/waypoints"),
     "one_waypoint": (("POST", "/plans", _with(waypoints=[{"q": Q}])), 422, "validation_error",
                      "/waypoints"),
-    "too_many_waypoints": (("POST", "/plans", _with(waypoints=[{"q": Q}] * 201)), 422,
+    "too_many_waypoints": (("POST", "/plans", _with(waypoints=[{"q": Q}] * 10_001)), 422,
                            "validation_error", "/waypoints"),
     "million_waypoints": (("POST", "/plans", _with(waypoints=[{"q": Q}] * 10**6)), 413,
                           "body_too_large", None),

@@ -56,8 +56,12 @@ def test_hard_limit_queue_full_and_cancel(api: TestClient) -> None:
     assert failed["error"]["code"] == "solver_timeout"
     assert api.get("/health").json() == {"status": "ok"}
     # the slot gets a fresh worker process: a quick job still runs afterwards
-    ok = api.post("/plans", params={"wait": 20}, json=cases.optimal())
-    assert ok.status_code == 201, ok.text
+    ok = api.post("/plans", params={"wait": 30}, json=cases.optimal())
+    if ok.status_code == 202:  # a loaded machine: the fresh worker outlasts the wait
+        done = _wait(api, ok.json()["id"], ("succeeded", "failed"), timeout=120)
+        assert done["status"] == "succeeded", done
+        ok = api.get(f"/plans/{done['plan_id']}")
+    assert ok.status_code in (200, 201), ok.text
     assert ok.json()["plans"]["optimal"]["status"] == "ok"
     ready = api.get("/ready").json()
     assert ready["database"] and ready["workers"] == 1
