@@ -39,6 +39,7 @@ from planners.problem import Problem
 from planners.switching import freevia
 from planners.switching.effort import capacity, straight, timing
 from planners.switching.effort.timing import Dynamics
+from planners.switching.freevia.search import segment_times
 from planners.switching.segments import path_deviation_arrays
 
 ROUNDS = 3
@@ -47,10 +48,11 @@ LATER_LEVELS = 2
 #: Rounds stop when one gains less than this (relative) on the round before.
 GAIN = 2e-3
 DEVIATION_SAMPLES = 16
-#: The arm at rest at every via is tried when a coarse straight timing of those
-#: segments (COARSE pieces each) is at most STOP_GATE times the chosen plan.
-STOP_GATE = 1.1
-COARSE = 10
+#: The arm at rest at every via is tried when the capacities' minimum times of
+#: those rest-to-rest segments sum to at most STOP_GATE times the chosen plan
+#: (the stopping plans measured 0.92-1.0 of that sum; seeded moves with real
+#: effort limits: 1.01-1.04, never shorter than moving through).
+STOP_GATE = 1.0
 #: A round's result: its evaluation, via states q, v (W, n), search facts, capacities.
 Best = tuple[timing.Evaluation, np.ndarray, np.ndarray, dict[str, Any], np.ndarray]
 
@@ -105,25 +107,16 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
 def _stopping(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,
               chosen: Plan) -> Best | None:
     """The best round's vias with the arm at rest at each, when every via velocity
-    is free (or zero) and a coarse straight timing of those rest-to-rest segments
-    is within STOP_GATE of the chosen plan: straight on their lines
+    is free (or zero) and the capacities' times of those rest-to-rest segments
+    are within STOP_GATE of the chosen plan: straight on their lines
     (``straight``), they can beat moving through the vias where the effort is
     close to gravity. None otherwise."""
     _, q, v, search, cap = best
     rest = _rest(problem, v)
     if rest is None:
         return None
-    if chosen.ok:  # a coarse straight timing of the stops first: most are far longer
-        kin = freevia.kinematic_bounds(problem)
-        coarse = 0.0
-        for k in range(q.shape[0] - 1):
-            r = straight.along(q[k], rest[k], q[k + 1], rest[k + 1], lim, kin[:, k], dynamics,
-                               problem.effort, pieces=COARSE)
-            if r is None:
-                return None
-            coarse += float(r[0].sum())
-            if coarse > STOP_GATE * chosen.duration:
-                return None
+    if chosen.ok and segment_times(q, rest, lim, cap).sum() > STOP_GATE * chosen.duration:
+        return None  # the capacities' own rest-to-rest times: stopping is slower
     ev = timing.shortest(q, rest, lim, cap, dynamics, problem.effort)
     if ev is None:
         return None
