@@ -16,7 +16,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -24,12 +24,14 @@ from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from planners import jit, methods
 from planners.checks.compare import Comparison, compare
-from planners.checks.torque import TORQUE_FRACTIONS, sampled_torques
+from planners.checks.torque import SPARSE, TORQUE_FRACTIONS, peak_ratio, sampled_torques
 from planners.checks.verify import VerifyReport, verify
 from planners.motion import Plan, PlanTerms, Status
 from planners.problem import PlanOptions, Problem
 
 log = logging.getLogger("phaseplan.pipeline")
+#: A kinematic plan above (1 + this) x max_effort is replanned with torque limits.
+EFFORT_TOL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,13 +116,35 @@ def attach_dynamics(problem: Problem, plan: Plan) -> tuple[Plan, TorqueSummary]:
     return plan.with_terms(PlanTerms(np.asarray(d_mat), np.asarray(e_vec))), summary
 
 
-def _plans(problem: Problem, names: tuple[str, ...], options: PlanOptions) -> dict[str, Plan]:
-    """Each method's plan, the switching plan first when another uses it."""
+def _over_effort(problem: Problem, plan: Plan) -> dict[str, float] | None:
+    """Where a kinematic plan asks more than the arm's effort (the robot's, or the
+    request's tighter, max_effort: a hard limit), as {joint, ratio}; else None.
+    The verifier's check (``SPARSE`` samples per segment with the bound between)."""
+    effort = problem.limits.max_effort
+    if problem.torque_limits or not plan.ok or not np.isfinite(effort).any():
+        return None
+    ratio = peak_ratio(problem.arm, plan, effort, SPARSE)
+    j = int(np.argmax(ratio))
+    return {"joint": j, "ratio": float(ratio[j])} if ratio[j] > 1.0 + EFFORT_TOL else None
+
+
+def _plans(problem: Problem, names: tuple[str, ...],
+           options: PlanOptions) -> tuple[Problem, dict[str, Plan]]:
+    """Each method's plan, the switching plan first when another uses it. Where
+    the kinematic switching plan exceeds the arm's effort, every method plans
+    with torque limits instead (the effort is hard): the problem planned is
+    returned with the plans."""
     plans: dict[str, Plan] = {}
     reference: Plan | None = None
     if "switching" in names or any(methods.get(m).capabilities.uses_reference for m in names):
         first = run_method("switching", problem, methods.Context(
             options.allowed_planning_time, None, options))
+        over = _over_effort(problem, first)
+        if over is not None:
+            problem = replace(problem, torque_limits=True)
+            first = run_method("switching", problem, methods.Context(
+                options.allowed_planning_time, None, options))
+            first.info.setdefault("effort", {})["enforced"] = over
         reference = first if first.ok else None
         if "switching" in names:
             plans["switching"] = first
@@ -128,24 +152,27 @@ def _plans(problem: Problem, names: tuple[str, ...], options: PlanOptions) -> di
         if m != "switching":
             plans[m] = run_method(m, problem, methods.Context(
                 options.allowed_planning_time, reference, options))
-    return plans
+    return problem, plans
 
 
 def run(problem: Problem, names: Sequence[str] = ("switching",),
         options: PlanOptions | None = None) -> PlanResult:
     """Plan ``problem`` with every method in ``names`` (validated: InvalidRequest
-    for an unknown or repeated one), verify and compare the plans."""
+    for an unknown or repeated one), verify and compare the plans. The result's
+    problem has ``torque_limits`` set where the kinematic plan exceeded the arm's
+    effort (``info["effort"]["enforced"]`` on the switching plan says where)."""
     start = time.perf_counter()
     opts = options if options is not None else PlanOptions()
     asked = methods.check(names)
     results: dict[str, MethodResult] = {}
     reports: dict[str, VerifyReport] = {}
-    for m, p in _plans(problem, asked, opts).items():
+    problem, plans = _plans(problem, asked, opts)
+    for m, p in plans.items():
         if not (p.ok and p.segment_count):
             results[m] = MethodResult(p)
             continue
         caps = methods.get(m).capabilities
-        reports[m] = verify(p, problem, caps.tolerance, caps.torque_tolerance)
+        reports[m] = verify(p, problem, caps.tolerance, caps.torque_tolerance, hard_effort=True)
         if not reports[m].ok:  # "ok" means verified: the plan is kept, for inspection
             p = p.with_status("failed", "the independent check failed: "
                               + "; ".join(reports[m].violations[:3]))

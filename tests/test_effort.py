@@ -237,3 +237,33 @@ def test_near_gravity_the_arm_may_stop_at_free_vias(seed: int) -> None:
     assert _pinocchio_ratio(arm, plan, prob.limits.max_effort, per=21) <= 1 + 1e-6
     _, qd, _ = Trajectory(plan).at_time(np.asarray(plan.waypoint_times[1:-1]))
     assert np.abs(qd).max() <= 1e-9  # at rest at every via
+
+
+def test_a_kinematic_plan_beyond_the_arms_effort_is_replanned_within_it() -> None:
+    """The effort is hard: a default-limits Panda request whose kinematic switching
+    plan demands more than max_effort (Pinocchio) is planned with torque limits by
+    the pipeline (what the service, CLI and ``planners.plan`` answer), says so, and
+    holds the effort by Pinocchio; a plan over the effort is never ok."""
+    import planners
+    from benchmarks.bench_effort import _exceeding
+    from planners import pipeline
+
+    arm = robots.get("panda")
+    wps = _exceeding(arm)
+    kinematic = switching.plan(request.build(arm, wps))
+    assert _pinocchio_ratio(arm, kinematic, arm.max_effort, 21) > 1.0  # the premise
+    assert verify(kinematic, request.build(arm, wps)).ok  # within its kinematic limits
+    assert not verify(kinematic, request.build(arm, wps), hard_effort=True).ok  # not the arm's
+    res = planners.plan("panda", wps)
+    plan = res.plans["switching"]
+    assert plan.ok, plan.reason
+    assert plan.info["effort"]["enforced"]["ratio"] > 1.0
+    assert res.problem.torque_limits
+    assert res.results["switching"].verification.ok
+    assert _pinocchio_ratio(arm, plan, arm.max_effort) <= 1 + 1e-6
+    assert plan.duration >= kinematic.duration * (1 - 1e-9)  # the box still holds
+    # within the effort already: planned as asked, nothing enforced
+    easy = pipeline.run(request.build(robots.get("puma560"),
+                                      [{"q": [0.0] * 6}, {"q": [0.5] * 6}]))
+    assert not easy.problem.torque_limits
+    assert "enforced" not in easy.plans["switching"].info.get("effort", {})

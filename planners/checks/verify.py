@@ -62,10 +62,12 @@ def _states(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: 
 
 
 def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
-           torque_tol: float = 1e-6) -> VerifyReport:
+           torque_tol: float = 1e-6, hard_effort: bool = False) -> VerifyReport:
     """Check ``plan`` against ``problem``; ``ok`` when every relative error is
     at most ``tol`` and, with ``problem.torque_limits``, every joint's torque
-    within ``effort_scaling`` x max_effort x (1 + ``torque_tol``). Returns the
+    within ``effort_scaling`` x max_effort x (1 + ``torque_tol``); with
+    ``hard_effort`` (what the pipeline answers) within max_effort x (1 +
+    ``torque_tol``) without torque limits too: the arm cannot exert more. Returns the
     worst limit violation, the worst continuity error, the worst waypoint error,
     the largest torque ratio and readable descriptions."""
     msgs: list[str] = []
@@ -87,21 +89,26 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
     continuity = _continuity(arrays, pos_scale, vel_scale, tol, msgs)
     wp_err = _waypoints(plan, problem, arrays, pos_scale, vel_scale, tol, msgs)
     bad = max(worst, continuity, wp_err)
-    ratio, torque_ok = _torques(plan, problem, torque_tol, msgs)
+    ratio, torque_ok = _torques(plan, problem, torque_tol, hard_effort, msgs)
     return VerifyReport(bool(bad <= tol) and torque_ok, worst, continuity, wp_err, msgs, ratio)
 
 
-def _torques(plan: Plan, problem: Problem, tol: float, msgs: list[str]) -> tuple[float, bool]:
+def _torques(plan: Plan, problem: Problem, tol: float, hard: bool,
+             msgs: list[str]) -> tuple[float, bool]:
     """The largest |tau| / max_effort (dense under torque limits) and whether it is
-    within the allowed share of the effort (always, without torque limits)."""
+    within the allowed share of the effort (without torque limits: within the whole
+    effort if ``hard``, else always)."""
     per = peak_ratio(problem.arm, plan, problem.limits.max_effort,
                      DENSE if problem.torque_limits else SPARSE)
     top = float(per.max())
-    allowed = problem.effort_scaling * (1.0 + tol)
-    if problem.torque_limits and not top <= allowed:
-        j = int(np.argmax(per))
+    j = int(np.argmax(per))
+    if problem.torque_limits and not top <= problem.effort_scaling * (1.0 + tol):
         msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort, above the "
                     f"allowed {problem.effort_scaling:.9g} (effort_scaling)")
+        return top, False
+    if hard and not top <= 1.0 + tol:  # the arm cannot exert more, torque_limits or not
+        msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort: beyond "
+                    "what the arm can exert (plan with options.torque_limits)")
         return top, False
     return top, True
 
