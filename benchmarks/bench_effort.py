@@ -186,7 +186,8 @@ def servo_rows() -> list[str]:
         arm = robots.get(name)
         wps = _exceeding(arm) if name == "panda" else waypoints(arm,
                                                                 np.random.default_rng(16), 4)
-        cases = (("default limits", request.build(arm, wps)),
+        cases = (("default limits, kinematic (the method alone: the pipeline replans "
+                  "it within the effort)", request.build(arm, wps)),
                  ("torque limits, effort_scaling 0.9",
                   request.build(arm, wps, torque_limits=True, effort_scaling=0.9)))
         for label, prob in cases:
