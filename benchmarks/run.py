@@ -17,8 +17,8 @@ import time
 import traceback
 from pathlib import Path
 
-ORDER = ["dynamics", "kernel", "rates", "planner", "baselines", "effort", "servo", "service",
-         "store", "startup"]
+ORDER = ["dynamics", "kernel", "rates", "planner", "scale", "baselines", "effort", "servo",
+         "service", "store", "startup"]
 
 
 def main(argv: list[str] | None = None) -> int:

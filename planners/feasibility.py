@@ -196,7 +196,8 @@ def check_segments(wps: list[Waypoint], lim: Limits) -> None:
     sets, _ = box.segment_sets(q, v, f(lim.min_position), f(lim.max_position),
                                    f(lim.min_velocity), f(lim.max_velocity),
                                    f(lim.min_acceleration), f(lim.max_acceleration))
-    _check_chain(q, v, lim)
+    if np.isnan(q).any() or np.isnan(v).any():  # else the segments below decide exactly
+        _check_chain(q, v, lim)
     given = ~np.isnan(sets[0])
     bad = given & np.isinf(sets[0])
     for k in range(sets.shape[1]):
