@@ -199,7 +199,7 @@ def test_one_level_against_exhaustive_grid(free_positions: bool) -> None:
         search = Search(1, freevia.CANDIDATES, widths, np.array(freevia.EXCHANGE),
                         freevia.SWEEPS, np.array(freevia.RAISE), 0, True,
                         np.array(freevia.LOWER))
-        q1, v1, _, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), acc, search)
+        q1, v1, _, _, _, _, _ = run_levels(q0, v0, fq, fv, _bounds(lim), acc, search)
         got = float(_durations(q1, v1, lim).sum())
         full = freevia.choose(prob, acc)[2]["duration"]  # the default: levels, fewer moves
         rows_default.append(full / best - 1)

@@ -46,7 +46,7 @@ MERGE_TOL = segments.MERGE_TOL
 DEVIATION_SAMPLES = 16
 
 
-def plan(problem: Problem, *, levels: int = freevia.LEVELS,
+def plan(problem: Problem, *, levels: int | None = None,
          time_limit: float = math.inf) -> Plan:
     """Minimum-time plan through the waypoints (method "switching").
 
@@ -65,12 +65,15 @@ def plan(problem: Problem, *, levels: int = freevia.LEVELS,
     always has a plan; anything else is reported as status "failed" with the
     reason, never raised."""
     if problem.torque_limits:
-        return effort.plan(problem, fast.compiled(problem.arm), levels=levels)
+        return effort.plan(problem, fast.compiled(problem.arm),
+                           levels=freevia.LEVELS if levels is None else levels)
     start = time.perf_counter()
     acc = freevia.kinematic_bounds(problem)
     try:
-        q, v, search = freevia.choose(problem, acc, levels=levels,
-                                      deadline=start + time_limit)
+        schedule = ((freevia.plan_levels(len(problem.waypoints)), freevia.PLAN_WIDTHS)
+                    if levels is None else (levels, freevia.WIDTHS))
+        q, v, search = freevia.choose(problem, acc, levels=schedule[0],
+                                      deadline=start + time_limit, widths=schedule[1])
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)

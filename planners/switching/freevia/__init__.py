@@ -50,13 +50,30 @@ from typing import Any
 import numpy as np
 
 from planners import jit
-from planners.problem import Limits, Problem
+from planners.problem import MAX_WAYPOINTS, Limits, Problem
 from planners.switching.freevia import descend
 
 LEVELS = 3
 CANDIDATES = 11
 #: Grid half-widths per level, as fractions of the allowed window.
 WIDTHS = (1.0, 0.25, 0.0625)
+#: The kinematic plan's schedule (``switching.plan``; the effort rounds keep LEVELS
+#: and WIDTHS): finer last levels, and a second cycle from the wide grid, which
+#: escapes where the first settled (8 hard seeded 4-10-waypoint problems of
+#: bench_scale against multi-start IPOPT: worst 1.0093 -> 1.0050, the others
+#: 1.0001-1.0038; ~2-4x the cost of 3 levels). A cycle after one that gained less
+#: than CYCLE_GAIN (relative) is not run.
+PLAN_WIDTHS = (1.0, 0.3, 0.1, 0.03, 0.01, 0.003)
+CYCLE_GAIN = 1e-7
+#: Levels of the kinematic schedule by problem size, (most waypoints, levels): the
+#: cost is linear in the waypoints and in the levels (Puma 560, 100 waypoints:
+#: 3 levels ~80 ms, ratio to IPOPT 1.014; 12 levels ~560 ms, 1.005).
+PLAN_LEVELS = ((32, 12), (200, 6), (MAX_WAYPOINTS, 3))
+
+
+def plan_levels(waypoints: int) -> int:
+    """The kinematic schedule's levels for a problem of this many waypoints."""
+    return next((lv for most, lv in PLAN_LEVELS if waypoints <= most), PLAN_LEVELS[-1][1])
 SWEEPS = 4
 #: Factors for raising one tau_k and re-minimising all the others (the last move).
 RAISE = (1.02, 1.05, 1.1, 1.25, 1.5)
@@ -69,7 +86,8 @@ RAISE_FROM = 1
 #: ~+0.25 ms for 6 joints, 5 waypoints).
 SECOND_START: bool | None = None
 #: Factors for scaling every tau but one, re-minimising that one first, then all
-#: (``descend._lower_one``; on the last level and the second start).
+#: (``local.lower_one``; on the last level of each cycle of widths and the second
+#: start).
 LOWER = (1.02, 1.05, 1.1, 1.25, 1.5)
 #: Make the LOWER move: None: only when a via position is free (bench_baselines
 #: free-position seed 3: +10.2 % -> +0.5 % against IPOPT; 12 free-position
@@ -89,13 +107,13 @@ def kinematic_bounds(problem: Problem) -> np.ndarray:
 
 
 def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
-           m: int = CANDIDATES, deadline: float = math.inf
-           ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+           m: int = CANDIDATES, deadline: float = math.inf,
+           widths: tuple[float, ...] = WIDTHS) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
     """Waypoint positions and velocities (W, n), free components chosen under the
     acceleration bounds ``acc`` (2, K, n) of every segment (min, max), and facts
     about the search: levels, sweeps, free_velocities, free_positions, and with free
     components stop_duration (s, stopping at every via with the start positions),
-    duration (s, the result) and late (the search stopped at ``deadline``, a
+    duration (s, the result), levels_run and late (the search stopped at ``deadline``, a
     ``time.perf_counter()`` time, with the best states found by then)."""
     lim = problem.limits
     q = np.stack([w.q for w in problem.waypoints])
@@ -112,13 +130,14 @@ def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity))
-    search = descend.Search(levels, m, np.array(WIDTHS), np.array(EXCHANGE), SWEEPS,
+    search = descend.Search(levels, m, np.array(widths), np.array(EXCHANGE), SWEEPS,
                             np.array(RAISE), RAISE_FROM, second,
-                            np.array(LOWER if lower else (), dtype=float), float(deadline))
-    q, v, seg, sweeps, stop, late = descend.run_levels(
+                            np.array(LOWER if lower else (), dtype=float), float(deadline),
+                            CYCLE_GAIN)
+    q, v, seg, sweeps, stop, late, run = descend.run_levels(
         q, v, free_q, free_v, bounds, np.ascontiguousarray(acc, dtype=float), search)
-    info.update(levels=levels, sweeps=int(sweeps), stop_duration=float(stop),
-                duration=float(seg.sum()), late=bool(late))
+    info.update(levels=levels, levels_run=int(run), sweeps=int(sweeps),
+                stop_duration=float(stop), duration=float(seg.sum()), late=bool(late))
     return q, v, info
 
 

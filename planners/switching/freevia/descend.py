@@ -228,7 +228,8 @@ class Search(NamedTuple):
     levels, candidates per via and joint, grid half-widths per level, pair-exchange
     factors, Gauss–Seidel sweeps, RAISE factors and the first level using them,
     whether to descend from a second start on the first level, LOWER factors
-    (empty: no LOWER move), the deadline (perf_counter s; inf: none)."""
+    (empty: no LOWER move), the deadline (perf_counter s; inf: none), and the least
+    relative gain of a cycle of len(widths) levels for the next to run."""
 
     levels: int
     candidates: int
@@ -240,33 +241,42 @@ class Search(NamedTuple):
     second_start: bool
     lower_by: np.ndarray
     deadline: float = np.inf
+    cycle_gain: float = 0.0
 
 
 @njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
                lim: np.ndarray, acc: np.ndarray, s: Search
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float, bool]:
-    """(q, v, seg, sweeps run, stop duration, late): the waypoint states (W, n)
-    after ``s.levels`` levels from the given ones (free components already at a
-    start value), and their exact segment durations (K,) (s); late: the deadline
-    cut the search short (the states are the best found by then)."""
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float, bool, int]:
+    """(q, v, seg, sweeps run, stop duration, late, levels run): the waypoint
+    states (W, n) after at most ``s.levels`` levels from the given ones (free
+    components already at a start value; a cycle of len(widths) levels runs only
+    if the one before gained ``s.cycle_gain``), and their exact segment durations
+    (K,) (s); late: the deadline cut the search short (the states are the best
+    found by then)."""
     q, v = q.copy(), v.copy()
     seg = segment_times(q, v, lim, acc)
     stop = seg.sum()
     total = 0
+    cycle, start = len(s.widths), stop
     for level in range(s.levels):
         if now() > s.deadline:
-            return q, v, seg, total, stop, True
+            return q, v, seg, total, stop, True, level
+        if level > 0 and level % cycle == 0:
+            if start - seg.sum() <= s.cycle_gain * start:
+                return q, v, seg, total, stop, False, level
+            start = seg.sum()
         X, V, count = candidates(q, v, free_q, free_v, lim, acc,
                                  s.widths[level % len(s.widths)], s.candidates)
         span = spans(count)
         M, gapped, complete = tables(X, V, count, span, lim, acc, s.deadline)
         if not complete:
-            return q, v, seg, total, stop, True
+            return q, v, seg, total, stop, True, level
         G = (M, gapped, count, span)
         tau = seg.copy()
         raise_by = s.raise_by if level >= s.raise_from else s.raise_by[:0]
-        lower = s.lower_by if level == s.levels - 1 else s.lower_by[:0]  # and the second start
+        last = level == s.levels - 1 or level % cycle == cycle - 1  # of a cycle, or all
+        lower = s.lower_by if last else s.lower_by[:0]  # and the second start
         total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if s.second_start and level == 0 and _feasible(G, alt):
@@ -277,4 +287,4 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
                                                   acc)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new
-    return q, v, seg, total, stop, now() > s.deadline
+    return q, v, seg, total, stop, now() > s.deadline, s.levels
