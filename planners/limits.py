@@ -214,10 +214,10 @@ def check_waypoints(wps: list[Waypoint], lim: Limits) -> None:
     qd = np.array([w.qd for w in wps])
     pos, vel = _outside(q, qd, lim)
     bad = pos | vel
-    lo, hi = velocity_window(_braking_position(q, lim), lim, forward=True, backward=True)
-    lo[0], hi[0] = velocity_window(_braking_position(q[0], lim), lim, forward=True,
-                                   backward=False)
-    bad |= ((qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))) & np.isnan(q)
+    free_q = np.isnan(q)
+    if free_q.any():  # a given velocity at a free position: brakable somewhere
+        lo, hi = velocity_window(_braking_position(q, lim), lim, forward=True, backward=True)
+        bad |= ((qd < lo * (1 + INPUT_TOL)) | (qd > hi * (1 + INPUT_TOL))) & free_q
     rows = np.flatnonzero(bad.any(axis=1))
     if rows.size:
         i = int(rows[0])
