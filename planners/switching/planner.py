@@ -70,10 +70,11 @@ def plan(problem: Problem, *, levels: int | None = None,
     start = time.perf_counter()
     acc = freevia.kinematic_bounds(problem)
     try:
-        schedule = ((freevia.plan_levels(len(problem.waypoints)), freevia.PLAN_WIDTHS)
-                    if levels is None else (levels, freevia.WIDTHS))
-        q, v, search = freevia.choose(problem, acc, levels=schedule[0],
-                                      deadline=start + time_limit, widths=schedule[1])
+        count, m = freevia.plan_schedule(len(problem.waypoints))
+        schedule = ((count, m, freevia.PLAN_WIDTHS) if levels is None
+                    else (levels, freevia.CANDIDATES, freevia.WIDTHS))
+        q, v, search = freevia.choose(problem, acc, levels=schedule[0], m=schedule[1],
+                                      deadline=start + time_limit, widths=schedule[2])
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)

@@ -65,20 +65,26 @@ WIDTHS = (1.0, 0.25, 0.0625)
 #: than CYCLE_GAIN (relative) is not run.
 PLAN_WIDTHS = (1.0, 0.3, 0.1, 0.03, 0.01, 0.003)
 CYCLE_GAIN = 1e-7
-#: Levels of the kinematic schedule by problem size, (most waypoints, levels): the
-#: cost is linear in the waypoints and in the levels (Puma 560, 100 waypoints:
-#: 3 levels ~80 ms, ratio to IPOPT 1.014; 12 levels ~560 ms, 1.005).
-PLAN_LEVELS = ((32, 12), (200, 6), (MAX_WAYPOINTS, 3))
+#: The kinematic schedule by problem size: (most waypoints, levels, candidates per via
+#: and joint). The cost is linear in the waypoints, the levels and candidates²
+#: (Puma 560 walks, load 4: 100 waypoints 6 levels of 9: 117 ms, 12 levels: 231 ms;
+#: 1000 waypoints 3 levels of 9: 701 ms, of 7: 432 ms, 0.9 % longer). 9 candidates
+#: beat 11 on the 48 problems of bench_scale (worst 1.00499 -> 1.00346 against IPOPT).
+PLAN_SCHEDULE = ((32, 12, 9), (200, 6, 9), (MAX_WAYPOINTS, 3, 7))
 
 
-def plan_levels(waypoints: int) -> int:
-    """The kinematic schedule's levels for a problem of this many waypoints."""
-    return next((lv for most, lv in PLAN_LEVELS if waypoints <= most), PLAN_LEVELS[-1][1])
+def plan_schedule(waypoints: int) -> tuple[int, int]:
+    """(levels, candidates) of the kinematic schedule for this many waypoints."""
+    row = next((r for r in PLAN_SCHEDULE if waypoints <= r[0]), PLAN_SCHEDULE[-1])
+    return row[1], row[2]
 SWEEPS = 4
 #: Factors for raising one tau_k and re-minimising all the others (the last move).
 RAISE = (1.02, 1.05, 1.1, 1.25, 1.5)
 #: The first level (0-based) that makes the RAISE move.
 RAISE_FROM = 1
+#: RAISE only on this many last levels of each cycle of widths (it is the costliest
+#: move: ~60 % of a level).
+RAISE_LAST = 1 << 30
 #: Also descend from every joint's own fastest chain (``shortest_start``) on the
 #: first level, keep the better; None: only when a via position is free (where
 #: it matters: tiny problems, worst +25 % -> +6 % against the grid optimum;
@@ -133,7 +139,7 @@ def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
     search = descend.Search(levels, m, np.array(widths), np.array(EXCHANGE), SWEEPS,
                             np.array(RAISE), RAISE_FROM, second,
                             np.array(LOWER if lower else (), dtype=float), float(deadline),
-                            CYCLE_GAIN)
+                            CYCLE_GAIN, RAISE_LAST)
     q, v, seg, sweeps, stop, late, run = descend.run_levels(
         q, v, free_q, free_v, bounds, np.ascontiguousarray(acc, dtype=float), search)
     info.update(levels=levels, levels_run=int(run), sweeps=int(sweeps),

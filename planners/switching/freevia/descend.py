@@ -229,7 +229,8 @@ class Search(NamedTuple):
     factors, Gauss–Seidel sweeps, RAISE factors and the first level using them,
     whether to descend from a second start on the first level, LOWER factors
     (empty: no LOWER move), the deadline (perf_counter s; inf: none), and the least
-    relative gain of a cycle of len(widths) levels for the next to run."""
+    relative gain of a cycle of len(widths) levels for the next to run, and on how
+    many of each cycle's last levels RAISE runs (from raise_from on)."""
 
     levels: int
     candidates: int
@@ -242,6 +243,7 @@ class Search(NamedTuple):
     lower_by: np.ndarray
     deadline: float = np.inf
     cycle_gain: float = 0.0
+    raise_last: int = 1 << 30
 
 
 @njit
@@ -274,7 +276,8 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
             return q, v, seg, total, stop, True, level
         G = (M, gapped, count, span)
         tau = seg.copy()
-        raise_by = s.raise_by if level >= s.raise_from else s.raise_by[:0]
+        raising = level >= s.raise_from and level % cycle >= cycle - s.raise_last
+        raise_by = s.raise_by if raising else s.raise_by[:0]
         last = level == s.levels - 1 or level % cycle == cycle - 1  # of a cycle, or all
         lower = s.lower_by if last else s.lower_by[:0]  # and the second start
         total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline)
