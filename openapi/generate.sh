@@ -10,7 +10,9 @@ export PATH="$BIN:$PATH"   # the generator's post-hooks call ruff
 "$BIN/python" -m service.openapi_export openapi/openapi.json
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-"$BIN/openapi-python-client" generate --path openapi/openapi.json \
+# the client's copy: without the model-level oneOf rules the generator cannot read
+"$BIN/python" -m service.openapi_export --client openapi/openapi.json "$tmp/client-spec.json"
+"$BIN/openapi-python-client" generate --path "$tmp/client-spec.json" \
     --output-path "$tmp/phaseplan_client" --meta none --config openapi/config.yaml
 rm -rf "$tmp/phaseplan_client/.ruff_cache"
 rm -rf openapi/client/phaseplan_client

@@ -14,10 +14,10 @@ import threading
 import time
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from typing import Any
+from typing import Any, Literal
 
 from fastapi import FastAPI, Request
-from fastapi.responses import JSONResponse, PlainTextResponse
+from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service import docs, errors, examples, userarms
@@ -146,19 +146,30 @@ def _meta_routes(app: FastAPI) -> None:
         # pool (sync plans and ?wait= job waits hold its threads)
         return Health(status="ok")
 
+    @app.head("/health", tags=["service"], response_class=Response,
+              responses={200: {"description": "alive (no body)"}})
+    async def health_head() -> Response:
+        """Liveness without a body (load balancers' HEAD probes)."""
+        return Response(status_code=200)
+
     @app.get("/ready", response_model=Ready, tags=["service"],
              responses={503: {"model": Ready, "description": "not ready"}})
     def ready(request: Request) -> Any:
-        """Readiness: the database answers, the job workers have started (kernels
-        loaded, solvers prebuilt) and so have the planner's compiled kernels here."""
+        """Readiness: this process can serve plans (the database answers, the planner's
+        compiled kernels are loaded here). The job workers' state is reported beside it
+        (``job_workers``): a worker restarting after a cancelled or timed-out job does
+        not make the instance unready; jobs wait in the queue meanwhile."""
         st = request.app.state
         db = st.store.ping()
         workers = st.jobs.workers_ready
         want = st.settings.job_workers if st.settings.start_workers else 0
-        reason = st.startup.reason(db, workers, want)
+        reason = st.startup.reason(db)
         ok = not reason
+        jobs: Literal["ready", "starting", "none"] = "none" if want == 0 and workers == 0 \
+            else ("ready" if workers >= want else "starting")
         body = Ready(status="ok" if ok else "starting", database=db, workers=workers,
-                     queued=st.jobs.queue.qsize(), reason=reason)
+                     queued=st.jobs.queue.qsize(), reason=reason, job_workers=jobs,
+                     workers_wanted=want, job_reason=st.startup.job_reason(workers, want))
         return body if ok else JSONResponse(body.model_dump(), status_code=503,
                                             headers={"Retry-After": "1"})
 
@@ -188,6 +199,27 @@ def _own_error_body(resp: dict[str, Any]) -> bool:
     return bool(ref) and not ref.endswith(("/ProblemDetails", "/HTTPValidationError"))
 
 
+def _framework_errors(spec: dict[str, Any]) -> None:
+    """The answers every route may give before its own code runs: 400 malformed_json
+    and 413 body_too_large where there is a body, 405 method_not_allowed (another
+    method of the path) with its ``Allow`` header."""
+    ref = {"$ref": "#/components/schemas/ProblemDetails"}
+    content = {errors.MEDIA_TYPE: {"schema": ref}}
+    for item in spec.get("paths", {}).values():
+        for op in item.values():
+            responses = op.setdefault("responses", {})
+            if "requestBody" in op:
+                responses.setdefault("400", {"description": "malformed_json",
+                                             "content": content})
+                responses.setdefault("413", {"description": "body_too_large",
+                                             "content": content})
+            responses.setdefault("405", {
+                "description": "method_not_allowed (a method this path does not answer)",
+                "headers": {"Allow": {"description": "the methods this path answers",
+                                      "schema": {"type": "string"}}},
+                "content": content})
+
+
 def _openapi(app: FastAPI) -> Any:
     """The spec with every error response as application/problem+json (ProblemDetails),
     except those declared with their own model."""
@@ -207,6 +239,7 @@ def _openapi(app: FastAPI) -> Any:
                         resp["content"] = {errors.MEDIA_TYPE: {"schema": ref}}
                         if status == "422" and resp.get("description") == "Validation Error":
                             resp["description"] = "validation_error, ..."
+        _framework_errors(spec)
         schemas = spec.get("components", {}).get("schemas", {})
         for name in ("HTTPValidationError", "ValidationError"):
             schemas.pop(name, None)

@@ -177,8 +177,23 @@ def _on_http(request: Request, exc: Exception) -> JSONResponse:
     if code is None:  # a framework 5xx or an unexpected status: nothing internal shown
         log.error("HTTP %s from the framework: %s", exc.status_code, exc.detail)
         return _answer(request, internal_error(requestid.of_scope(request.scope)))
+    headers = dict(getattr(exc, "headers", None) or {})
+    if exc.status_code == 405:  # every method of the path, not only the first route's
+        headers["Allow"] = _allowed(request) or headers.get("Allow", "")
     return _answer(request, problem_body(code, str(exc.detail), status=exc.status_code),
-                   getattr(exc, "headers", None))
+                   headers)
+
+
+def _allowed(request: Request) -> str:
+    """The methods some route answers at this request's path (for 405's ``Allow``)."""
+    from starlette.routing import Match
+
+    methods: set[str] = set()
+    for route in request.app.router.routes:
+        match, _ = route.matches(request.scope)
+        if match != Match.NONE:
+            methods |= set(getattr(route, "methods", None) or ())
+    return ", ".join(sorted(methods))
 
 
 def _on_unexpected(request: Request, exc: Exception) -> JSONResponse:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import AllowInfNan, BaseModel, Field, Strict, model_validator
+from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, model_validator
 
 from service.schemas import MAX_DOF, MAX_URDF_CHARS, Finite, Matrix, RobotName, Strict_, Vec3
 
@@ -55,6 +55,11 @@ class DHTable(Strict_):
 class RobotSpec(Strict_):
     """A user arm: exactly one of ``dh`` (a DH table) or ``urdf`` (URDF text); the
     chain options apply to ``urdf`` only."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"oneOf": [
+        {"required": ["dh"], "properties": {"dh": {"type": "object"}, "urdf": {"type": "null"}}},
+        {"required": ["urdf"], "properties": {"urdf": {"type": "string"},
+                                              "dh": {"type": "null"}}}]})
 
     dh: DHTable | None = None
     urdf: Annotated[str, Field(min_length=1, max_length=MAX_URDF_CHARS)] | None = None

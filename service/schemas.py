@@ -172,6 +172,11 @@ class WaypointIn(Strict_):
     name its IK ``branch`` and ``near``, joint values the solution stays closest
     to (default: the previous waypoint's)."""
 
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"oneOf": [
+        {"required": ["q"], "properties": {"q": {"type": "array"}, "hand": {"type": "null"}}},
+        {"required": ["hand"], "properties": {"hand": {"type": "object"},
+                                              "q": {"type": "null"}}}]})
+
     q: FreeVector | None = None
     qd: FreeVelocities | None = None
     hand: HandPose | None = None
@@ -365,12 +370,23 @@ class Health(BaseModel):
 
 
 class Ready(BaseModel):
+    """Readiness: "ok" when this process can serve plans (the database answers and the
+    planner's kernels are loaded). The job workers are reported beside it: jobs are
+    accepted (queued) while a worker starts or restarts after a cancelled or timed-out
+    job, so their state never makes the instance unready."""
+
     status: str
     database: bool
-    workers: int
+    workers: int = Field(description="job worker processes ready to take a job")
     queued: int
     reason: str = Field(default="", description="why the process is not ready yet "
                         "(empty when ready)")
+    job_workers: Literal["ready", "starting", "none"] = Field(
+        default="none", description="ready: every job worker takes jobs; starting: some "
+        "are (re)starting (jobs wait in the queue); none: no job workers configured")
+    workers_wanted: int = Field(default=0, description="job worker processes configured")
+    job_reason: str = Field(default="", description="why jobs may wait (empty when "
+                            "job_workers is ready or none)")
 
 
 class ProblemDetails(BaseModel):

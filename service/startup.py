@@ -100,21 +100,28 @@ class Startup:
             self.kernels.set()
 
     def watch(self, workers_ready: Callable[[], bool], stop: threading.Event) -> None:
-        """Load the kernels, wait for the job workers, then log "ready in N s"."""
+        """Load the kernels, log "ready in N s" (plans are served), then wait for the
+        job workers and log "job workers ready in N s"."""
         self.load_kernels()
+        self.ready_at = time.monotonic()
+        log.info("ready in %.1f s", self.ready_at - self.began)
         while not workers_ready():
             if stop.wait(0.1):
                 return
-        self.ready_at = time.monotonic()
-        log.info("ready in %.1f s", self.ready_at - self.began)
+        log.info("job workers ready in %.1f s", time.monotonic() - self.began)
 
-    def reason(self, database: bool, workers: int, want: int) -> str:
-        """Why the process is not ready ("" when it is)."""
+    def reason(self, database: bool) -> str:
+        """Why the process cannot serve plans yet ("" when it can)."""
         if not database:
             return "the database does not answer"
         if not self.kernels.is_set():
             return ("compiling the planner's kernels (first start only)" if self.compiling
                     else "loading the planner's compiled kernels")
+        return ""
+
+    @staticmethod
+    def job_reason(workers: int, want: int) -> str:
+        """Why jobs may wait for a worker ("" when every worker is ready)."""
         if workers < want:
             return (f"starting job workers ({workers} of {want} ready: each loads the "
                     "kernels and builds the PHASEPLAN_PREBUILD solvers)")

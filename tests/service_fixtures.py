@@ -65,7 +65,9 @@ class Server:
         headers = {"Authorization": f"Bearer {self.env['PHASEPLAN_API_KEY']}"} \
             if "PHASEPLAN_API_KEY" in self.env else {}
         while time.monotonic() < deadline:
-            if httpx.get(self.url + "/ready", headers=headers, timeout=2.0).status_code == 200:
+            r = httpx.get(self.url + "/ready", headers=headers, timeout=2.0)
+            # ready to plan, and (as the tests' jobs expect) the job workers started
+            if r.status_code == 200 and r.json().get("job_workers") != "starting":
                 return
             time.sleep(0.1)
         raise RuntimeError("server not ready")

@@ -214,3 +214,68 @@ def test_stored_oversized_robot_from_an_older_version(tmp_path: Any) -> None:
         assert listed.status_code == 200, listed.text[:300]
         assert c.get("/robots/long").status_code in (404, 422)
         assert c.post("/plans", json=cases.switching()).status_code == 201
+
+
+# ---- findings 8 and 9: names, HEAD /health, the spec tells the truth ----------------------------
+
+def test_head_health(api: TestClient) -> None:
+    r = api.head("/health")
+    assert r.status_code == 200 and r.content == b""
+    r = api.put("/health")
+    assert r.status_code == 405 and r.json()["code"] == "method_not_allowed"
+    assert set(r.headers["allow"].replace(" ", "").split(",")) == {"GET", "HEAD"}
+
+
+def test_head_health_needs_no_key(tmp_path: Any) -> None:
+    app = create_app(Settings(db_path=tmp_path / "k.sqlite3", start_workers=False,
+                              api_key="sekret"))
+    with TestClient(app) as c:
+        assert c.head("/health").status_code == 200
+        assert c.get("/robots").status_code == 401
+
+
+@pytest.mark.parametrize(("first", "second", "status"), [
+    ("My_Arm", "my_arm", 409), ("arm.v2", "ARM.V2", 409), ("x", "..", 422), ("y", ".", 422),
+    ("z", "puma560", 409), ("w", "Panda", 409)])
+def test_robot_names_unique_ignoring_case(api: TestClient, first: str, second: str,
+                                          status: int) -> None:
+    dh = {"dh": {"rows": [{"a": 0.5}]}}
+    assert api.post("/robots", json={"name": first, **dh}).status_code == 201
+    r = api.post("/robots", json={"name": second, **dh})
+    assert r.status_code == status, r.text[:300]
+    assert r.json()["errors"][0]["pointer"] == "/name"
+    names = [x["name"] for x in api.get("/robots").json()]
+    assert second not in names or second.lower() in ("puma560", "panda")
+    assert api.delete(f"/robots/{first}").status_code == 204
+
+
+@pytest.mark.parametrize("path", ["/kinematics/forward", "/kinematics/inverse",
+                                  "/dynamics/inverse", "/robots", "/plans"])
+def test_malformed_json_is_400_and_in_the_spec(api: TestClient, path: str) -> None:
+    r = api.post(path, content=b'{"robot": "puma560", "q": [0,',
+                 headers={"content-type": "application/json"})
+    assert r.status_code == 400 and r.json()["code"] == "malformed_json", r.text[:200]
+    spec = api.get("/openapi.json").json()
+    responses = spec["paths"][path]["post"]["responses"]
+    assert "400" in responses and "malformed_json" in responses["400"]["description"]
+
+
+def test_spec_declares_405_with_allow_and_the_one_of_rules(api: TestClient) -> None:
+    spec = api.get("/openapi.json").json()
+    for path, item in spec["paths"].items():
+        for method, op in item.items():
+            r405 = op["responses"]["405"]
+            assert "Allow" in r405["headers"], (method, path)
+    assert "head" in spec["paths"]["/health"]
+    schemas = spec["components"]["schemas"]
+    for name, fields in (("WaypointIn", ("q", "hand")), ("RobotCreate", ("dh", "urdf")),
+                         ("RobotSpec", ("dh", "urdf"))):
+        branches = schemas[name]["oneOf"]
+        assert sorted(b["required"][0] for b in branches) == sorted(fields), name
+    # the rule is enforced as the spec says: both or neither is 422
+    both = {"robot": "puma560", "waypoints": [
+        {"q": Q, "hand": {"position": [0.5, 0, 0.5], "angles": [0, 0, 0]}}, {"q": Q}]}
+    assert api.post("/plans", json=both).status_code == 422
+    neither = {"robot": "puma560", "waypoints": [{}, {"q": Q}]}
+    assert api.post("/plans", json=neither).status_code == 422
+    assert api.post("/robots", json={"name": "n"}).status_code == 422

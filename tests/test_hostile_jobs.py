@@ -136,3 +136,34 @@ def test_job_with_a_long_solver_build_answers_within_its_time(api: TestClient) -
     opt = plan["plans"]["optimal"]
     assert opt["status"] == "timeout" and opt["duration"] is None
     assert "allowed_planning_time" in opt["reason"]
+
+
+def test_ready_stays_ready_while_a_job_worker_restarts(api: TestClient) -> None:
+    """Finding 8: cancelling (or timing out) a job restarts its worker process; /ready
+    used to answer 503 for the 7-10 s of the restart although plans were served. Now it
+    stays 200 and reports the worker as "starting" beside it; switching plans work."""
+    from tests import service_cases as cases
+
+    end = time.monotonic() + 120
+    while api.get("/ready").json()["job_workers"] != "ready":  # the first start
+        assert time.monotonic() < end
+        time.sleep(0.1)
+    job = api.post("/plans", json=cases.slow_optimal()).json()
+    end = time.monotonic() + 60
+    while api.get(f"/jobs/{job['id']}").json()["status"] != "running":
+        assert time.monotonic() < end
+        time.sleep(0.05)
+    assert api.delete(f"/jobs/{job['id']}").json()["status"] == "cancelled"
+    states = []
+    end = time.monotonic() + 120
+    while time.monotonic() < end:
+        r = api.get("/ready")
+        assert r.status_code == 200, r.text
+        states.append(r.json()["job_workers"])
+        if states[-1] == "ready" and "starting" in states:
+            break
+        assert api.post("/plans", json=cases.switching()).status_code == 201
+        time.sleep(0.05)
+    assert "starting" in states and states[-1] == "ready", states[-5:]
+    doc = api.get("/ready").json()
+    assert doc["workers"] == doc["workers_wanted"] == 1 and doc["job_reason"] == ""

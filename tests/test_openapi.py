@@ -53,10 +53,12 @@ def test_limits_are_in_the_schema() -> None:
 
 def test_committed_client_is_generated_from_the_spec(tmp_path: Path) -> None:
     out = tmp_path / "phaseplan_client"
+    client_spec = tmp_path / "client-spec.json"  # as openapi/generate.sh makes it
+    client_spec.write_text(json.dumps(openapi_export.for_client(json.loads(SPEC.read_text()))))
     bin_dir = Path(sys.executable).parent
     env = {**os.environ, "PATH": f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}"}
     res = subprocess.run([str(bin_dir / "openapi-python-client"), "generate", "--path",
-                          str(SPEC), "--output-path", str(out), "--meta", "none",
+                          str(client_spec), "--output-path", str(out), "--meta", "none",
                           "--config", str(ROOT / "openapi" / "config.yaml")],
                          capture_output=True, text=True, env=env, timeout=120)
     assert res.returncode == 0, res.stderr

@@ -225,7 +225,7 @@ def test_user_robot_stored_by_another_process(api: TestClient) -> None:
 
 
 @pytest.mark.parametrize(("path", "extra", "pointer", "code"), [
-    ("/dynamics/inverse", {"qd": [1e200] * 6}, "/qd", "invalid_request"),
+    ("/dynamics/inverse", {"qd": [1e200] * 6}, "/qd/0", "validation_error"),  # magnitude
     ("/dynamics/inverse", {"payload": {"mass": 1.0, "inertia": [1.0, 0.0, 0.0]}},
      "/payload/inertia", "invalid_model"),
     ("/plans", {"payload": {"mass": 1.0, "inertia": [-1.0, 1.0, 1.0]}},

@@ -20,23 +20,25 @@ def test_a_fresh_cache_is_announced(monkeypatch: pytest.MonkeyPatch, tmp_path: P
                                     caplog: pytest.LogCaptureFixture) -> None:
     monkeypatch.setattr(startup, "kernel_cache", lambda: (tmp_path, False))
     s = startup.Startup()
-    assert s.reason(True, 0, 0) == "loading the planner's compiled kernels"
+    assert s.reason(True) == "loading the planner's compiled kernels"
     with caplog.at_level(logging.INFO, logger="phaseplan"):
         s.watch(lambda: True, threading.Event())
     text = caplog.text
     assert f"compiling planner kernels (first start only; cache in {tmp_path})" in text
     assert "planner kernels ready" in text and "ready in " in text
+    assert "job workers ready in " in text
     assert s.kernels.is_set() and s.ready_at is not None
 
 
 def test_reasons() -> None:
     s = startup.Startup()
-    assert s.reason(False, 0, 1) == "the database does not answer"
+    assert s.reason(False) == "the database does not answer"
     s.compiling = True
-    assert "compiling" in s.reason(True, 0, 1)
+    assert "compiling" in s.reason(True)
     s.kernels.set()
-    assert s.reason(True, 0, 2).startswith("starting job workers (0 of 2 ready")
-    assert s.reason(True, 2, 2) == ""
+    assert s.reason(True) == ""  # plans are served; the job workers are reported apart
+    assert s.job_reason(0, 2).startswith("starting job workers (0 of 2 ready")
+    assert s.job_reason(2, 2) == ""
 
 
 def test_a_cached_start_is_not_called_compiling(monkeypatch: pytest.MonkeyPatch,

@@ -55,6 +55,7 @@ from .plot_svg_method_type_0 import PlotSvgMethodType0
 from .problem_details import ProblemDetails
 from .problem_details_errors_item import ProblemDetailsErrorsItem
 from .ready import Ready
+from .ready_job_workers import ReadyJobWorkers
 from .robot_create import RobotCreate
 from .robot_create_locked_joints_type_0 import RobotCreateLockedJointsType0
 from .robot_create_max_acceleration_type_1 import RobotCreateMaxAccelerationType1
@@ -134,6 +135,7 @@ __all__ = (
     "ProblemDetails",
     "ProblemDetailsErrorsItem",
     "Ready",
+    "ReadyJobWorkers",
     "RobotCreate",
     "RobotCreateLockedJointsType0",
     "RobotCreateMaxAccelerationType1",

@@ -38,6 +38,16 @@ def _parse_response(
 
         return response_201
 
+    if response.status_code == 400:
+        response_400 = ProblemDetails.from_dict(response.json())
+
+        return response_400
+
+    if response.status_code == 405:
+        response_405 = ProblemDetails.from_dict(response.json())
+
+        return response_405
+
     if response.status_code == 409:
         response_409 = ProblemDetails.from_dict(response.json())
 

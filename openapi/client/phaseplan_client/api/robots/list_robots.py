@@ -5,6 +5,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
+from ...models.problem_details import ProblemDetails
 from ...models.robot_info import RobotInfo
 from ...types import Response
 
@@ -21,7 +22,7 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> list[RobotInfo] | None:
+) -> ProblemDetails | list[RobotInfo] | None:
     if response.status_code == 200:
         response_200 = []
         _response_200 = response.json()
@@ -32,6 +33,11 @@ def _parse_response(
 
         return response_200
 
+    if response.status_code == 405:
+        response_405 = ProblemDetails.from_dict(response.json())
+
+        return response_405
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -40,7 +46,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[list[RobotInfo]]:
+) -> Response[ProblemDetails | list[RobotInfo]]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -52,7 +58,7 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[list[RobotInfo]]:
+) -> Response[ProblemDetails | list[RobotInfo]]:
     """List Robots
 
      Every robot, built-in first, with its joint limits (which are hard), hand
@@ -63,7 +69,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[list[RobotInfo]]
+        Response[ProblemDetails | list[RobotInfo]]
     """
 
     kwargs = _get_kwargs()
@@ -78,7 +84,7 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> list[RobotInfo] | None:
+) -> ProblemDetails | list[RobotInfo] | None:
     """List Robots
 
      Every robot, built-in first, with its joint limits (which are hard), hand
@@ -89,7 +95,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        list[RobotInfo]
+        ProblemDetails | list[RobotInfo]
     """
 
     return sync_detailed(
@@ -100,7 +106,7 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[list[RobotInfo]]:
+) -> Response[ProblemDetails | list[RobotInfo]]:
     """List Robots
 
      Every robot, built-in first, with its joint limits (which are hard), hand
@@ -111,7 +117,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[list[RobotInfo]]
+        Response[ProblemDetails | list[RobotInfo]]
     """
 
     kwargs = _get_kwargs()
@@ -124,7 +130,7 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> list[RobotInfo] | None:
+) -> ProblemDetails | list[RobotInfo] | None:
     """List Robots
 
      Every robot, built-in first, with its joint limits (which are hard), hand
@@ -135,7 +141,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        list[RobotInfo]
+        ProblemDetails | list[RobotInfo]
     """
 
     return (

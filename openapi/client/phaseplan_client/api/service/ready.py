@@ -5,6 +5,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
+from ...models.problem_details import ProblemDetails
 from ...models.ready import Ready
 from ...types import Response
 
@@ -21,11 +22,16 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Ready | None:
+) -> ProblemDetails | Ready | None:
     if response.status_code == 200:
         response_200 = Ready.from_dict(response.json())
 
         return response_200
+
+    if response.status_code == 405:
+        response_405 = ProblemDetails.from_dict(response.json())
+
+        return response_405
 
     if response.status_code == 503:
         response_503 = Ready.from_dict(response.json())
@@ -40,7 +46,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Ready]:
+) -> Response[ProblemDetails | Ready]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -52,18 +58,20 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Ready]:
+) -> Response[ProblemDetails | Ready]:
     """Ready
 
-     Readiness: the database answers, the job workers have started (kernels
-    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
+     Readiness: this process can serve plans (the database answers, the planner's
+    compiled kernels are loaded here). The job workers' state is reported beside it
+    (``job_workers``): a worker restarting after a cancelled or timed-out job does
+    not make the instance unready; jobs wait in the queue meanwhile.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Ready]
+        Response[ProblemDetails | Ready]
     """
 
     kwargs = _get_kwargs()
@@ -78,18 +86,20 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> Ready | None:
+) -> ProblemDetails | Ready | None:
     """Ready
 
-     Readiness: the database answers, the job workers have started (kernels
-    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
+     Readiness: this process can serve plans (the database answers, the planner's
+    compiled kernels are loaded here). The job workers' state is reported beside it
+    (``job_workers``): a worker restarting after a cancelled or timed-out job does
+    not make the instance unready; jobs wait in the queue meanwhile.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Ready
+        ProblemDetails | Ready
     """
 
     return sync_detailed(
@@ -100,18 +110,20 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Ready]:
+) -> Response[ProblemDetails | Ready]:
     """Ready
 
-     Readiness: the database answers, the job workers have started (kernels
-    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
+     Readiness: this process can serve plans (the database answers, the planner's
+    compiled kernels are loaded here). The job workers' state is reported beside it
+    (``job_workers``): a worker restarting after a cancelled or timed-out job does
+    not make the instance unready; jobs wait in the queue meanwhile.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Ready]
+        Response[ProblemDetails | Ready]
     """
 
     kwargs = _get_kwargs()
@@ -124,18 +136,20 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> Ready | None:
+) -> ProblemDetails | Ready | None:
     """Ready
 
-     Readiness: the database answers, the job workers have started (kernels
-    loaded, solvers prebuilt) and so have the planner's compiled kernels here.
+     Readiness: this process can serve plans (the database answers, the planner's
+    compiled kernels are loaded here). The job workers' state is reported beside it
+    (``job_workers``): a worker restarting after a cancelled or timed-out job does
+    not make the instance unready; jobs wait in the queue meanwhile.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Ready
+        ProblemDetails | Ready
     """
 
     return (
