@@ -22,6 +22,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service import docs, errors, examples, userarms
 from service.jobs import JobRunner
+from service.lanes import Lanes
 from service.metrics import CONTENT_TYPE, Metrics
 from service.metrics import folder as metrics_folder
 from service.requestid import RequestIdMiddleware
@@ -309,7 +310,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
     app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, startup.kernels
     app.state.startup = startup
-    app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
+    app.state.lanes = Lanes(settings)  # service/lanes.py: small and large switching plans
+    app.state.sync_slots = app.state.lanes.small
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]
     for r in (robots, kernel, kinematics, dynamics, plans, plan_store, typical, jobs):

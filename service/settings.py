@@ -44,9 +44,21 @@ class Settings(BaseSettings):
                                          "steps), so more threads in one process only "
                                          "contend for the GIL; use more uvicorn processes "
                                          "(PHASEPLAN_WORKERS) for more cores.")
+    sync_large_solves: int = Field(
+        default=1, ge=1, le=64,
+        description="Large switching-only plans (estimated above sync_large_cost s) solved "
+                    "at once in the request, per process, in their own lane: they never "
+                    "take the sync_solves slots, so short plans are not starved by them.")
+    sync_large_cost: float = Field(
+        default=0.05, gt=0, le=600,
+        description="Estimated solve time (s; from the number of waypoints, joints, free "
+                    "components and torque limits: service/lanes.py) above which a "
+                    "switching plan is 'large' (default 0.05 s: ~30 waypoints of a 6-joint "
+                    "arm, ~20 with torque limits).")
     sync_wait: float = Field(default=5.0, ge=0, le=60,
-                             description="How long a switching plan waits for one of the "
-                                         "sync_solves slots before 503.")
+                             description="How long a switching plan waits for a slot of "
+                                         "its lane (sync_solves or sync_large_solves) "
+                                         "before 503.")
     max_wait: float = Field(default=30.0, ge=0, le=600,
                             description="Largest ?wait= a POST /plans may ask for.")
     max_body_bytes: int = Field(default=1_048_576, ge=1024,

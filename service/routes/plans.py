@@ -25,7 +25,6 @@ from dynamics.model import Arm
 from planners import methods as plan_methods
 from planners.problem import PlanOptions, Problem
 from service import convert, requestid, userarms
-from service.errors import ServiceError
 from service.routes.common import arm as arm_named
 from service.routes.common import not_found, problems, state, unknown_robot
 from service.schemas import JobOut, Method, PlanRequest, PlanResponse, TrajectoryResponse
@@ -65,16 +64,12 @@ def _job_robot(request: Request, body: PlanRequest) -> tuple[Arm, StoredRobot | 
 
 def _solve_switching(st: Any, request: Request, body: PlanRequest,
                      req: dict[str, Any]) -> Response:
-    """A switching plan, solved in the request: wait up to ``sync_wait`` s for a slot."""
+    """A switching plan, solved in the request: wait up to ``sync_wait`` s for a slot
+    of its lane (small or large by estimated cost: ``service.lanes``)."""
     arm, prob = _build(request, body)
-    if not st.sync_slots.acquire(timeout=st.settings.sync_wait):
-        raise ServiceError("busy", "too many plans are being solved",
-                           headers={"Retry-After": str(st.settings.retry_after)})
-    try:
+    with st.lanes.slot(prob[0]):
         outcome = run_request(body, None, problem=prob, arm=arm,
                               request_id=requestid.of_scope(request.scope))
-    finally:
-        st.sync_slots.release()
     return _finish(st, req, outcome)
 
 

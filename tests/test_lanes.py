@@ -1,0 +1,85 @@
+"""Issue 17 finding 10 (and 4's effect on others): short switching requests are never
+starved by large ones. Two lanes of sync slots by estimated cost (service/lanes.py):
+with every slot of one lane taken, requests of the other lane are still answered."""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import pytest
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    from fastapi.testclient import TestClient
+
+from dynamics import robots
+from planners.request import build
+from service import lanes
+from service.app import create_app
+from service.settings import Settings
+from tests import service_cases as cases
+
+
+def _large(n: int = 60, seed: int = 4) -> dict[str, Any]:
+    arm = robots.get("puma560")
+    rng = np.random.default_rng(seed)
+    mid = 0.5 * (arm.min_position + arm.max_position)
+    half = 0.3 * (arm.max_position - arm.min_position)
+    return {"robot": "puma560", "methods": ["switching"],
+            "waypoints": [{"q": (mid + rng.uniform(-half, half)).tolist()} for _ in range(n)]}
+
+
+@pytest.fixture(scope="module")
+def api(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    db = tmp_path_factory.mktemp("lanes") / "db.sqlite3"
+    settings = Settings(db_path=db, start_workers=False, sync_wait=0.0)
+    with TestClient(create_app(settings)) as c:
+        yield c
+
+
+def test_estimate_sorts_the_shapes() -> None:
+    arm = robots.get("puma560")
+    small = build(arm, cases.five_waypoints()["waypoints"], {})
+    large = build(arm, _large()["waypoints"], {})
+    torque = build(arm, _large(20)["waypoints"], {}, torque_limits=True)
+    settings = Settings(start_workers=False)
+    lane = lanes.Lanes(settings)
+    assert lane.lane(small) == "small" and lane.lane(large) == "large"
+    assert lanes.estimate(torque) == pytest.approx(
+        lanes.TORQUE_FACTOR * lanes.estimate(build(arm, _large(20)["waypoints"], {})))
+    assert lanes.estimate(small) < settings.sync_large_cost < lanes.estimate(large)
+
+
+def test_small_plans_are_answered_while_the_large_lane_is_full(api: TestClient) -> None:
+    """The issue: two clients sending 200-waypoint plans made every small request wait
+    5.7 s and get 503. With the large lane full, small plans still get their slot."""
+    state = api.app.state  # type: ignore[attr-defined]
+    held = [state.lanes.large.acquire(timeout=1) for _ in range(state.settings.sync_large_solves)]
+    try:
+        for _ in range(5):
+            r = api.post("/plans", json=cases.five_waypoints())
+            assert r.status_code == 201, r.text[:300]
+        r = api.post("/plans", json=_large())
+        assert r.status_code == 503 and r.json()["values"]["lane"] == "large"
+    finally:
+        for h in held:
+            if h:
+                state.lanes.large.release()
+
+
+def test_large_plans_have_their_own_lane(api: TestClient) -> None:
+    state = api.app.state  # type: ignore[attr-defined]
+    held = [state.lanes.small.acquire(timeout=1) for _ in range(state.settings.sync_solves)]
+    try:
+        r = api.post("/plans", json=_large())
+        assert r.status_code == 201, r.text[:300]
+        assert r.json()["plans"]["switching"]["status"] == "ok"
+        r = api.post("/plans", json=cases.five_waypoints())
+        assert r.status_code == 503 and r.json()["values"]["lane"] == "small"
+    finally:
+        for h in held:
+            if h:
+                state.lanes.small.release()
