@@ -366,5 +366,104 @@ def main() -> str:
             f"{load1:.1f} after, on {os.cpu_count()} cores.\n\n" + "\n".join(rows))
 
 
+# ---- issue 17's target: concurrency 16 against the default `make serve` ------------------
+
+TARGET_CONCURRENCY = 16
+TARGET_ROUNDS = 3
+TARGET_PER_ROUND = 400
+
+
+def _serve(db: Path) -> tuple[subprocess.Popen[bytes], str]:
+    """``phaseplan serve`` as ``make serve`` runs it (one uvicorn process per core, the
+    job workers prebuilding ``puma560:5``), on a free port; returns once /ready says the
+    plans are served and the job workers are done starting (no prebuild left running)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = {**os.environ, "PHASEPLAN_DB_PATH": str(db), "PHASEPLAN_PREBUILD": "puma560:5"}
+    proc = subprocess.Popen([str(Path(sys.executable).parent / "phaseplan"), "serve",
+                             "--port", str(port)], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    url, seen, deadline = f"http://127.0.0.1:{port}", 0, time.monotonic() + 300
+    while time.monotonic() < deadline and seen < 10:  # every process, several times
+        try:
+            r = httpx.get(url + "/ready", timeout=2)
+            ok = r.status_code == 200 and r.json().get("job_workers") != "starting"
+            seen = seen + 1 if ok else 0
+        except httpx.HTTPError:
+            seen = 0
+        time.sleep(0.2)
+    if seen < 10:
+        _stop(proc)
+        raise RuntimeError("server did not get ready")
+    return proc, url
+
+
+async def _target_load(url: str, pid: int) -> list[dict[str, float]]:
+    workers = len([p for p in Path("/proc").iterdir()
+                   if p.name.isdigit() and _parent(p) == pid and _stat(p)]) or 1
+    conns = await _spread(url, pid, max(1, min(workers, 2)), TARGET_CONCURRENCY)
+    await _round(conns, TARGET_CONCURRENCY)  # warm-up
+    out = []
+    for _ in range(TARGET_ROUNDS):
+        c0, o0 = _tree_cpu(pid), time.process_time()
+        lat, wall, errors = await _round(conns, TARGET_CONCURRENCY)
+        n = len(lat) + errors
+        out.append({"rate": len(lat) / wall, "p50": float(np.percentile(lat, 50)),
+                    "p99": float(np.percentile(lat, 99)), "errors": float(errors),
+                    "cpu": (_tree_cpu(pid) - c0) / n, "client": (time.process_time() - o0) / n})
+    for c in conns:
+        await c.close()
+    return out
+
+
+def target() -> str:
+    """Issue 17's load figure: 5-waypoint switching plans at concurrency 16 against the
+    default ``make serve`` on this machine, the client in this (separate) process, with
+    Ruckig's calculate() measured in the same run (rates also scaled to the issue's
+    1.2 µs machine: divided by REFERENCE_US / measured)."""
+    global PER_ROUND
+    from benchmarks import ruckig_anchor
+
+    load0, r0 = os.getloadavg()[0], ruckig_anchor.calculate_us()
+    d50, c50 = _direct()
+    PER_ROUND, per_round = TARGET_PER_ROUND, PER_ROUND
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            proc, url = _serve(Path(tmp) / "bench.sqlite3")
+            try:
+                rounds = _run(_target_load(url, proc.pid))
+            finally:
+                _stop(proc)
+    finally:
+        PER_ROUND = per_round
+    r1, load1 = ruckig_anchor.calculate_us(), os.getloadavg()[0]
+    ruckig = statistics.median([x for x in (r0, r1) if x is not None] or [0.0]) or None
+    factor = ruckig_anchor.scale(ruckig)
+    med = {k: statistics.median(r[k] for r in rounds) for k in rounds[0]}
+    rows = ["| round | plans/s | plans/s scaled | p50 ms | p99 ms | p99 ms scaled | "
+            "server CPU ms/plan | client CPU ms/plan | non-201 |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for i, r in enumerate([*rounds, med]):
+        rows.append(f"| {'median' if i == len(rounds) else i + 1} | {r['rate']:.0f} | "
+                    f"{r['rate'] / factor:.0f} | {_ms(r['p50'])} | {_ms(r['p99'])} | "
+                    f"{_ms(r['p99'] * factor)} | {_ms(r['cpu'])} | {_ms(r['client'])} | "
+                    f"{r['errors']:.0f} |")
+    met = med["rate"] >= 200 and med["p99"] <= 0.1
+    return ("## service target (issue 17)\n\n`python -m benchmarks.bench_service --target`: "
+            "POST /plans, switching only, PUMA 560, 5 joint waypoints, "
+            f"{TARGET_CONCURRENCY} requests in flight (keep-alive connections, "
+            "`benchmarks.http_client`, in this benchmark process) against `phaseplan serve` "
+            f"as `make serve` starts it ({os.cpu_count()} cores: one uvicorn process per core, "
+            f"PHASEPLAN_PREBUILD=puma560:5), {TARGET_ROUNDS} rounds of {TARGET_PER_ROUND}. "
+            f"{ruckig_anchor.line(ruckig)} Scaled rates are divided by that factor, scaled "
+            f"times multiplied. Load average (1 min) {load0:.1f} before, {load1:.1f} after "
+            f"(the machine is shared). The same request in-process "
+            f"(`service.worker.run_request`): {_ms(d50)} ms wall, {_ms(c50)} ms CPU. "
+            f"Target ≥ 200 plans/s with p99 ≤ 100 ms: "
+            f"**{'met' if met else 'not met'}** here (unscaled).\n\n" + "\n".join(rows))
+
+
 if __name__ == "__main__":
-    print(main())
+    print(target() if "--target" in sys.argv[1:] else main())
