@@ -6,7 +6,10 @@ are that nothing was built and the estimate the decision was made on."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
+import pytest
 
 import planners
 from dynamics import robots
@@ -41,19 +44,40 @@ def test_a_build_that_cannot_fit_is_not_started() -> None:
     assert not solver.cached(prob, TORQUE_SEGMENTS, 2.0)  # nothing was built
 
 
-def test_a_build_that_fits_is_made_and_corrects_the_estimate() -> None:
-    """A small kinematic shape fits: built, solved, verified; the build's measured
-    time updates the per-process correction of the estimate."""
+def test_a_build_that_fits_is_made() -> None:
+    """A small kinematic shape fits: built, solved, verified."""
     arm = robots.get("puma560")
-    before = solver._correction[0]
     res = planners.plan(arm, _waypoints("puma560", 3, seed=9),
                         methods=("switching", "optimal"), allowed_planning_time=30.0)
     opt = res.plans["optimal"]
     assert opt.status == "ok", opt.reason
     assert res.results["optimal"].verification is not None
     assert res.results["optimal"].verification.ok
-    if opt.info["build_time"] > 0 and opt.info["build_time"] > 0.05:
-        assert solver._correction[0] != before
+
+
+def test_builds_correct_the_estimate(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every build of a shape large enough to measure moves the correction halfway to
+    its measured / estimated ratio (a slower machine or load: later estimates grow)."""
+    arm = robots.get("puma560")
+    dummy = Waypoint(np.zeros(6), np.zeros(6))
+    prob = Problem(arm, (dummy,) * 3, Limits.from_arm(arm), torque_limits=True)
+    units = solver.build_units(prob, Layout(6, 2, TORQUE_SEGMENTS))
+    monkeypatch.setattr(solver, "_correction", [1.0])
+    monkeypatch.setattr(solver, "_CACHE", {})
+
+    def fake_build(*_: object) -> SimpleNamespace:
+        return SimpleNamespace(build_time=3.0 * units)
+
+    monkeypatch.setattr(solver, "build", fake_build)
+    built, fresh = solver.solver(prob, TORQUE_SEGMENTS, 10.0)
+    assert fresh and built is not None
+    assert solver._correction[0] == pytest.approx(2.0)  # halfway from 1 to 3
+    assert solver.build_estimate(prob, Layout(6, 2, TORQUE_SEGMENTS)) == pytest.approx(
+        2.0 * units)
+    # the budget decides on the corrected estimate; a cached shape needs none
+    assert solver.solver(prob, TORQUE_SEGMENTS, 10.0, budget=0.0) == (built, False)
+    other = Problem(arm, (dummy,) * 4, Limits.from_arm(arm), torque_limits=True)
+    assert solver.solver(other, TORQUE_SEGMENTS, 10.0, budget=2.0 * units) == (None, False)
 
 
 def test_estimate_scales_with_the_shape() -> None:
