@@ -74,7 +74,9 @@ def _start(db: Path, workers: int) -> tuple[subprocess.Popen[bytes], str]:
     ready = 0
     while time.monotonic() < deadline and ready < 3 * workers:
         try:  # every worker process must answer: ask a few times in a row
-            ready = ready + 1 if httpx.get(url + "/ready", timeout=2).status_code == 200 else 0
+            r = httpx.get(url + "/ready", timeout=2)  # plans served, job workers started
+            ok = r.status_code == 200 and r.json().get("job_workers") != "starting"
+            ready = ready + 1 if ok else 0
         except httpx.HTTPError:
             ready = 0
         time.sleep(0.1)

@@ -7,13 +7,18 @@ lane (``settings.sync_large_solves`` per process), every other request one of th
 *small* lane (``settings.sync_solves``). Large requests then wait only for each
 other: however many clients send 200-waypoint plans, a 5-waypoint plan finds its own
 slot free (the compiled kernels release the GIL, so the two lanes share the cores
-rather than one thread). A request that waits longer than ``settings.sync_wait`` s for
-a slot of its lane answers 503 ``busy`` with Retry-After. Units: s.
+rather than one thread). Slots are granted first come, first served
+(:class:`FifoSlots`: a plain semaphore wakes an arbitrary waiter, which under load
+left some requests waiting several turns: a long latency tail). A request that waits
+longer than ``settings.sync_wait`` s for a slot of its lane answers 503 ``busy`` with
+Retry-After. Units: s.
 """
 
 from __future__ import annotations
 
 import threading
+import time
+from collections import deque
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -42,13 +47,46 @@ def estimate(problem: Problem) -> float:
     return cost * (TORQUE_FACTOR if problem.torque_limits else 1.0)
 
 
+class FifoSlots:
+    """``count`` slots granted in the order they were asked for (a fair semaphore)."""
+
+    def __init__(self, count: int) -> None:
+        self._free = count
+        self._cond = threading.Condition()
+        self._queue: deque[object] = deque()
+
+    def acquire(self, timeout: float | None = None) -> bool:
+        """Take a slot when every earlier request has had one; False after ``timeout``
+        s without one (None: wait as long as it takes)."""
+        me = object()
+        end = None if timeout is None else time.monotonic() + timeout
+        with self._cond:
+            self._queue.append(me)
+            try:
+                while not (self._free > 0 and self._queue[0] is me):
+                    left = None if end is None else end - time.monotonic()
+                    if left is not None and left <= 0:
+                        return False
+                    self._cond.wait(left)
+                self._free -= 1
+                return True
+            finally:
+                self._queue.remove(me)
+                self._cond.notify_all()  # the next in line may go now (or after us)
+
+    def release(self) -> None:
+        with self._cond:
+            self._free += 1
+            self._cond.notify_all()
+
+
 class Lanes:
     """The small and large lanes' slots of one service process."""
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
-        self.small = threading.BoundedSemaphore(settings.sync_solves)
-        self.large = threading.BoundedSemaphore(settings.sync_large_solves)
+        self.small = FifoSlots(settings.sync_solves)
+        self.large = FifoSlots(settings.sync_large_solves)
 
     def lane(self, problem: Problem) -> str:
         """"large" if the problem's estimated cost exceeds ``sync_large_cost``, else "small"."""

@@ -17,6 +17,7 @@ import json
 import sqlite3
 import time
 import zlib
+from collections.abc import Callable
 from contextlib import AbstractContextManager
 from typing import Any, TypedDict
 
@@ -75,14 +76,36 @@ class PlanRows:
         the content hash of the robot it was planned for."""
         raw = response if isinstance(response, bytes) else to_json(response)
         doc = response if isinstance(response, dict) else response_dict or json.loads(raw)
-        with self._db() as db:
-            db.execute("INSERT OR REPLACE INTO plans (id, created, robot, request, response, "
-                       "robot_hash, response_z, request_z, summary) "
-                       "VALUES (?, ?, ?, '', '', ?, ?, ?, ?)",
-                       (plan_id, time.time(), robot, robot_hash,
-                        zlib.compress(raw, COMPRESSION),
-                        zlib.compress(to_json(request), COMPRESSION),
-                        to_json(summary(doc)).decode()))
+        row = (plan_id, time.time(), robot, robot_hash, zlib.compress(raw, COMPRESSION),
+               zlib.compress(to_json(request), COMPRESSION), to_json(summary(doc)).decode())
+        self._write_soon(lambda db: db.execute(
+            "INSERT OR REPLACE INTO plans (id, created, robot, request, response, "
+            "robot_hash, response_z, request_z, summary) VALUES (?, ?, ?, '', '', ?, ?, ?, ?)",
+            row))
+
+    def _write_soon(self, write: Callable[[sqlite3.Connection], Any],
+                    patience: float = 30.0) -> None:
+        """Run ``write`` in its own transaction, retrying every 0.2-2 ms while another
+        process holds the write lock (up to ``patience`` s). SQLite's own busy handler
+        sleeps 1, 2, 5, 10, ... 100 ms between tries, which with two service processes
+        saving ~100 plans/s each turned a 0.3 ms write into a tail of hundreds of ms."""
+        delay, end = 2e-4, time.monotonic() + patience
+        while True:
+            with self._db() as db:
+                db.execute("PRAGMA busy_timeout = 0")
+                try:
+                    write(db)
+                    return
+                except sqlite3.OperationalError as exc:
+                    if "locked" not in str(exc) and "busy" not in str(exc):
+                        raise
+                    if time.monotonic() > end:
+                        raise
+                    db.rollback()
+                finally:
+                    db.execute("PRAGMA busy_timeout = 30000")
+            time.sleep(delay)
+            delay = min(2 * delay, 2e-3)
 
     def plan_bytes(self, plan_id: str) -> bytes | None:
         """The stored response's JSON bytes, None if there is no such plan."""

@@ -83,3 +83,42 @@ def test_large_plans_have_their_own_lane(api: TestClient) -> None:
         for h in held:
             if h:
                 state.lanes.small.release()
+
+
+def test_slots_are_granted_first_come_first_served() -> None:
+    """Requests waiting for a slot get it in arrival order (the tail of the latency
+    distribution is then the queue's length, not luck)."""
+    import threading
+    import time
+
+    slots = lanes.FifoSlots(1)
+    assert slots.acquire(timeout=1)
+    order: list[int] = []
+    started: list[threading.Thread] = []
+
+    def wait_turn(i: int) -> None:
+        assert slots.acquire(timeout=30)
+        order.append(i)
+        slots.release()
+
+    for i in range(6):
+        t = threading.Thread(target=wait_turn, args=(i,))
+        t.start()
+        started.append(t)
+        while len(slots._queue) < i + 1:  # the thread is in line before the next starts
+            time.sleep(0.001)
+    slots.release()
+    for t in started:
+        t.join(30)
+    assert order == list(range(6))
+    assert not slots.acquire(timeout=0.0) or slots.release() is None  # free again
+    assert slots._free == 1 and not slots._queue
+
+
+def test_a_waiter_that_gives_up_leaves_the_line() -> None:
+    slots = lanes.FifoSlots(1)
+    assert slots.acquire()
+    assert not slots.acquire(timeout=0.01)  # timed out: out of the queue
+    assert not slots._queue
+    slots.release()
+    assert slots.acquire(timeout=0.0)
