@@ -20,7 +20,7 @@ from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service import docs, errors, examples, userarms
+from service import docs, errors, examples, spec_extras, userarms
 from service.jobs import JobRunner
 from service.lanes import Lanes
 from service.metrics import CONTENT_TYPE, Metrics
@@ -200,27 +200,6 @@ def _own_error_body(resp: dict[str, Any]) -> bool:
     return bool(ref) and not ref.endswith(("/ProblemDetails", "/HTTPValidationError"))
 
 
-def _framework_errors(spec: dict[str, Any]) -> None:
-    """The answers every route may give before its own code runs: 400 malformed_json
-    and 413 body_too_large where there is a body, 405 method_not_allowed (another
-    method of the path) with its ``Allow`` header."""
-    ref = {"$ref": "#/components/schemas/ProblemDetails"}
-    content = {errors.MEDIA_TYPE: {"schema": ref}}
-    for item in spec.get("paths", {}).values():
-        for op in item.values():
-            responses = op.setdefault("responses", {})
-            if "requestBody" in op:
-                responses.setdefault("400", {"description": "malformed_json",
-                                             "content": content})
-                responses.setdefault("413", {"description": "body_too_large",
-                                             "content": content})
-            responses.setdefault("405", {
-                "description": "method_not_allowed (a method this path does not answer)",
-                "headers": {"Allow": {"description": "the methods this path answers",
-                                      "schema": {"type": "string"}}},
-                "content": content})
-
-
 def _openapi(app: FastAPI) -> Any:
     """The spec with every error response as application/problem+json (ProblemDetails),
     except those declared with their own model."""
@@ -240,7 +219,7 @@ def _openapi(app: FastAPI) -> Any:
                         resp["content"] = {errors.MEDIA_TYPE: {"schema": ref}}
                         if status == "422" and resp.get("description") == "Validation Error":
                             resp["description"] = "validation_error, ..."
-        _framework_errors(spec)
+        spec_extras.install(spec)  # framework errors, links
         schemas = spec.get("components", {}).get("schemas", {})
         for name in ("HTTPValidationError", "ValidationError"):
             schemas.pop(name, None)

@@ -85,3 +85,47 @@ def test_fuzzing_reached_the_server(server: Server) -> None:
     print(f"{total:.0f} requests answered")
     print("\n".join(x for x in text.splitlines()
                     if x.startswith("phaseplan_http_requests_total{")))
+
+
+def test_stateful_links_over_plan_ids(server: Server) -> None:
+    """Schemathesis' state machine follows the spec's links (service/spec_extras.py):
+    plans made by POST /plans are read, sampled, plotted, viewed, stored as typical
+    and deleted by the id in the answer, jobs polled and cancelled. POST /plans bodies
+    are made valid (a generated one is almost always a 422), so the links are walked;
+    every answer must be documented and conform, no 5xx."""
+    from hypothesis import settings as hsettings
+
+    from tests import service_cases
+
+    machine = schemathesis.openapi.from_path(str(SPEC)).as_state_machine()
+    followed: list[str] = []
+    created: set[str] = set()
+    requests = [service_cases.switching(dynamics=True), service_cases.five_waypoints(),
+                service_cases.optimal()]
+
+    class Walk(machine):  # type: ignore[misc, valid-type]
+        def before_call(self, case: Any) -> None:
+            if case.operation.label == "POST /plans":
+                case.body = requests[len(followed) % len(requests)]
+                case.query = {}
+            elif case.path_parameters and "plan_id" in case.path_parameters:
+                followed.append(case.path_parameters["plan_id"])
+
+        def after_call(self, response: Any, case: Any) -> None:
+            if case.operation.label == "POST /plans" and response.status_code == 201:
+                created.add(response.json()["id"])
+
+        def get_call_kwargs(self, case: Any) -> dict[str, Any]:
+            return {"base_url": server.url, "timeout": 30}
+
+        def validate_response(self, response: Any, case: Any, **_: Any) -> None:
+            documented = str(response.status_code) in case.operation.definition.raw[
+                "responses"]
+            checks = CHECKS[1:] if response.status_code == 503 and documented else CHECKS
+            case.validate_response(response, checks=checks)
+
+    Walk.run(settings=hsettings(max_examples=8, stateful_step_count=6, deadline=None,
+                                derandomize=True, database=None,
+                                suppress_health_check=list(HealthCheck)))
+    assert followed, "no link over a plan id was followed"
+    assert set(followed) & created, (followed, created)  # the links carried real plan ids
