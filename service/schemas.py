@@ -398,3 +398,6 @@ class ProblemDetails(BaseModel):
     detail: str
     code: str
     errors: list[dict[str, Any]] = Field(default_factory=list)
+    request_id: str | None = Field(default=None, description="5xx answers: the request's "
+                                   "id (also X-Request-ID), under which the service logged "
+                                   "what happened; a failed job's is the job id")

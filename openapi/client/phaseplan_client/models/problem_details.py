@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, Self, TypeVar
+from typing import TYPE_CHECKING, Any, Self, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
@@ -26,6 +26,8 @@ class ProblemDetails:
         title (str):
         type_ (str):
         errors (list[ProblemDetailsErrorsItem] | Unset):
+        request_id (None | str | Unset): 5xx answers: the request's id (also X-Request-ID), under which the service
+            logged what happened; a failed job's is the job id
     """
 
     code: str
@@ -34,6 +36,7 @@ class ProblemDetails:
     title: str
     type_: str
     errors: list[ProblemDetailsErrorsItem] | Unset = UNSET
+    request_id: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -54,6 +57,12 @@ class ProblemDetails:
                 errors_item = errors_item_data.to_dict()
                 errors.append(errors_item)
 
+        request_id: None | str | Unset
+        if isinstance(self.request_id, Unset):
+            request_id = UNSET
+        else:
+            request_id = self.request_id
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -67,6 +76,8 @@ class ProblemDetails:
         )
         if errors is not UNSET:
             field_dict["errors"] = errors
+        if request_id is not UNSET:
+            field_dict["request_id"] = request_id
 
         return field_dict
 
@@ -94,6 +105,15 @@ class ProblemDetails:
 
                 errors.append(errors_item)
 
+        def _parse_request_id(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        request_id = _parse_request_id(d.pop("request_id", UNSET))
+
         problem_details = cls(
             code=code,
             detail=detail,
@@ -101,6 +121,7 @@ class ProblemDetails:
             title=title,
             type_=type_,
             errors=errors,
+            request_id=request_id,
         )
 
         problem_details.additional_properties = d
