@@ -17,6 +17,7 @@ instead of all compiling at once on the same cores.
 
 from __future__ import annotations
 
+import gc
 import logging
 import os
 import sys
@@ -72,6 +73,16 @@ def warm_up() -> str:
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+def freeze_startup_objects() -> int:
+    """Move every object alive now (the imported libraries, the loaded kernels: ~180 000
+    here) out of the garbage collector's reach (``gc.freeze``): a full collection then
+    scans only what requests allocate, instead of pausing the process for ~130 ms (a
+    latency tail at the p99 of a loaded service). Returns the number frozen."""
+    gc.collect()
+    gc.freeze()
+    return gc.get_freeze_count()
+
+
 class Startup:
     """The start-up state of one process: kernels loaded, workers started."""
 
@@ -103,6 +114,7 @@ class Startup:
         """Load the kernels, log "ready in N s" (plans are served), then wait for the
         job workers and log "job workers ready in N s"."""
         self.load_kernels()
+        freeze_startup_objects()
         self.ready_at = time.monotonic()
         log.info("ready in %.1f s", self.ready_at - self.began)
         while not workers_ready():

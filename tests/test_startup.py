@@ -76,3 +76,20 @@ def test_ready_says_why_until_it_is(tmp_path: Path) -> None:
         assert "planner kernels ready" in log and "] ready in " in log, log[-2000:]
     finally:
         srv.stop()
+
+
+def test_startup_objects_are_frozen_out_of_the_collector(monkeypatch: pytest.MonkeyPatch,
+                                                          tmp_path: Path) -> None:
+    """After the warm-up every object alive is frozen (gc.freeze): a full collection no
+    longer scans the imported libraries (~130 ms here before: a p99 latency tail)."""
+    import gc
+
+    monkeypatch.setattr(startup, "kernel_cache", lambda: (tmp_path, True))
+    try:
+        s = startup.Startup()
+        s.watch(lambda: True, threading.Event())
+        frozen = gc.get_freeze_count()
+        assert frozen > 10_000
+        assert len(gc.get_objects(generation=2)) < frozen
+    finally:
+        gc.unfreeze()
