@@ -279,3 +279,22 @@ def test_spec_declares_405_with_allow_and_the_one_of_rules(api: TestClient) -> N
     neither = {"robot": "puma560", "waypoints": [{}, {"q": Q}]}
     assert api.post("/plans", json=neither).status_code == 422
     assert api.post("/robots", json={"name": "n"}).status_code == 422
+
+
+def test_opcount_is_counted_once_per_robot_content(api: TestClient, monkeypatch: Any) -> None:
+    """Repeating GET /dynamics/opcount on the largest robot costs no recount (a cheap
+    request must not be a way to burn 0.15 s of CPU each time)."""
+    from dynamics import opcount
+
+    rows = [{"a": 0.2, "alpha": 0.2 * i, "mass": 1.0} for i in range(12)]
+    assert api.post("/robots", json={"name": "twelve_c", "dh": {"rows": rows}}
+                    ).status_code == 201
+    first = api.get("/dynamics/opcount", params={"robot": "twelve_c"})
+    assert first.status_code == 200
+
+    def recount(*_: Any) -> Any:
+        raise AssertionError("counted again")
+
+    monkeypatch.setattr(opcount, "counts", recount)
+    again = api.get("/dynamics/opcount", params={"robot": "twelve_c"})
+    assert again.status_code == 200 and again.json() == first.json()

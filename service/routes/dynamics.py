@@ -9,7 +9,9 @@ from fastapi import APIRouter, Query, Request
 
 from dynamics import lagrange, opcount, oracle, recurrence
 from dynamics import payload as payload_mod
+from dynamics.cache import arm_cache
 from dynamics.errors import InvalidRequest
+from dynamics.model import Arm
 from service.codec import jsonable
 from service.routes.common import arm as arm_named
 from service.routes.common import problems
@@ -49,9 +51,16 @@ def inverse_dynamics(body: InverseDynamicsRequest, request: Request) -> InverseD
     return InverseDynamicsResponse(tau=tau.tolist(), method=body.method)
 
 
+@arm_cache(64)
+def _counts(arm: Arm) -> dict[str, Any]:
+    """The operation counts of ``arm`` as JSON, once per content hash (at the 12-joint
+    cap a count takes ~0.15 s of CPU: repeating the request costs nothing)."""
+    return dict(jsonable(opcount.counts(arm)))
+
+
 @router.get("/dynamics/opcount", responses=problems("validation_error", "unknown_robot"))
 def opcount_route(request: Request,
                   robot: Annotated[RobotName, Query()] = "puma560") -> dict[str, Any]:
     """Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend."""
-    return jsonable(opcount.counts(arm_named(request, robot)))
+    them on the counting backend (cached per robot content)."""
+    return _counts(arm_named(request, robot))
