@@ -20,7 +20,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import AbstractContextManager, contextmanager
 
 import numpy as np
 
@@ -92,11 +92,20 @@ class Lanes:
         """"large" if the problem's estimated cost exceeds ``sync_large_cost``, else "small"."""
         return "large" if estimate(problem) > self.settings.sync_large_cost else "small"
 
-    @contextmanager
-    def slot(self, problem: Problem) -> Iterator[str]:
+    def slot(self, problem: Problem) -> AbstractContextManager[str]:
         """Hold a slot of the problem's lane while the block runs (yields the lane);
         ServiceError ``busy`` after ``sync_wait`` s without one."""
-        name = self.lane(problem)
+        return self.held(self.lane(problem))
+
+    def heavy(self) -> AbstractContextManager[str]:
+        """A slot of the large lane for other work of up to ~0.3 s of CPU that a cheap
+        request could ask for again and again (numeric inverse kinematics, the Lagrange
+        form on 12 joints, an operation count): never the short plans' slots."""
+        return self.held("large")
+
+    @contextmanager
+    def held(self, name: str) -> Iterator[str]:
+        """A slot of lane ``name`` ("small" or "large") while the block runs."""
         sem = self.large if name == "large" else self.small
         if not sem.acquire(timeout=self.settings.sync_wait):
             raise ServiceError("busy", f"too many {name} plans are being solved",

@@ -122,3 +122,31 @@ def test_a_waiter_that_gives_up_leaves_the_line() -> None:
     assert not slots._queue
     slots.release()
     assert slots.acquire(timeout=0.0)
+
+
+def test_heavy_kinematics_and_dynamics_use_the_large_lane(api: TestClient) -> None:
+    """Numeric IK, the Lagrange form and operation counts (up to ~0.3 s of CPU per
+    request at 12 joints) take a large-lane slot: repeating them cannot take the
+    short plans' slots, and with the large lane full they are 503 busy while short
+    plans, forward kinematics and the recurrence still answer."""
+    state = api.app.state  # type: ignore[attr-defined]
+    q = [0.0, 0.8, -1.6, 0.0, 0.6, 0.0]
+    ik = {"robot": "panda", "hand": {"position": [0.5, 0.1, 0.5], "angles": [3.1, 0, 0]}}
+    lagrange = {"robot": "puma560", "q": q, "qd": q, "qdd": q, "method": "lagrange"}
+    held = [state.lanes.large.acquire(timeout=1) for _ in range(state.settings.sync_large_solves)]
+    try:
+        for path, body in (("/kinematics/inverse", ik), ("/dynamics/inverse", lagrange)):
+            r = api.post(path, json=body)
+            assert r.status_code == 503 and r.json()["code"] == "busy", (path, r.text[:200])
+        assert api.get("/dynamics/opcount", params={"robot": "ur5"}).status_code == 503
+        assert api.post("/plans", json=cases.five_waypoints()).status_code == 201
+        assert api.post("/kinematics/forward", json={"robot": "puma560", "q": q}
+                        ).status_code == 200
+        assert api.post("/dynamics/inverse", json={**lagrange, "method": "recurrence"}
+                        ).status_code == 200
+    finally:
+        for h in held:
+            if h:
+                state.lanes.large.release()
+    assert api.post("/dynamics/inverse", json=lagrange).status_code == 200
+    assert api.get("/dynamics/opcount", params={"robot": "ur5"}).status_code == 200

@@ -22,7 +22,7 @@ router = APIRouter(tags=["dynamics"])
 
 @router.post("/dynamics/inverse", response_model=InverseDynamicsResponse,
              responses=problems("validation_error", "invalid_request", "unknown_robot",
-                                "invalid_model"))
+                                "invalid_model", "busy"))
 def inverse_dynamics(body: InverseDynamicsRequest, request: Request) -> InverseDynamicsResponse:
     """Joint torques/forces (N·m, N) for (q, qd, qdd) by the paper's recurrence,
     Uicker/Kahn's Lagrange form or Pinocchio's RNEA; optional payload on the hand."""
@@ -36,7 +36,8 @@ def inverse_dynamics(body: InverseDynamicsRequest, request: Request) -> InverseD
         if body.method == "recurrence":
             tau = recurrence.torques(arm, q, qd, qdd)
         elif body.method == "lagrange":
-            tau = lagrange.torques(arm, q, qd, qdd)
+            with request.app.state.lanes.heavy():  # O(n^4): ~0.13 s at 12 joints
+                tau = lagrange.torques(arm, q, qd, qdd)
         else:
             tau = oracle.for_arm(arm).rnea(q, qd, qdd)
         tau = np.asarray(tau, dtype=float)
@@ -58,9 +59,12 @@ def _counts(arm: Arm) -> dict[str, Any]:
     return dict(jsonable(opcount.counts(arm)))
 
 
-@router.get("/dynamics/opcount", responses=problems("validation_error", "unknown_robot"))
+@router.get("/dynamics/opcount",
+            responses=problems("validation_error", "unknown_robot", "busy"))
 def opcount_route(request: Request,
                   robot: Annotated[RobotName, Query()] = "puma560") -> dict[str, Any]:
     """Operation counts of the recurrence and the Lagrange form, counted by running
     them on the counting backend (cached per robot content)."""
-    return _counts(arm_named(request, robot))
+    arm = arm_named(request, robot)
+    with request.app.state.lanes.heavy():  # a first count: up to ~0.15 s of CPU
+        return _counts(arm)

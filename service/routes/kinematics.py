@@ -20,7 +20,7 @@ from service.schemas import (
 
 router = APIRouter(tags=["kinematics"])
 ERRORS = problems("validation_error", "invalid_request", "unknown_robot", "unreachable_pose",
-                  "singular_configuration")
+                  "singular_configuration", "busy")
 
 
 @router.post("/kinematics/forward", response_model=ForwardResponse, responses=ERRORS)
@@ -44,7 +44,9 @@ def inverse(body: InverseRequest, request: Request) -> InverseResponse:
     """Hand pose -> every joint solution within limits, nearest to ``near`` first."""
     arm = arm_named(request, body.robot)
     near = None if body.near is None else arm.check_q(body.near, "near")
-    sols = ik.solve(arm, np.array(body.hand.position), np.array(body.hand.angles), near=near)
+    with request.app.state.lanes.heavy():  # numeric IK: up to ~0.3 s of CPU
+        sols = ik.solve(arm, np.array(body.hand.position), np.array(body.hand.angles),
+                        near=near)
     if not sols:
         raise UnreachablePose("no joint configuration reaches the hand pose",
                               pointer="/hand", position=body.hand.position,

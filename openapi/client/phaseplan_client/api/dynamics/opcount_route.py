@@ -55,6 +55,11 @@ def _parse_response(
 
         return response_422
 
+    if response.status_code == 503:
+        response_503 = ProblemDetails.from_dict(response.json())
+
+        return response_503
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -80,7 +85,7 @@ def sync_detailed(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
@@ -112,7 +117,7 @@ def sync(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
@@ -139,7 +144,7 @@ async def asyncio_detailed(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
@@ -169,7 +174,7 @@ async def asyncio(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
