@@ -20,23 +20,25 @@ def test_a_fresh_cache_is_announced(monkeypatch: pytest.MonkeyPatch, tmp_path: P
                                     caplog: pytest.LogCaptureFixture) -> None:
     monkeypatch.setattr(startup, "kernel_cache", lambda: (tmp_path, False))
     s = startup.Startup()
-    assert s.reason(True, 0, 0) == "loading the planner's compiled kernels"
+    assert s.reason(True) == "loading the planner's compiled kernels"
     with caplog.at_level(logging.INFO, logger="phaseplan"):
         s.watch(lambda: True, threading.Event())
     text = caplog.text
     assert f"compiling planner kernels (first start only; cache in {tmp_path})" in text
     assert "planner kernels ready" in text and "ready in " in text
+    assert "job workers ready in " in text
     assert s.kernels.is_set() and s.ready_at is not None
 
 
 def test_reasons() -> None:
     s = startup.Startup()
-    assert s.reason(False, 0, 1) == "the database does not answer"
+    assert s.reason(False) == "the database does not answer"
     s.compiling = True
-    assert "compiling" in s.reason(True, 0, 1)
+    assert "compiling" in s.reason(True)
     s.kernels.set()
-    assert s.reason(True, 0, 2).startswith("starting job workers (0 of 2 ready")
-    assert s.reason(True, 2, 2) == ""
+    assert s.reason(True) == ""  # plans are served; the job workers are reported apart
+    assert s.job_reason(0, 2).startswith("starting job workers (0 of 2 ready")
+    assert s.job_reason(2, 2) == ""
 
 
 def test_a_cached_start_is_not_called_compiling(monkeypatch: pytest.MonkeyPatch,
@@ -74,3 +76,20 @@ def test_ready_says_why_until_it_is(tmp_path: Path) -> None:
         assert "planner kernels ready" in log and "] ready in " in log, log[-2000:]
     finally:
         srv.stop()
+
+
+def test_startup_objects_are_frozen_out_of_the_collector(monkeypatch: pytest.MonkeyPatch,
+                                                          tmp_path: Path) -> None:
+    """After the warm-up every object alive is frozen (gc.freeze): a full collection no
+    longer scans the imported libraries (~130 ms here before: a p99 latency tail)."""
+    import gc
+
+    monkeypatch.setattr(startup, "kernel_cache", lambda: (tmp_path, True))
+    try:
+        s = startup.Startup()
+        s.watch(lambda: True, threading.Event())
+        frozen = gc.get_freeze_count()
+        assert frozen > 10_000
+        assert len(gc.get_objects(generation=2)) < frozen
+    finally:
+        gc.unfreeze()

@@ -45,10 +45,20 @@ def _parse_response(
 
         return response_404
 
+    if response.status_code == 405:
+        response_405 = ProblemDetails.from_dict(response.json())
+
+        return response_405
+
     if response.status_code == 422:
         response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
+
+    if response.status_code == 503:
+        response_503 = ProblemDetails.from_dict(response.json())
+
+        return response_503
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -75,7 +85,7 @@ def sync_detailed(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
@@ -107,7 +117,7 @@ def sync(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
@@ -134,7 +144,7 @@ async def asyncio_detailed(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
@@ -164,7 +174,7 @@ async def asyncio(
     """Opcount Route
 
      Operation counts of the recurrence and the Lagrange form, counted by running
-    them on the counting backend.
+    them on the counting backend (cached per robot content).
 
     Args:
         robot (str | Unset):  Default: 'puma560'.
