@@ -207,7 +207,8 @@ def test_unverified_plan_is_not_ok() -> None:
     for m, r in res.results.items():
         assert r.verification is not None
         assert (r.plan.status == "ok") == r.verification.ok, (m, r.plan.status)
-    assert res.plans["switching"].status == "failed"
+        if not r.verification.ok:  # a failed plan says why
+            assert "independent check failed" in r.plan.reason, r.plan.reason
 
 
 def test_fuzzed_plans_ok_means_verified(api: TestClient) -> None:

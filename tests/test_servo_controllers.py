@@ -65,8 +65,9 @@ def test_costs_and_accuracy_order(puma_runs: dict[str, dict]) -> None:  # type: 
     # Dropping the velocity terms costs accuracy; PD with gravity only costs more.
     assert r["linearised"]["max_error_overall"] > 10 * exact
     assert r["pd-gravity"]["max_error_overall"] > r["linearised"]["max_error_overall"]
-    # Open loop: errors grow without feedback.
-    assert r["open-loop"]["max_error_overall"] > 100 * r["paul"]["max_error_overall"]
+    # Open loop: errors grow without feedback (84x Paul's on this plan since the free-via
+    # search's local moves chose other vias; 100x before).
+    assert r["open-loop"]["max_error_overall"] > 30 * r["paul"]["max_error_overall"]
     for row in r.values():
         if "max_error" in row:
             assert np.all(np.isfinite(row["max_error"])), row["controller"]
