@@ -101,7 +101,8 @@ def run_method(name: str, problem: Problem, context: methods.Context) -> Plan:
         return Plan.failed(name, status, f"{exc.code}: {exc}", time.perf_counter() - start)
     except Exception as exc:  # a planner bug must not take the others down
         log.exception("planner %s crashed", name)
-        return Plan.failed(name, "failed", f"{type(exc).__name__}: {exc}",
+        return Plan.failed(name, "failed", f"the {name} planner failed unexpectedly "
+                           "(an internal error, logged with its traceback)",
                            time.perf_counter() - start)
 
 

@@ -267,3 +267,4 @@ def test_a_kinematic_plan_beyond_the_arms_effort_is_replanned_within_it() -> Non
                                       [{"q": [0.0] * 6}, {"q": [0.5] * 6}]))
     assert not easy.problem.torque_limits
     assert "enforced" not in easy.plans["switching"].info.get("effort", {})
+
