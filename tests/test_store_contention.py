@@ -23,25 +23,26 @@ def _hold_lock(path: Path, seconds: float, held: threading.Event) -> None:
     db.close()
 
 
-def test_save_waits_for_the_lock_then_writes(tmp_path: Path) -> None:
+def _locked(tmp_path: Path, seconds: float) -> tuple[Store, threading.Thread]:
+    """A store whose database another connection holds locked for ``seconds``."""
     path = tmp_path / "db.sqlite3"
     store = Store(path)
     held = threading.Event()
-    t = threading.Thread(target=_hold_lock, args=(path, 0.2, held))
+    t = threading.Thread(target=_hold_lock, args=(path, seconds, held))
     t.start()
     assert held.wait(5)
+    return store, t
+
+
+def test_save_waits_for_the_lock_then_writes(tmp_path: Path) -> None:
+    store, t = _locked(tmp_path, 0.2)
     store.save_plan("p1", "puma560", {"robot": "puma560"}, {"id": "p1", "plans": {}})
     t.join(5)
     assert store.get_plan("p1") == {"id": "p1", "plans": {}}
 
 
 def test_a_lock_held_beyond_the_patience_raises(tmp_path: Path) -> None:
-    path = tmp_path / "db.sqlite3"
-    store = Store(path)
-    held = threading.Event()
-    t = threading.Thread(target=_hold_lock, args=(path, 0.5, held))
-    t.start()
-    assert held.wait(5)
+    store, t = _locked(tmp_path, 0.5)
     with pytest.raises(sqlite3.OperationalError):
         store._write_soon(lambda db: db.execute("DELETE FROM plans"), patience=0.05)
     t.join(5)
