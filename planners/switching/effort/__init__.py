@@ -86,17 +86,16 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
         d, _ = dynamics.terms(ev.xs, ev.vs)
         cap = capacity.refined(cap, kin, ev.segment, ev.qdd, d, ev.tau, problem.effort)
     if best is None:  # the vias' velocities may be what cannot be made: stop at them
-        rest = _rest(problem, v)
-        ev = None if rest is None else timing.shortest(q, rest, lim, cap, dynamics,
-                                                       problem.effort)
-        if ev is None or rest is None:
+        stop = _stopping(problem, dynamics, lim, q, v, search, cap, np.inf)
+        if stop is None:
             return Plan.failed("switching", "infeasible", "no timing of the segments keeps "
                                "the joint torques within the effort",
                                time.perf_counter() - start)
-        best = (ev, q, rest, {**search, "stops_at_vias": True}, cap)
-        return _certified(problem, dynamics, lim, best, [float(ev.T.sum())], start)
+        return _certified(problem, dynamics, lim, stop, [float(stop[0].T.sum())], start)
     chosen = _certified(problem, dynamics, lim, best, durations, start)
-    stop = _stopping(problem, dynamics, lim, best, chosen)
+    _, q, v, search, cap = best
+    stop = _stopping(problem, dynamics, lim, q, v, search, cap,
+                     STOP_GATE * chosen.duration if chosen.ok else np.inf)
     if stop is not None:
         other = _certified(problem, dynamics, lim, stop, durations, start)
         if other.ok and (not chosen.ok or other.duration < chosen.duration):
@@ -104,19 +103,17 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
     return chosen
 
 
-def _stopping(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,
-              chosen: Plan) -> Best | None:
-    """The best round's vias with the arm at rest at each, when every via velocity
-    is free (or zero) and the capacities' times of those rest-to-rest segments
-    are within STOP_GATE of the chosen plan: straight on their lines
-    (``straight``), they can beat moving through the vias where the effort is
-    close to gravity. None otherwise."""
-    _, q, v, search, cap = best
+def _stopping(problem: Problem, dynamics: Dynamics, lim: np.ndarray, q: np.ndarray,
+              v: np.ndarray, search: dict[str, Any], cap: np.ndarray,
+              bound: float) -> Best | None:
+    """The vias q with the arm at rest at each, timed, when every via velocity is
+    free (or zero) and the capacities' minimum times of those rest-to-rest
+    segments sum to at most ``bound`` s: straight on their lines (``straight``),
+    they can beat moving through the vias where the effort is close to gravity.
+    None otherwise."""
     rest = _rest(problem, v)
-    if rest is None:
+    if rest is None or segment_times(q, rest, lim, cap).sum() > bound:
         return None
-    if chosen.ok and segment_times(q, rest, lim, cap).sum() > STOP_GATE * chosen.duration:
-        return None  # the capacities' own rest-to-rest times: stopping is slower
     ev = timing.shortest(q, rest, lim, cap, dynamics, problem.effort)
     if ev is None:
         return None
@@ -167,7 +164,6 @@ def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best
     td, states = st.td, st.states
     return Plan.from_arrays("switching", "ok", td[0], td[1], states[0], states[1], states[2],
                             st.times, time.perf_counter() - start, "", info)
-
 
 
 @jit.on_warm_up
