@@ -17,6 +17,7 @@ import logging
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -24,7 +25,7 @@ from dynamics import recurrence
 from dynamics.errors import InfeasibleProblem, PhaseplanError, SolverTimeout
 from planners import jit, methods
 from planners.checks.compare import Comparison, compare
-from planners.checks.torque import SPARSE, TORQUE_FRACTIONS, peak_ratio, sampled_torques
+from planners.checks.torque import TORQUE_FRACTIONS, sampled_torques
 from planners.checks.verify import VerifyReport, verify
 from planners.motion import Plan, PlanTerms, Status
 from planners.problem import PlanOptions, Problem
@@ -99,7 +100,7 @@ def run_method(name: str, problem: Problem, context: methods.Context) -> Plan:
         status: Status = ("infeasible" if isinstance(exc, InfeasibleProblem)
                           else "timeout" if isinstance(exc, SolverTimeout) else "failed")
         return Plan.failed(name, status, f"{exc.code}: {exc}", time.perf_counter() - start)
-    except Exception as exc:  # a planner bug must not take the others down
+    except Exception:  # a planner bug must not take the others down
         log.exception("planner %s crashed", name)
         return Plan.failed(name, "failed", f"the {name} planner failed unexpectedly "
                            "(an internal error, logged with its traceback)",
@@ -117,43 +118,53 @@ def attach_dynamics(problem: Problem, plan: Plan) -> tuple[Plan, TorqueSummary]:
     return plan.with_terms(PlanTerms(np.asarray(d_mat), np.asarray(e_vec))), summary
 
 
-def _over_effort(problem: Problem, plan: Plan) -> dict[str, float] | None:
-    """Where a kinematic plan asks more than the arm's effort (the robot's, or the
-    request's tighter, max_effort: a hard limit), as {joint, ratio}; else None.
-    The verifier's check (``SPARSE`` samples per segment with the bound between)."""
-    effort = problem.limits.max_effort
-    if problem.torque_limits or not plan.ok or not np.isfinite(effort).any():
+def _check(name: str, plan: Plan, problem: Problem) -> VerifyReport | None:
+    """The independent check of an ok plan under the method's tolerances, the
+    effort hard (None for a plan without segments or not ok)."""
+    if not (plan.ok and plan.segment_count):
         return None
-    ratio = peak_ratio(problem.arm, plan, effort, SPARSE)
-    j = int(np.argmax(ratio))
-    return {"joint": j, "ratio": float(ratio[j])} if ratio[j] > 1.0 + EFFORT_TOL else None
+    caps = methods.get(name).capabilities
+    return verify(plan, problem, caps.tolerance, caps.torque_tolerance, hard_effort=True)
 
 
-def _plans(problem: Problem, names: tuple[str, ...],
-           options: PlanOptions) -> tuple[Problem, dict[str, Plan]]:
-    """Each method's plan, the switching plan first when another uses it. Where
-    the kinematic switching plan exceeds the arm's effort, every method plans
-    with torque limits instead (the effort is hard): the problem planned is
-    returned with the plans."""
+def _over_effort(problem: Problem, report: VerifyReport | None) -> dict[str, Any] | None:
+    """Where a kinematic plan asks more than the arm's effort (the robot's, or the
+    request's tighter, max_effort: a hard limit), as {joint, ratio}; else None."""
+    if problem.torque_limits or report is None or report.max_torque_ratio is None:
+        return None
+    if not report.max_torque_ratio > 1.0 + EFFORT_TOL:
+        return None
+    return {"joint": report.max_torque_joint, "ratio": report.max_torque_ratio}
+
+
+def _plans(problem: Problem, names: tuple[str, ...], options: PlanOptions
+           ) -> tuple[Problem, dict[str, Plan], dict[str, VerifyReport | None]]:
+    """Each method's plan, the switching plan first (and checked) when another
+    uses it. Where the kinematic switching plan exceeds the arm's effort, every
+    method plans with torque limits instead (the effort is hard): the problem
+    planned is returned with the plans and the checks made."""
     plans: dict[str, Plan] = {}
+    checked: dict[str, VerifyReport | None] = {}
     reference: Plan | None = None
     if "switching" in names or any(methods.get(m).capabilities.uses_reference for m in names):
         first = run_method("switching", problem, methods.Context(
             options.allowed_planning_time, None, options))
-        over = _over_effort(problem, first)
+        report = _check("switching", first, problem)
+        over = _over_effort(problem, report)
         if over is not None:
             problem = replace(problem, torque_limits=True)
             first = run_method("switching", problem, methods.Context(
                 options.allowed_planning_time, None, options))
             first.info.setdefault("effort", {})["enforced"] = over
+            report = _check("switching", first, problem)
         reference = first if first.ok else None
         if "switching" in names:
-            plans["switching"] = first
+            plans["switching"], checked["switching"] = first, report
     for m in names:
         if m != "switching":
             plans[m] = run_method(m, problem, methods.Context(
                 options.allowed_planning_time, reference, options))
-    return problem, plans
+    return problem, plans, checked
 
 
 def run(problem: Problem, names: Sequence[str] = ("switching",),
@@ -167,13 +178,13 @@ def run(problem: Problem, names: Sequence[str] = ("switching",),
     asked = methods.check(names)
     results: dict[str, MethodResult] = {}
     reports: dict[str, VerifyReport] = {}
-    problem, plans = _plans(problem, asked, opts)
+    problem, plans, checked = _plans(problem, asked, opts)
     for m, p in plans.items():
-        if not (p.ok and p.segment_count):
+        report = checked[m] if m in checked else _check(m, p, problem)
+        if report is None:
             results[m] = MethodResult(p)
             continue
-        caps = methods.get(m).capabilities
-        reports[m] = verify(p, problem, caps.tolerance, caps.torque_tolerance, hard_effort=True)
+        reports[m] = report
         if not reports[m].ok:  # "ok" means verified: the plan is kept, for inspection
             p = p.with_status("failed", "the independent check failed: "
                               + "; ".join(reports[m].violations[:3]))

@@ -38,6 +38,8 @@ class VerifyReport:
     waypoint_error: float
     violations: list[str] = field(default_factory=list)
     max_torque_ratio: float | None = None
+    #: The joint of ``max_torque_ratio``.
+    max_torque_joint: int | None = None
 
 
 def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
@@ -89,13 +91,15 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
     continuity = _continuity(arrays, pos_scale, vel_scale, tol, msgs)
     wp_err = _waypoints(plan, problem, arrays, pos_scale, vel_scale, tol, msgs)
     bad = max(worst, continuity, wp_err)
-    ratio, torque_ok = _torques(plan, problem, torque_tol, hard_effort, msgs)
-    return VerifyReport(bool(bad <= tol) and torque_ok, worst, continuity, wp_err, msgs, ratio)
+    ratio, joint, torque_ok = _torques(plan, problem, torque_tol, hard_effort, msgs)
+    return VerifyReport(bool(bad <= tol) and torque_ok, worst, continuity, wp_err, msgs, ratio,
+                        joint)
 
 
 def _torques(plan: Plan, problem: Problem, tol: float, hard: bool,
-             msgs: list[str]) -> tuple[float, bool]:
-    """The largest |tau| / max_effort (dense under torque limits) and whether it is
+             msgs: list[str]) -> tuple[float, int, bool]:
+    """The largest |tau| / max_effort (dense under torque limits), its joint, and
+    whether it is
     within the allowed share of the effort (without torque limits: within the whole
     effort if ``hard``, else always)."""
     per = peak_ratio(problem.arm, plan, problem.limits.max_effort,
@@ -105,12 +109,12 @@ def _torques(plan: Plan, problem: Problem, tol: float, hard: bool,
     if problem.torque_limits and not top <= problem.effort_scaling * (1.0 + tol):
         msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort, above the "
                     f"allowed {problem.effort_scaling:.9g} (effort_scaling)")
-        return top, False
+        return top, j, False
     if hard and not top <= 1.0 + tol:  # the arm cannot exert more, torque_limits or not
         msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort: beyond "
                     "what the arm can exert (plan with options.torque_limits)")
-        return top, False
-    return top, True
+        return top, j, False
+    return top, j, True
 
 
 def _ends(arrays: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:
