@@ -150,6 +150,17 @@ def two_point(anchor: float | None) -> list[str]:
             f"{rel:.1e}). Anchor (fixed input): {anchor if anchor else float('nan'):.3g} µs."]
 
 
+def _anchor() -> float | None:
+    """The least of three anchor measurements a few seconds apart (the shared
+    machine's load bursts make a single median read up to 5x slow)."""
+    runs = []
+    for _ in range(3):
+        runs.append(ruckig_anchor.calculate_us())
+        time.sleep(2.0)
+    measured = [r for r in runs if r is not None]
+    return min(measured) if measured else None
+
+
 def _ruckig(arm: Any, wps: list[dict[str, Any]]) -> tuple[float, float]:
     from ruckig import InputParameter, Ruckig, Trajectory
 
@@ -165,7 +176,7 @@ def _ruckig(arm: Any, wps: list[dict[str, Any]]) -> tuple[float, float]:
 
 
 def main() -> str:
-    anchor = ruckig_anchor.calculate_us()
+    anchor = _anchor()
     scale = ruckig_anchor.scale(anchor)
     out = ["## scale (issue 15)", "", ruckig_anchor.line(anchor), "",
            "Scaling curve: Puma 560 random walks, free via velocities, `switching.plan` "
