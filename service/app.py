@@ -1,6 +1,6 @@
 """The ASGI application: ``create_app(settings)`` and the default ``app``.
 
-Middleware (outermost first): metrics (counts and latency per route
+Middleware (outermost first): request id (``X-Request-ID``), metrics (counts and latency per route
 template), API key (every route but /health when ``PHASEPLAN_API_KEY`` is
 set), body size limit (``PHASEPLAN_MAX_BODY_BYTES``, 413). /docs serves
 Swagger UI from the installed ``swagger-ui-bundle`` package, offline.
@@ -14,16 +14,18 @@ import threading
 import time
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from typing import Any
+from typing import Any, Literal
 
 from fastapi import FastAPI, Request
-from fastapi.responses import JSONResponse, PlainTextResponse
+from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service import docs, errors, examples, userarms
+from service import docs, errors, examples, spec_extras, userarms
 from service.jobs import JobRunner
+from service.lanes import Lanes
 from service.metrics import CONTENT_TYPE, Metrics
 from service.metrics import folder as metrics_folder
+from service.requestid import RequestIdMiddleware
 from service.retention import Sweeper
 from service.routes import (
     dynamics,
@@ -145,19 +147,30 @@ def _meta_routes(app: FastAPI) -> None:
         # pool (sync plans and ?wait= job waits hold its threads)
         return Health(status="ok")
 
+    @app.head("/health", tags=["service"], response_class=Response,
+              responses={200: {"description": "alive (no body)"}})
+    async def health_head() -> Response:
+        """Liveness without a body (load balancers' HEAD probes)."""
+        return Response(status_code=200)
+
     @app.get("/ready", response_model=Ready, tags=["service"],
              responses={503: {"model": Ready, "description": "not ready"}})
     def ready(request: Request) -> Any:
-        """Readiness: the database answers, the job workers have started (kernels
-        loaded, solvers prebuilt) and so have the planner's compiled kernels here."""
+        """Readiness: this process can serve plans (the database answers, the planner's
+        compiled kernels are loaded here). The job workers' state is reported beside it
+        (``job_workers``): a worker restarting after a cancelled or timed-out job does
+        not make the instance unready; jobs wait in the queue meanwhile."""
         st = request.app.state
         db = st.store.ping()
         workers = st.jobs.workers_ready
         want = st.settings.job_workers if st.settings.start_workers else 0
-        reason = st.startup.reason(db, workers, want)
+        reason = st.startup.reason(db)
         ok = not reason
+        jobs: Literal["ready", "starting", "none"] = "none" if want == 0 and workers == 0 \
+            else ("ready" if workers >= want else "starting")
         body = Ready(status="ok" if ok else "starting", database=db, workers=workers,
-                     queued=st.jobs.queue.qsize(), reason=reason)
+                     queued=st.jobs.queue.qsize(), reason=reason, job_workers=jobs,
+                     workers_wanted=want, job_reason=st.startup.job_reason(workers, want))
         return body if ok else JSONResponse(body.model_dump(), status_code=503,
                                             headers={"Retry-After": "1"})
 
@@ -206,6 +219,7 @@ def _openapi(app: FastAPI) -> Any:
                         resp["content"] = {errors.MEDIA_TYPE: {"schema": ref}}
                         if status == "422" and resp.get("description") == "Validation Error":
                             resp["description"] = "validation_error, ..."
+        spec_extras.install(spec)  # framework errors, links
         schemas = spec.get("components", {}).get("schemas", {})
         for name in ("HTTPValidationError", "ValidationError"):
             schemas.pop(name, None)
@@ -275,7 +289,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings, app.state.store, app.state.metrics = settings, store, metrics
     app.state.jobs, app.state.robot_defs, app.state.warm = runner, robot_def, startup.kernels
     app.state.startup = startup
-    app.state.sync_slots = threading.BoundedSemaphore(settings.sync_solves)
+    app.state.lanes = Lanes(settings)  # service/lanes.py: small and large switching plans
+    app.state.sync_slots = app.state.lanes.small
     errors.install(app)
     app.openapi = _openapi(app)  # type: ignore[method-assign]
     for r in (robots, kernel, kinematics, dynamics, plans, plan_store, typical, jobs):
@@ -284,6 +299,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     docs.install(app)
     app.add_middleware(GuardMiddleware, settings=settings)
     app.add_middleware(MetricsMiddleware, metrics=metrics)
+    app.add_middleware(RequestIdMiddleware)  # outermost: every answer has X-Request-ID
     return app
 
 

@@ -19,7 +19,7 @@ from dynamics.model import Arm
 from dynamics.robots import urdf, user
 from planners import optimal, request, switching
 from planners.checks.verify import verify
-from planners.motion import Plan
+from planners.motion import Plan, Trajectory
 
 G = 9.81
 URDF = Path(__file__).parent / "data" / "urdf"
@@ -189,3 +189,82 @@ def test_effort_just_above_gravity_still_plans(points: int, seed: int) -> None:
     assert plan.ok, plan.reason
     assert verify(plan, prob).ok
     assert _pinocchio_ratio(arm, plan, prob.limits.max_effort) <= 1 + 1e-6
+
+
+@pytest.mark.parametrize(("name", "seed"), [("puma560", 3), ("stanford", 3), ("stanford", 5)])
+def test_rest_to_rest_on_the_line_is_as_fast_as_toppra(name: str, seed: int) -> None:
+    """Tight effort (bench_baselines' set), rest to rest: the segment is retimed on
+    its straight line (the phase plane in the path coordinate), and lands within
+    1 % of toppra's TOPP on the same line (which checks only its gridpoints), while
+    Pinocchio's torques at 101 points of every piece stay within the effort. The
+    gentle profiles alone were 13-39 % slower on the two Stanford cases."""
+    from benchmarks import bench_baselines as bb
+    from planners import topp
+    from planners.problem import Limits
+
+    arm = robots.get(name)
+    kin = bb._problem(arm, Limits.from_arm(arm), seed, 2)
+    prob = bb._tight(kin, switching.plan(kin))
+    plan = switching.plan(prob)
+    assert plan.ok, plan.reason
+    assert plan.info["effort"]["straight_segments"] == 1
+    assert verify(plan, prob).ok
+    assert _pinocchio_ratio(arm, plan, prob.limits.max_effort) <= 1 + 1e-6
+    ref = topp.plan(prob, reference=plan, path="linear")
+    assert ref.ok, ref.reason
+    assert 0.995 * ref.duration <= plan.duration <= 1.01 * ref.duration, (
+        plan.duration, ref.duration)
+
+
+@pytest.mark.parametrize("seed", [2, 3])
+def test_near_gravity_the_arm_may_stop_at_free_vias(seed: int) -> None:
+    """Stanford arm, 5 waypoints with free via velocities, effort just above gravity:
+    the velocities chosen for the capacities could not be made at all (seed 3: 422
+    before) or only slowly (seed 2: 19.6 s moving through the vias, 10.7 s stopping);
+    the plan stops at the vias, its segments straight, and holds the effort by
+    Pinocchio at 101 points of every piece."""
+    from benchmarks import bench_baselines as bb
+    from planners.problem import Limits
+
+    arm = robots.get("stanford")
+    kin = bb._problem(arm, Limits.from_arm(arm), seed, 5)
+    prob = bb._tight(kin, switching.plan(kin))
+    plan = switching.plan(prob)
+    assert plan.ok, plan.reason
+    assert plan.info["search"]["stops_at_vias"]
+    assert plan.info["effort"]["straight_segments"] >= 3
+    assert verify(plan, prob).ok
+    assert _pinocchio_ratio(arm, plan, prob.limits.max_effort, per=21) <= 1 + 1e-6
+    _, qd, _ = Trajectory(plan).at_time(np.asarray(plan.waypoint_times[1:-1]))
+    assert np.abs(qd).max() <= 1e-9  # at rest at every via
+
+
+def test_a_kinematic_plan_beyond_the_arms_effort_is_replanned_within_it() -> None:
+    """The effort is hard: a default-limits Panda request whose kinematic switching
+    plan demands more than max_effort (Pinocchio) is planned with torque limits by
+    the pipeline (what the service, CLI and ``planners.plan`` answer), says so, and
+    holds the effort by Pinocchio; a plan over the effort is never ok."""
+    import planners
+    from benchmarks.bench_effort import _exceeding
+    from planners import pipeline
+
+    arm = robots.get("panda")
+    wps = _exceeding(arm)
+    kinematic = switching.plan(request.build(arm, wps))
+    assert _pinocchio_ratio(arm, kinematic, arm.max_effort, 21) > 1.0  # the premise
+    assert verify(kinematic, request.build(arm, wps)).ok  # within its kinematic limits
+    assert not verify(kinematic, request.build(arm, wps), hard_effort=True).ok  # not the arm's
+    res = planners.plan("panda", wps)
+    plan = res.plans["switching"]
+    assert plan.ok, plan.reason
+    assert plan.info["effort"]["enforced"]["ratio"] > 1.0
+    assert res.problem.torque_limits
+    assert res.results["switching"].verification.ok
+    assert _pinocchio_ratio(arm, plan, arm.max_effort) <= 1 + 1e-6
+    assert plan.duration >= kinematic.duration * (1 - 1e-9)  # the box still holds
+    # within the effort already: planned as asked, nothing enforced
+    easy = pipeline.run(request.build(robots.get("puma560"),
+                                      [{"q": [0.0] * 6}, {"q": [0.5] * 6}]))
+    assert not easy.problem.torque_limits
+    assert "enforced" not in easy.plans["switching"].info.get("effort", {})
+

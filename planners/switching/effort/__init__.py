@@ -33,11 +33,13 @@ from typing import Any
 
 import numpy as np
 
+from planners import jit
 from planners.motion import Plan
 from planners.problem import Problem
 from planners.switching import freevia
-from planners.switching.effort import capacity, timing
+from planners.switching.effort import capacity, straight, timing
 from planners.switching.effort.timing import Dynamics
+from planners.switching.freevia.search import segment_times
 from planners.switching.segments import path_deviation_arrays
 
 ROUNDS = 3
@@ -46,6 +48,11 @@ LATER_LEVELS = 2
 #: Rounds stop when one gains less than this (relative) on the round before.
 GAIN = 2e-3
 DEVIATION_SAMPLES = 16
+#: The arm at rest at every via is tried when the capacities' minimum times of
+#: those rest-to-rest segments sum to at most STOP_GATE times the chosen plan
+#: (the stopping plans measured 0.92-1.0 of that sum; seeded moves with real
+#: effort limits: 1.01-1.04, never shorter than moving through).
+STOP_GATE = 1.0
 #: A round's result: its evaluation, via states q, v (W, n), search facts, capacities.
 Best = tuple[timing.Evaluation, np.ndarray, np.ndarray, dict[str, Any], np.ndarray]
 
@@ -78,10 +85,50 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
         guess = ev.T
         d, _ = dynamics.terms(ev.xs, ev.vs)
         cap = capacity.refined(cap, kin, ev.segment, ev.qdd, d, ev.tau, problem.effort)
-    if best is None:
-        return Plan.failed("switching", "infeasible", "no timing of the segments keeps the "
-                           "joint torques within the effort", time.perf_counter() - start)
-    return _certified(problem, dynamics, lim, best, durations, start)
+    if best is None:  # the vias' velocities may be what cannot be made: stop at them
+        stop = _stopping(problem, dynamics, lim, q, v, search, cap, np.inf)
+        if stop is None:
+            return Plan.failed("switching", "infeasible", "no timing of the segments keeps "
+                               "the joint torques within the effort",
+                               time.perf_counter() - start)
+        return _certified(problem, dynamics, lim, stop, [float(stop[0].T.sum())], start)
+    chosen = _certified(problem, dynamics, lim, best, durations, start)
+    _, q, v, search, cap = best
+    stop = _stopping(problem, dynamics, lim, q, v, search, cap,
+                     STOP_GATE * chosen.duration if chosen.ok else np.inf)
+    if stop is not None:
+        other = _certified(problem, dynamics, lim, stop, durations, start)
+        if other.ok and (not chosen.ok or other.duration < chosen.duration):
+            return other
+    return chosen
+
+
+def _stopping(problem: Problem, dynamics: Dynamics, lim: np.ndarray, q: np.ndarray,
+              v: np.ndarray, search: dict[str, Any], cap: np.ndarray,
+              bound: float) -> Best | None:
+    """The vias q with the arm at rest at each, timed, when every via velocity is
+    free (or zero) and the capacities' minimum times of those rest-to-rest
+    segments sum to at most ``bound`` s: straight on their lines (``straight``),
+    they can beat moving through the vias where the effort is close to gravity.
+    None otherwise."""
+    rest = _rest(problem, v)
+    if rest is None or segment_times(q, rest, lim, cap).sum() > bound:
+        return None
+    ev = timing.shortest(q, rest, lim, cap, dynamics, problem.effort)
+    if ev is None:
+        return None
+    return ev, q, rest, {**search, "stops_at_vias": True}, cap
+
+
+def _rest(problem: Problem, v: np.ndarray) -> np.ndarray | None:
+    """Via velocities v (W, n) with the arm at rest at every via, if every via
+    velocity is free or zero and some of v's are not; else None."""
+    given = problem.velocities()[1:-1]
+    if given.shape[0] == 0 or np.any(np.nan_to_num(given) != 0.0):
+        return None
+    rest = v.copy()
+    rest[1:-1] = 0.0
+    return None if np.array_equal(rest, v) else rest
 
 
 def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,
@@ -103,12 +150,31 @@ def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best
     else:
         return Plan.failed("switching", "infeasible", "the plan's torques exceed the effort "
                            "between samples", time.perf_counter() - start)
-    worst, rel = path_deviation_arrays(q, v, dense.T, dense.prof, DEVIATION_SAMPLES)
+    st = straight.straighten(q, v, lim, freevia.kinematic_bounds(problem), dynamics,
+                             problem.effort, dense.T, dense.td, dense.states, dense.times,
+                             dense.rho)
+    # a straight segment stays on the polyline: zero duration measures it as 0
+    worst, rel = path_deviation_arrays(q, v, np.where(st.straight, 0.0, dense.T), dense.prof,
+                                       DEVIATION_SAMPLES)
     info: dict[str, Any] = {
         "search": search, "path_deviation": {"max": worst, "relative": rel},
-        "effort": {"rounds": durations, "max_torque_ratio": float(dense.rho.max()),
-                   "effort_scaling": problem.effort_scaling}}
-    td, states = dense.td, dense.states
+        "effort": {"rounds": durations, "max_torque_ratio": float(st.rho.max()),
+                   "effort_scaling": problem.effort_scaling,
+                   "straight_segments": int(st.straight.sum())}}
+    td, states = st.td, st.states
     return Plan.from_arrays("switching", "ok", td[0], td[1], states[0], states[1], states[2],
-                            dense.times, time.perf_counter() - start, "", info)
+                            st.times, time.perf_counter() - start, "", info)
 
+
+@jit.on_warm_up
+def warm_up() -> None:
+    """Compile (or load) the effort kernels (gentle profiles, the straight-line
+    phase plane) with a tiny torque-limited rest-to-rest plan."""
+    from dynamics import fast, robots
+    from planners.request import build
+
+    arm = robots.get("puma560")
+    prob = build(arm, [{"q": [0.0] * arm.dof}, {"q": [0.2] * arm.dof}], torque_limits=True)
+    p = plan(prob, fast.compiled(arm))
+    if not p.ok:
+        raise RuntimeError(f"effort warm-up plan failed: {p.reason}")
