@@ -25,7 +25,7 @@ import numpy as np
 from dynamics.errors import InfeasibleProblem, InvalidRequest, LimitsExceedRobot
 from dynamics.model import Arm
 from planners import feasibility
-from planners.problem import LIMIT_KIND, Limits, Problem, Waypoint, velocity_window
+from planners.problem import LIMIT_KIND, LIMIT_RANGES, Limits, Problem, Waypoint, velocity_window
 
 #: Relative slack for limit checks on user input (rounding of JSON numbers).
 INPUT_TOL = 1e-12
@@ -118,6 +118,41 @@ def resolve_limits(arm: Arm, given: dict[str, np.ndarray], velocity_scaling: flo
     return Limits(out["min_position"], out["max_position"], out["min_velocity"] * vs,
                   out["max_velocity"] * vs, out["min_acceleration"] * acs,
                   out["max_acceleration"] * acs, out["max_effort"])
+
+
+#: The scaling option that shrinks each kind of limit.
+SCALING = {"velocity": "velocity_scaling", "acceleration": "acceleration_scaling",
+           "effort": "effort_scaling"}
+
+
+def check_plausible(problem: Problem, given: set[str]) -> None:
+    """The limits in force (the request's, else the robot's scaled) within
+    ``LIMIT_RANGES`` (the effort only under torque limits; a given limit also
+    below the largest magnitude): raises InvalidRequest at the request's limit,
+    or at the scaling option that made the robot's limit that small, with the
+    value and the bound. ``given``: the limit names the request set."""
+    # the request's own limits first: a min_velocity derived from a given max_velocity
+    # is reported at the max_velocity the request gave
+    for key, kind in sorted(LIMIT_KIND.items(), key=lambda kv: kv[0] not in given):
+        least, largest = LIMIT_RANGES[kind]
+        values = np.abs(getattr(problem.limits, key))
+        if key in given and (values > largest).any():
+            j = _first(values > largest)
+            raise InvalidRequest(f"joint {j}: {key} {values[j]:.3g} is beyond the largest "
+                                 f"plausible magnitude {largest:g} (SI)",
+                                 pointer=f"/limits/{key}/{j}", joint=j,
+                                 value=float(values[j]), limit=largest)
+        if kind == "position" or (kind == "effort" and not problem.torque_limits):
+            continue
+        if kind == "effort":
+            values = values * problem.effort_scaling
+        if (values < least).any():
+            j = _first(values < least)
+            where = f"/limits/{key}/{j}" if key in given else f"/options/{SCALING[kind]}"
+            raise InvalidRequest(
+                f"joint {j}: the {key.replace('_', ' ')} in force, {values[j]:.3g}, is below "
+                f"the least plausible magnitude {least:g} (SI)", pointer=where, joint=j,
+                value=float(values[j]), limit=least)
 
 
 def check_effort(problem: Problem, given: bool) -> None:

@@ -26,7 +26,7 @@ import numpy as np
 from dynamics.errors import InvalidRequest, PhaseplanError
 from dynamics.ik_branch import CHOICES, Branch
 from dynamics.model import Arm
-from planners.limits import check_effort, check_waypoints, resolve_limits
+from planners.limits import check_effort, check_plausible, check_waypoints, resolve_limits
 from planners.problem import LIMIT_KEYS, MAX_WAYPOINTS, PlanOptions, Problem, Waypoint
 
 WAYPOINT_KEYS = ("q", "qd", "hand", "branch", "near")
@@ -287,6 +287,7 @@ def build(arm: Arm, waypoints: Sequence[WaypointSpec | Mapping[str, Any]],
     out = tuple(Waypoint(_clip(w.q, lim.min_position, lim.max_position),
                          _clip(w.qd, lim.min_velocity, lim.max_velocity)) for w in raw)
     problem = Problem(arm, out, lim, opts.torque_limits, opts.effort_scaling)
+    check_plausible(problem, set(spec.given()))
     if opts.torque_limits:
         check_effort(problem, "max_effort" in spec.given())
     return problem

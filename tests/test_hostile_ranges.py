@@ -196,19 +196,24 @@ def test_urdf_numbers_at_the_edge_of_float(api: TestClient, change: dict[str, An
 
 # ---- "ok" implies verified -------------------------------------------------------------------
 
-def test_unverified_plan_is_not_ok() -> None:
-    """The library (no HTTP ranges) on limits far below the ranges: a plan that misses
-    its goal is "failed", never "ok" (the issue's 1e-200 case and the fuzzed ur5 plan
-    'ok, 7120 s, goal velocity off by 2.5e-12, verification false')."""
-    arm = robots.get("puma560")
-    wps = [{"q": Q0}, {"q": [None] * 6}, {"q": [-2.5, -0.5, 0.5, -1.5, 1.5, -4.0]}, {"q": Q1}]
-    res = planners.plan(arm, wps, limits={"max_velocity": [1e-6] * 6,
-                                          "max_acceleration": [1e-6] * 6})
-    for m, r in res.results.items():
-        assert r.verification is not None
-        assert (r.plan.status == "ok") == r.verification.ok, (m, r.plan.status)
-        if not r.verification.ok:  # a failed plan says why
-            assert "independent check failed" in r.plan.reason, r.plan.reason
+@pytest.mark.parametrize(("limits", "options", "pointer"), [
+    ({"max_velocity": [1e-6] * 6, "max_acceleration": [1e-6] * 6}, {},
+     "/limits/max_velocity/0"),
+    ({"max_acceleration": [1e-200] * 6}, {}, "/limits/max_acceleration/0"),
+    ({"max_velocity": [1e300] * 6}, {}, "/limits/max_velocity/0"),
+    ({"max_effort": [1e-5] * 6}, {"torque_limits": True}, "/limits/max_effort/0"),
+])
+def test_the_library_refuses_implausible_limits_as_http_does(
+        limits: dict[str, Any], options: dict[str, Any], pointer: str) -> None:
+    """``planners.plan`` (no HTTP schema) applies the same magnitude ranges: the
+    issue's 1e-200 case and its kin are InvalidRequest at the field, with the bound
+    (they were 'ok' plans of duration 0 or 1e308 that missed their goal)."""
+    from dynamics.errors import InvalidRequest, LimitsExceedRobot
+
+    wps = [{"q": Q0}, {"q": [None] * 6}, {"q": Q1}]
+    with pytest.raises((InvalidRequest, LimitsExceedRobot)) as exc:
+        planners.plan("puma560", wps, limits=limits, **options)
+    assert exc.value.pointer == pointer, (exc.value.pointer, str(exc.value))
 
 
 def test_fuzzed_plans_ok_means_verified(api: TestClient) -> None:
