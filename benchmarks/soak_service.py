@@ -1,14 +1,15 @@
 """Soak of the service (issue 17): ``phaseplan serve`` as ``make serve`` starts it,
 under steady load for ``--minutes`` (default 30), its memory sampled every
-``SAMPLE`` s: is its memory flat?
+``SAMPLE`` s: is it flat?
 
-The load: ``--inflight`` (default ``INFLIGHT``) keep-alive connections (``benchmarks.http_client``) sending
-seeded random PUMA 560 switching requests (2-6 waypoints, some free via velocities
-and positions, so nothing repeats), and every ``TRAJECTORY_EVERY``-th answer's
-trajectory fetched (GET /plans/{id}/trajectory), which reads the plan store back.
-Memory is the proportional set size summed over the server's process tree (the
-uvicorn processes and the job workers). Not part of ``make test``; run
-``python -m benchmarks.soak_service [--minutes M] [--inflight N]``. Units: MB (10^6 bytes), s.
+The load: ``--inflight`` (default ``INFLIGHT``) keep-alive connections
+(``benchmarks.http_client``) sending seeded random PUMA 560 switching requests
+(2-6 waypoints, some free via positions, so nothing repeats), and every
+``TRAJECTORY_EVERY``-th answer's trajectory fetched (GET /plans/{id}/trajectory),
+which reads the plan store back. Memory is the proportional set size summed over
+the server's process tree (the uvicorn processes and the job workers). Not part
+of ``make test``; run ``python -m benchmarks.soak_service [--minutes M]
+[--inflight N]``. Units: MB (10^6 bytes), s.
 """
 
 from __future__ import annotations
@@ -119,8 +120,9 @@ def report(samples: list[dict[str, float]], minutes: float, inflight: int) -> st
     growth = last["rss"] - first["rss"]
     flat = abs(growth) <= 0.05 * first["rss"]
     return (f"## service soak (issue 17)\n\n`python -m benchmarks.soak_service --minutes "
-            f"{minutes:g} --inflight {inflight}`: {inflight} connections of random PUMA 560 switching requests "
-            f"(2-6 waypoints), every {TRAJECTORY_EVERY}th trajectory read back, against "
+            f"{minutes:g} --inflight {inflight}`: {inflight} connections of random PUMA 560 "
+            f"switching requests (2-6 waypoints), every {TRAJECTORY_EVERY}th trajectory "
+            "read back, against "
             f"`phaseplan serve` as `make serve` starts it; {last['plans']:.0f} plans, "
             f"{last['trajectories']:.0f} trajectories, {last['refused']:.0f} refused (422, "
             f"infeasible random requests), {last['errors']:.0f} other errors. Server "
