@@ -38,6 +38,12 @@ def clip(cap: np.ndarray, kin: np.ndarray) -> np.ndarray:
     return np.stack((lo, hi))
 
 
+def _per_inertia(x: np.ndarray, diag: np.ndarray, fill: float) -> np.ndarray:
+    """x / D_jj, ``fill`` where a joint has no inertia of its own (a massless link:
+    its effort does not bound its acceleration)."""
+    return np.divide(x, diag, out=np.full(np.broadcast(x, diag).shape, fill), where=diag > 0.0)
+
+
 def static(problem: Problem, terms: Terms, kin: np.ndarray) -> np.ndarray:
     """(effort - g) / D_jj and (-effort - g) / D_jj at rest at the waypoints (free
     positions interpolated), the tighter of a segment's two ends."""
@@ -45,7 +51,7 @@ def static(problem: Problem, terms: Terms, kin: np.ndarray) -> np.ndarray:
     d, g = terms(q, np.zeros_like(q))
     diag = np.einsum("wjj->wj", d)
     eff = problem.effort
-    hi, lo = (eff - g) / diag, (-eff - g) / diag
+    hi, lo = _per_inertia(eff - g, diag, np.inf), _per_inertia(-eff - g, diag, -np.inf)
     return clip(np.stack((np.maximum(lo[:-1], lo[1:]), np.minimum(hi[:-1], hi[1:]))), kin)
 
 
@@ -55,7 +61,7 @@ def refined(cap: np.ndarray, kin: np.ndarray, segment: np.ndarray, qdd: np.ndarr
     each sample, ``qdd`` (m, n) its accelerations, ``d`` (m, n, n), ``tau`` (m, n)."""
     diag = np.einsum("mjj->mj", d)
     sign = np.sign(qdd)
-    own = np.abs(qdd) + (effort - sign * tau) / diag
+    own = np.abs(qdd) + _per_inertia(effort - sign * tau, diag, np.inf)
     out = cap.copy()
     for side, s in ((0, -1.0), (1, 1.0)):
         for k in range(cap.shape[1]):
