@@ -31,8 +31,6 @@ from planners.motion import Plan, PlanTerms, Status
 from planners.problem import PlanOptions, Problem
 
 log = logging.getLogger("phaseplan.pipeline")
-#: A kinematic plan above (1 + this) x max_effort is replanned with torque limits.
-EFFORT_TOL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,13 +126,13 @@ def _check(name: str, plan: Plan, problem: Problem) -> VerifyReport | None:
 
 
 def _over_effort(problem: Problem, report: VerifyReport | None) -> dict[str, Any] | None:
-    """Where a kinematic plan asks more than the arm's effort (the robot's, or the
-    request's tighter, max_effort: a hard limit), as {joint, ratio}; else None."""
-    if problem.torque_limits or report is None or report.max_torque_ratio is None:
+    """Where a kinematic plan asks more than the arm's known effort (the robot's,
+    or the request's tighter, max_effort: a hard limit), as {joint, ratio}; else
+    None."""
+    if problem.torque_limits or report is None or report.beyond_effort is None:
         return None
-    if not report.max_torque_ratio > 1.0 + EFFORT_TOL:
-        return None
-    return {"joint": report.max_torque_joint, "ratio": report.max_torque_ratio}
+    joint, ratio = report.beyond_effort
+    return {"joint": joint, "ratio": ratio}
 
 
 def _plans(problem: Problem, names: tuple[str, ...], options: PlanOptions

@@ -268,3 +268,24 @@ def test_a_kinematic_plan_beyond_the_arms_effort_is_replanned_within_it() -> Non
     assert not easy.problem.torque_limits
     assert "enforced" not in easy.plans["switching"].info.get("effort", {})
 
+
+
+def test_a_nominal_effort_is_not_enforced() -> None:
+    """A DH row without max_effort gets a nominal one (500 N, for reports): not the
+    robot's, so a kinematic plan beyond it (a 100 kg lift needs ~981 N) is answered
+    as asked, ok, nothing enforced; with the effort given in the row it is replanned."""
+    from planners import pipeline
+
+    def lift(row: dict[str, Any]) -> Arm:
+        return user.arm_from_dh_table("lift", [{
+            "type": "prismatic", "mass": 100.0, "max_velocity": 1.0, "max_acceleration": 2.0,
+            "min_position": 0.0, "max_position": 2.0, **row}])
+
+    wps = [{"q": [0.2]}, {"q": [1.5]}]
+    nominal = pipeline.run(request.build(lift({}), wps))
+    plan = nominal.plans["switching"]
+    assert plan.ok and "enforced" not in plan.info.get("effort", {})
+    assert nominal.results["switching"].verification.max_torque_ratio > 1.0
+    known = pipeline.run(request.build(lift({"max_effort": 1100.0}), wps))  # < 981 + 200 N
+    assert known.plans["switching"].ok
+    assert known.plans["switching"].info["effort"]["enforced"]["ratio"] > 1.0

@@ -40,6 +40,9 @@ class VerifyReport:
     max_torque_ratio: float | None = None
     #: The joint of ``max_torque_ratio``.
     max_torque_joint: int | None = None
+    #: (joint, ratio) where a plan checked with ``hard_effort`` asks more than a
+    #: joint's known effort (the robot's, or the request's tighter one); else None.
+    beyond_effort: tuple[int, float] | None = None
 
 
 def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
@@ -91,17 +94,17 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
     continuity = _continuity(arrays, pos_scale, vel_scale, tol, msgs)
     wp_err = _waypoints(plan, problem, arrays, pos_scale, vel_scale, tol, msgs)
     bad = max(worst, continuity, wp_err)
-    ratio, joint, torque_ok = _torques(plan, problem, torque_tol, hard_effort, msgs)
+    ratio, joint, torque_ok, beyond = _torques(plan, problem, torque_tol, hard_effort, msgs)
     return VerifyReport(bool(bad <= tol) and torque_ok, worst, continuity, wp_err, msgs, ratio,
-                        joint)
+                        joint, beyond)
 
 
-def _torques(plan: Plan, problem: Problem, tol: float, hard: bool,
-             msgs: list[str]) -> tuple[float, int, bool]:
-    """The largest |tau| / max_effort (dense under torque limits), its joint, and
-    whether it is
-    within the allowed share of the effort (without torque limits: within the whole
-    effort if ``hard``, else always)."""
+def _torques(plan: Plan, problem: Problem, tol: float, hard: bool, msgs: list[str]
+             ) -> tuple[float, int, bool, tuple[int, float] | None]:
+    """The largest |tau| / max_effort (dense under torque limits), its joint,
+    whether it is within the allowed share of the effort, and (joint, ratio) beyond
+    a known effort when ``hard`` (without torque limits the effort is hard where
+    the robot's description gives it; a nominal one, ``effort_known`` False, is not)."""
     per = peak_ratio(problem.arm, plan, problem.limits.max_effort,
                      DENSE if problem.torque_limits else SPARSE)
     top = float(per.max())
@@ -109,12 +112,15 @@ def _torques(plan: Plan, problem: Problem, tol: float, hard: bool,
     if problem.torque_limits and not top <= problem.effort_scaling * (1.0 + tol):
         msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort, above the "
                     f"allowed {problem.effort_scaling:.9g} (effort_scaling)")
-        return top, j, False
-    if hard and not top <= 1.0 + tol:  # the arm cannot exert more, torque_limits or not
-        msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort: beyond "
-                    "what the arm can exert (plan with options.torque_limits)")
-        return top, j, False
-    return top, j, True
+        return top, j, False, None
+    known = np.array([jt.limits.effort_known for jt in problem.arm.joints])
+    hard_per = np.where(known, per, 0.0)
+    k = int(np.argmax(hard_per))
+    if hard and not hard_per[k] <= 1.0 + tol:  # the arm cannot exert more
+        msgs.append(f"torque of joint {k} reaches {hard_per[k]:.9g} of its max_effort: "
+                    "beyond what the arm can exert (plan with options.torque_limits)")
+        return top, j, False, (k, float(hard_per[k]))
+    return top, j, True, None
 
 
 def _ends(arrays: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:
