@@ -153,7 +153,7 @@ def _plans(problem: Problem, names: tuple[str, ...], options: PlanOptions
             problem = replace(problem, torque_limits=True)
             first = run_method("switching", problem, methods.Context(
                 options.allowed_planning_time, None, options))
-            first.info.setdefault("effort", {})["enforced"] = over
+            first = first.with_info(effort={**first.info.get("effort", {}), "enforced": over})
             report = _check("switching", first, problem)
         reference = first if first.ok else None
         if "switching" in names:
