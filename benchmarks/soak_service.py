@@ -125,8 +125,8 @@ def report(samples: list[dict[str, float]], minutes: float, inflight: int) -> st
             "read back, against "
             f"`phaseplan serve` as `make serve` starts it; {last['plans']:.0f} plans, "
             f"{last['trajectories']:.0f} trajectories, {last['refused']:.0f} refused (422, "
-            f"infeasible random requests), {last['errors']:.0f} other errors. Server "
-            f"memory (PSS of the process tree) after the {WARM / 60:.0f}-minute warm-up "
+            f"a random position outside a joint's range), {last['errors']:.0f} other errors. "
+            f"Server memory (PSS of the process tree) after the {WARM / 60:.0f}-minute warm-up "
             f"{first['rss']:.0f} MB, at the end {last['rss']:.0f} MB ({growth:+.0f} MB; fit "
             f"{slope:+.1f} MB per 10 min): **{'flat' if flat else 'not flat'}** (within 5 %).\n\n"
             + "\n".join(rows))
