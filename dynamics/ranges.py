@@ -6,8 +6,8 @@ reaches the kinematics, the dynamics or a planner, where it would overflow (an
 operation count's OverflowError, non-finite segment durations) or plan motions
 that take 1e300 s. The bounds are generous on purpose: they refuse only what no
 real arm has. A value outside answers :class:`InvalidModel` at its field, with the
-value and the bound. The ranges of a plan request's limits are
-``planners.problem.LIMIT_RANGES`` (the same numbers; tests/test_hostile.py checks).
+value and the bound. The ranges of a plan request's limits,
+``planners.problem.LIMIT_RANGES``, are built from these.
 """
 
 from __future__ import annotations

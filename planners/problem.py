@@ -18,6 +18,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from dynamics import ranges
 from dynamics.errors import InvalidRequest
 from dynamics.model import Arm
 
@@ -63,8 +64,7 @@ LIMIT_KEYS = tuple(f.name for f in fields(Limits))
 #: the field; the HTTP schema reads these). No real arm is outside them; inside them
 #: every plan's durations and states are far from the edges of float.
 LIMIT_RANGES: dict[str, tuple[float, float]] = {
-    "position": (0.0, 1e3), "velocity": (1e-3, 1e3), "acceleration": (1e-3, 1e6),
-    "effort": (1e-3, 1e6)}
+    "position": (0.0, ranges.POSITION), **ranges.LIMITS}  # the robot models' own bounds
 #: The least velocity, acceleration and effort scaling (a share of the robot's limits).
 MIN_SCALING = 1e-3
 #: The kind of each request limit, as ``JointLimits.hard()`` names them (which kinds

@@ -91,13 +91,13 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
             return Plan.failed("switching", "infeasible", "no timing of the segments keeps "
                                "the joint torques within the effort",
                                time.perf_counter() - start)
-        return _certified(problem, dynamics, lim, stop, [float(stop[0].T.sum())], start)
-    chosen = _certified(problem, dynamics, lim, best, durations, start)
+        return _certified(problem, dynamics, lim, kin, stop, [float(stop[0].T.sum())], start)
+    chosen = _certified(problem, dynamics, lim, kin, best, durations, start)
     _, q, v, search, cap = best
     stop = _stopping(problem, dynamics, lim, q, v, search, cap,
                      STOP_GATE * chosen.duration if chosen.ok else np.inf)
     if stop is not None:
-        other = _certified(problem, dynamics, lim, stop, durations, start)
+        other = _certified(problem, dynamics, lim, kin, stop, durations, start)
         if other.ok and (not chosen.ok or other.duration < chosen.duration):
             return other
     return chosen
@@ -131,8 +131,8 @@ def _rest(problem: Problem, v: np.ndarray) -> np.ndarray | None:
     return None if np.array_equal(rest, v) else rest
 
 
-def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best,
-               durations: list[float], start: float) -> Plan:
+def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, kin: np.ndarray,
+               best: Best, durations: list[float], start: float) -> Plan:
     """The best round's plan, checked densely; a segment over its effort between
     the search's samples is lengthened (the torques scale about as 1/T²)."""
     ev, q, v, search, cap = best
@@ -150,7 +150,7 @@ def _certified(problem: Problem, dynamics: Dynamics, lim: np.ndarray, best: Best
     else:
         return Plan.failed("switching", "infeasible", "the plan's torques exceed the effort "
                            "between samples", time.perf_counter() - start)
-    st = straight.straighten(q, v, lim, freevia.kinematic_bounds(problem), dynamics,
+    st = straight.straighten(q, v, lim, kin, dynamics,
                              problem.effort, dense.T, dense.td, dense.states, dense.times,
                              dense.rho)
     # a straight segment stays on the polyline: zero duration measures it as 0
