@@ -216,6 +216,26 @@ def test_rest_to_rest_on_the_line_is_as_fast_as_toppra(name: str, seed: int) -> 
         plan.duration, ref.duration)
 
 
+def test_a_worse_round_does_not_end_the_rounds() -> None:
+    """PUMA 560, the tight 5-waypoint set's seed 1: the second round's plan is longer
+    than the first (6.71 s vs 6.63 s), the third shorter (6.42 s). Ending the rounds at
+    the worse one left the plan 12.4 % longer than IPOPT's torque-limited optimum;
+    going on, it is within 8 % (IPOPT warm-started from it may only improve it)."""
+    from benchmarks import bench_baselines as bb
+    from planners.problem import Limits
+
+    arm = robots.get("puma560")
+    kin = bb._problem(arm, Limits.from_arm(arm), 1, 5)
+    prob = bb._tight(kin, switching.plan(kin))
+    ours = switching.plan(prob)
+    assert ours.ok and verify(ours, prob).ok, ours.reason
+    assert len(ours.info["effort"]["rounds"]) == 3
+    best = optimal.plan(prob, warm_start=ours, time_limit=120.0, extra_starts=0)
+    assert best.ok, best.reason
+    assert best.duration <= ours.duration * (1 + 1e-6)
+    assert ours.duration <= 1.08 * best.duration, (ours.duration, best.duration)
+
+
 @pytest.mark.parametrize("seed", [2, 3])
 def test_near_gravity_the_arm_may_stop_at_free_vias(seed: int) -> None:
     """Stanford arm, 5 waypoints with free via velocities, effort just above gravity:

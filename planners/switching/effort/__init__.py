@@ -45,7 +45,9 @@ from planners.switching.segments import path_deviation_arrays
 ROUNDS = 3
 #: Free-via search levels after the first round (the capacities then change little).
 LATER_LEVELS = 2
-#: Rounds stop when one gains less than this (relative) on the round before.
+#: Rounds stop when one gains less than this (relative) on the round before (a round
+#: that is longer does not stop them: its refined capacities may still lead to a
+#: shorter plan; PUMA tight 5-waypoint seed 1: 6.63, 6.71, then 6.42 s).
 GAIN = 2e-3
 DEVIATION_SAMPLES = 16
 #: The arm at rest at every via is tried when the capacities' minimum times of
@@ -80,7 +82,7 @@ def plan(problem: Problem, dynamics: Dynamics, *, levels: int = freevia.LEVELS,
         durations.append(float(ev.T.sum()))
         if best is None or ev.T.sum() < best[0].T.sum():
             best = (ev, q, v, search, cap)
-        if len(durations) > 1 and durations[-2] - durations[-1] < GAIN * durations[-1]:
+        if len(durations) > 1 and 0.0 <= durations[-2] - durations[-1] < GAIN * durations[-1]:
             break
         guess = ev.T
         d, _ = dynamics.terms(ev.xs, ev.vs)
