@@ -18,7 +18,7 @@ import traceback
 from pathlib import Path
 
 ORDER = ["dynamics", "kernel", "rates", "planner", "scale", "baselines", "effort", "servo",
-         "service", "store", "startup"]
+         "service", "lanes", "store", "startup"]
 
 
 def main(argv: list[str] | None = None) -> int:
