@@ -87,12 +87,14 @@ def _gauss_seidel(G: Graph, tau: np.ndarray, skip: int) -> None:
 
 @njit
 def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
-            raise_by: np.ndarray, lower_by: np.ndarray, deadline: float = np.inf) -> int:
+            raise_by: np.ndarray, lower_by: np.ndarray, deadline: float = np.inf,
+            window: int = local.WINDOW) -> int:
     """Improve the feasible durations tau (K,) in place: per sweep, exact
     least tau_k forward, then pair exchanges backward and forward (stops when
     a sweep gains less than 1e-12 relative); then the local moves
-    (``freevia.local``: collapse, raise_one with factors raise_by, lower_one with
-    factors lower_by; either empty: not made), each linear in the segments.
+    (``freevia.local``: collapse, raise_one with factors raise_by on windows of
+    ``window`` segments either side, lower_one with factors lower_by; either
+    empty: not made), each linear in the segments.
     Past ``deadline`` (perf_counter s) it stops between passes, tau feasible.
     Returns the sweeps run."""
     M, _, count, span = G
@@ -121,7 +123,7 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
             break
     local.collapse(G, tau, deadline)
     if raise_by.shape[0]:
-        local.raise_one(G, tau, raise_by, deadline)
+        local.raise_one(G, tau, raise_by, deadline, window)
     if lower_by.shape[0]:
         local.lower_one(G, tau, lower_by, deadline)
     return done
@@ -229,8 +231,11 @@ class Search(NamedTuple):
     factors, Gauss–Seidel sweeps, RAISE factors and the first level using them,
     whether to descend from a second start on the first level, LOWER factors
     (empty: no LOWER move), the deadline (perf_counter s; inf: none), and the least
-    relative gain of a cycle of len(widths) levels for the next to run, and on how
-    many of each cycle's last levels RAISE runs (from raise_from on)."""
+    relative gain of a cycle of len(widths) levels for the next to run, on how
+    many of each cycle's last levels RAISE runs (from raise_from on), the RAISE
+    move's window (segments either side of k) and ``graded``: 0 = every factor of
+    raise_by on every raising level; g > 0 = g consecutive factors of raise_by
+    chosen by the level's width (:func:`graded_factors`)."""
 
     levels: int
     candidates: int
@@ -244,6 +249,32 @@ class Search(NamedTuple):
     deadline: float = np.inf
     cycle_gain: float = 0.0
     raise_last: int = 1 << 30
+    window: int = local.WINDOW
+    graded: int = 0
+
+
+#: Grid half-widths (fractions of the window) from which ``graded_factors`` steps
+#: one factor up: a wide grid moves the states far, and only a large raise of tau_k
+#: lets its neighbours gain; a fine grid gains with small raises (Puma 560 walks of
+#: 100 waypoints: the best trial's factor falls from 1.25-1.5 at width 0.3 to
+#: 1.02-1.05 at 0.01).
+GRADES = (0.3, 0.1)
+
+
+@njit
+def graded_factors(raise_by: np.ndarray, width: float, trials: int) -> np.ndarray:
+    """``trials`` consecutive factors of raise_by (ascending): the first ones for
+    a fine grid, one step up per entry of GRADES the width reaches, clipped to
+    the end; trials <= 0: all of them."""
+    F = raise_by.shape[0]
+    if trials <= 0 or trials >= F:
+        return raise_by
+    start = 0
+    for g in GRADES:
+        if width >= g:
+            start += 1
+    start = min(start, F - trials)
+    return raise_by[start:start + trials]
 
 
 @njit
@@ -277,10 +308,11 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         G = (M, gapped, count, span)
         tau = seg.copy()
         raising = level >= s.raise_from and level % cycle >= cycle - s.raise_last
-        raise_by = s.raise_by if raising else s.raise_by[:0]
+        width = s.widths[level % len(s.widths)]
+        raise_by = graded_factors(s.raise_by, width, s.graded) if raising else s.raise_by[:0]
         last = level == s.levels - 1 or level % cycle == cycle - 1  # of a cycle, or all
         lower = s.lower_by if last else s.lower_by[:0]  # and the second start
-        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline)
+        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline, s.window)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if s.second_start and level == 0 and _feasible(G, alt):
             total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline)

@@ -183,9 +183,11 @@ def _spanned(span: np.ndarray, k: int) -> bool:
 
 
 @njit
-def raise_one(G: Graph, tau: np.ndarray, factors: np.ndarray, deadline: float) -> None:
-    """For each k and factor: tau_k times the factor, its window re-minimised."""
-    _moves(G, tau, 0, factors, WINDOW, deadline)
+def raise_one(G: Graph, tau: np.ndarray, factors: np.ndarray, deadline: float,
+              width: int = WINDOW) -> None:
+    """For each k and factor: tau_k times the factor, its window (``width``
+    segments either side) re-minimised."""
+    _moves(G, tau, 0, factors, width, deadline)
 
 
 @njit
