@@ -67,13 +67,15 @@ PLAN_WIDTHS = (1.0, 0.3, 0.1, 0.03, 0.01, 0.003)
 CYCLE_GAIN = 1e-7
 #: The kinematic schedule by problem size: (most waypoints, levels, candidates per via
 #: and joint). The cost is linear in the waypoints, the levels and candidates²
-#: (Puma 560 walks, load 4: 100 waypoints 6 levels of 9: 117 ms, 12 levels: 231 ms;
-#: 1000 waypoints 3 levels of 9: 701 ms, of 7: 432 ms, 0.9 % longer). 9 candidates
-#: beat 11 on the 48 problems of bench_scale (worst 1.00499 -> 1.00346 against IPOPT).
-#: Beyond 32 waypoints the moves are the cheaper ones of MOVES_SCHEDULE, and 1000
-#: waypoints run 4 levels of 7 (Puma 560 walks, seeds 0-1: 1.2 % shorter than the 3
-#: levels of the full moves, in ~55 % of their time).
-PLAN_SCHEDULE = ((32, 12, 9), (200, 6, 9), (MAX_WAYPOINTS, 4, 7))
+#: (Puma 560 walks, load 4: 100 waypoints 6 levels of 9: 117 ms, 12 levels: 231 ms).
+#: 9 candidates beat 11 on the 48 problems of bench_scale (worst 1.00499 -> 1.00346
+#: against IPOPT). Beyond 32 waypoints the moves are the cheaper ones of
+#: MOVES_SCHEDULE, and the count is even: with an odd one the middle grid point is
+#: the current state again (candidate 0); 8 candidates gave shorter plans than 9 on
+#: 100-waypoint walks (5 seeds, -0.2 % mean) in 0.75x the time, and at 1000
+#: waypoints 5 levels of 8 are 0.6 % shorter than 4 of 7 of the full moves at ~0.75x
+#: their time.
+PLAN_SCHEDULE = ((32, 12, 9), (MAX_WAYPOINTS, 5, 8))
 
 
 def plan_schedule(waypoints: int) -> tuple[int, int]:
@@ -86,18 +88,21 @@ SWEEPS = 4
 #: The search's moves by problem size (every caller of :func:`choose`): (most
 #: waypoints, Gauss–Seidel sweeps per descent, the RAISE window in segments either
 #: side, graded RAISE trials: 0 = every RAISE factor on every raising level, g = the g
-#: factors the level's grid width calls for, ``descend.graded_factors``). On Puma 560
-#: walks of 100 waypoints the third and fourth sweeps never gained, 77 % of the raise
-#: trials kept nothing, and the kept ones changed tau within 2 segments of k: 2 sweeps,
-#: window 2 and 3 graded factors take 0.55x the time, durations within -0.02..+0.08 %
-#: (5 seeds); at 1000 waypoints 0.36x.
-MOVES_SCHEDULE = ((32, SWEEPS, 4, 0), (MAX_WAYPOINTS, 2, 2, 3))
+#: factors the level's grid width calls for, ``descend.graded_factors``, and whether
+#: the sweeps make the exact pair move, ``freevia.pair``, instead of the pair
+#: exchanges). On Puma 560 walks of 100 waypoints the third and fourth sweeps never
+#: gained, 77 % of the raise trials kept nothing and the kept ones changed tau within
+#: 2 segments of k; the pair move does what the exchanges and most raises did, at
+#: the optimum over all trial factors: one sweep, window 2 and one graded factor take
+#: ~0.3x the time of the full moves (with 8 candidates, below), durations 0.1-0.5 %
+#: shorter (5 seeds).
+MOVES_SCHEDULE = ((32, SWEEPS, 4, 0, False), (MAX_WAYPOINTS, 1, 2, 1, True))
 
 
-def moves_schedule(waypoints: int) -> tuple[int, int, int]:
-    """(sweeps, raise window, graded raise trials) for this many waypoints."""
+def moves_schedule(waypoints: int) -> tuple[int, int, int, bool]:
+    """(sweeps, raise window, graded raise trials, pair move) for this many waypoints."""
     row = next((r for r in MOVES_SCHEDULE if waypoints <= r[0]), MOVES_SCHEDULE[-1])
-    return row[1], row[2], row[3]
+    return row[1], row[2], row[3], row[4]
 
 
 #: Factors for raising one tau_k and re-minimising all the others (the last move).
@@ -158,11 +163,11 @@ def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity))
-    sweeps, window, graded = moves_schedule(q.shape[0])
+    sweeps, window, graded, pairs = moves_schedule(q.shape[0])
     search = descend.Search(levels, m, np.array(widths), np.array(EXCHANGE), sweeps,
                             np.array(RAISE), RAISE_FROM, second,
                             np.array(LOWER if lower else (), dtype=float), float(deadline),
-                            CYCLE_GAIN, RAISE_LAST, window, graded)
+                            CYCLE_GAIN, RAISE_LAST, window, graded, pairs)
     q, v, seg, sweeps, stop, late, run = descend.run_levels(
         q, v, free_q, free_v, bounds, np.ascontiguousarray(acc, dtype=float), search)
     info.update(levels=levels, levels_run=int(run), sweeps=int(sweeps),

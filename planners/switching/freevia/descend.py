@@ -17,7 +17,7 @@ from typing import NamedTuple
 import numpy as np
 
 from planners.jit import njit
-from planners.switching.freevia import local
+from planners.switching.freevia import local, pair
 from planners.switching.freevia.clock import now
 from planners.switching.freevia.grid import candidates, spans, states
 from planners.switching.freevia.search import (
@@ -86,38 +86,48 @@ def _gauss_seidel(G: Graph, tau: np.ndarray, skip: int) -> None:
 
 
 @njit
+def _exchanges(G: Graph, tau: np.ndarray, factors: np.ndarray) -> None:
+    """Pair exchanges backward (raise tau_k, re-minimise tau_k+1) then forward
+    (raise tau_k+1, re-minimise tau_k), each with the trial factors."""
+    M, _, count, span = G
+    K = tau.shape[0]
+    Rf = np.zeros((count.shape[1], M.shape[3]), dtype=np.bool_)
+    nxt, buf = np.zeros_like(Rf), np.zeros_like(Rf)
+    Rf_all = forward(M, count, span, tau)  # valid below k while k decreases
+    Rb = backward(M, count, span, tau)  # kept valid above k + 1
+    for k in range(K - 2, -1, -1):
+        _exchange(G, tau, k, True, Rf_all[k], Rb[k + 2], factors, buf)
+        step_backward(M, count, span, k + 1, Rb[k + 2], tau, Rb[k + 1])
+    Rf[:, 0] = True
+    for k in range(K - 1):
+        _exchange(G, tau, k, False, Rf, Rb[k + 2], factors, buf)
+        step_forward(M, count, span, k, Rf, tau, nxt)
+        Rf[:, :] = nxt
+
+
+@njit
 def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
             raise_by: np.ndarray, lower_by: np.ndarray, deadline: float = np.inf,
-            window: int = local.WINDOW) -> int:
+            window: int = local.WINDOW, pairs: bool = False) -> int:
     """Improve the feasible durations tau (K,) in place: per sweep, exact
-    least tau_k forward, then pair exchanges backward and forward (stops when
-    a sweep gains less than 1e-12 relative); then the local moves
+    least tau_k forward, then pair exchanges backward and forward with the trial
+    factors, or with ``pairs`` the exact pair move (``freevia.pair``) instead
+    (stops when a sweep gains less than 1e-12 relative); then the local moves
     (``freevia.local``: collapse, raise_one with factors raise_by on windows of
     ``window`` segments either side, lower_one with factors lower_by; either
     empty: not made), each linear in the segments.
     Past ``deadline`` (perf_counter s) it stops between passes, tau feasible.
     Returns the sweeps run."""
-    M, _, count, span = G
-    K = tau.shape[0]
-    Rf = np.zeros((count.shape[1], M.shape[3]), dtype=np.bool_)
-    nxt, buf = np.zeros_like(Rf), np.zeros_like(Rf)
     done = 0
     for _ in range(sweeps):
         if now() > deadline:
             return done
         before = tau.sum()
         _gauss_seidel(G, tau, -1)
-        Rf_all = forward(M, count, span, tau)  # valid below k while k decreases
-        Rb = backward(M, count, span, tau)  # kept valid above k + 1
-        for k in range(K - 2, -1, -1):
-            _exchange(G, tau, k, True, Rf_all[k], Rb[k + 2], factors, buf)
-            step_backward(M, count, span, k + 1, Rb[k + 2], tau, Rb[k + 1])
-        Rf[:, :] = False
-        Rf[:, 0] = True
-        for k in range(K - 1):
-            _exchange(G, tau, k, False, Rf, Rb[k + 2], factors, buf)
-            step_forward(M, count, span, k, Rf, tau, nxt)
-            Rf[:, :] = nxt
+        if pairs:
+            pair.pair_pass(G, tau)
+        else:
+            _exchanges(G, tau, factors)
         done += 1
         if before - tau.sum() <= 1e-12 * before:
             break
@@ -233,9 +243,10 @@ class Search(NamedTuple):
     (empty: no LOWER move), the deadline (perf_counter s; inf: none), and the least
     relative gain of a cycle of len(widths) levels for the next to run, on how
     many of each cycle's last levels RAISE runs (from raise_from on), the RAISE
-    move's window (segments either side of k) and ``graded``: 0 = every factor of
+    move's window (segments either side of k), ``graded``: 0 = every factor of
     raise_by on every raising level; g > 0 = g consecutive factors of raise_by
-    chosen by the level's width (:func:`graded_factors`)."""
+    chosen by the level's width (:func:`graded_factors`), and ``pairs``: the
+    sweeps make the exact pair move instead of the pair exchanges."""
 
     levels: int
     candidates: int
@@ -251,6 +262,7 @@ class Search(NamedTuple):
     raise_last: int = 1 << 30
     window: int = local.WINDOW
     graded: int = 0
+    pairs: bool = False
 
 
 #: Grid half-widths (fractions of the window) from which ``graded_factors`` steps
@@ -263,17 +275,17 @@ GRADES = (0.3, 0.1)
 
 @njit
 def graded_factors(raise_by: np.ndarray, width: float, trials: int) -> np.ndarray:
-    """``trials`` consecutive factors of raise_by (ascending): the first ones for
-    a fine grid, one step up per entry of GRADES the width reaches, clipped to
-    the end; trials <= 0: all of them."""
+    """``trials`` consecutive factors of raise_by (ascending) centred on factor
+    1 + (entries of GRADES the width reaches) (with RAISE: 1.05 below 0.1, 1.1
+    from 0.1, 1.25 from 0.3), clipped to the ends; trials <= 0: all of them."""
     F = raise_by.shape[0]
     if trials <= 0 or trials >= F:
         return raise_by
-    start = 0
+    centre = 1
     for g in GRADES:
         if width >= g:
-            start += 1
-    start = min(start, F - trials)
+            centre += 1
+    start = min(max(centre - trials // 2, 0), F - trials)
     return raise_by[start:start + trials]
 
 
@@ -312,7 +324,8 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         raise_by = graded_factors(s.raise_by, width, s.graded) if raising else s.raise_by[:0]
         last = level == s.levels - 1 or level % cycle == cycle - 1  # of a cycle, or all
         lower = s.lower_by if last else s.lower_by[:0]  # and the second start
-        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline, s.window)
+        total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline, s.window,
+                         s.pairs)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if s.second_start and level == 0 and _feasible(G, alt):
             total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline)
