@@ -125,7 +125,7 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
         before = tau.sum()
         _gauss_seidel(G, tau, -1)
         if pairs:
-            pair.pair_pass(G, tau)
+            pair.pair_pass(G, tau, deadline)
         else:
             _exchanges(G, tau, factors)
         done += 1

@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from planners.jit import njit
+from planners.switching.freevia.clock import now
 from planners.switching.freevia.search import backward, least, step_backward, step_forward
 
 Graph = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
@@ -112,10 +113,11 @@ def workspace(n: int, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nd
 
 
 @njit
-def pair_pass(G: Graph, tau: np.ndarray) -> None:
+def pair_pass(G: Graph, tau: np.ndarray, deadline: float = np.inf) -> None:
     """The pair move on every k = 0..K-2 in order (tau feasible in, feasible out):
     the forward reachability stepped along, the backward one from one pass at
-    the start (nothing beyond k + 1 has changed yet when k is reached)."""
+    the start (nothing beyond k + 1 has changed yet when k is reached). Stops
+    when the clock passes ``deadline`` (perf_counter s)."""
     M, _, count, span = G
     K = tau.shape[0]
     n, m = count.shape[1], M.shape[3]
@@ -125,6 +127,8 @@ def pair_pass(G: Graph, tau: np.ndarray) -> None:
     nxt = np.zeros_like(rf)
     work = workspace(n, m)
     for k in range(K - 1):
+        if k % 32 == 31 and now() > deadline:
+            return
         pair_move(G, tau, k, rf, Rb[k + 2], work)
         step_forward(M, count, span, k, rf, tau, nxt)
         rf[:, :] = nxt
