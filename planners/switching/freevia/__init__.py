@@ -86,21 +86,24 @@ def plan_schedule(waypoints: int) -> tuple[int, int]:
 
 SWEEPS = 4
 #: The search's moves by problem size (every caller of :func:`choose`): (most
-#: waypoints, Gauss–Seidel sweeps per descent, the RAISE window in segments either
-#: side, graded RAISE trials: 0 = every RAISE factor on every raising level, g = the g
-#: factors the level's grid width calls for, ``descend.graded_factors``, and whether
-#: the sweeps make the exact pair move, ``freevia.pair``, instead of the pair
-#: exchanges). On Puma 560 walks of 100 waypoints the third and fourth sweeps never
-#: gained, 77 % of the raise trials kept nothing and the kept ones changed tau within
-#: 2 segments of k; the pair move does what the exchanges and most raises did, at
-#: the optimum over all trial factors: one sweep, window 2 and one graded factor take
-#: ~0.3x the time of the full moves (with 8 candidates, below), durations 0.1-0.5 %
-#: shorter (5 seeds).
-MOVES_SCHEDULE = ((32, SWEEPS, 4, 0, False), (MAX_WAYPOINTS, 1, 2, 1, True))
+#: waypoints, Gauss–Seidel sweeps per descent, whether the sweeps make the pair
+#: exchanges (factors EXCHANGE), the RAISE window in segments either side, graded
+#: RAISE trials: 0 = every RAISE factor on every raising level, g = the g factors the
+#: level's grid width calls for, ``descend.graded_factors``). Every sweep also makes
+#: the exact pair move (``freevia.pair``). On Puma 560 walks of 100 waypoints the
+#: third and fourth sweeps never gained, 77 % of the raise trials kept nothing and
+#: the kept ones changed tau within 2 segments of k; the pair move does what the
+#: exchanges and most raises did, at the optimum over all trial factors: one sweep
+#: without exchanges, window 2 and one graded factor take ~0.3x the time of the full
+#: moves (with 8 candidates, below), durations 0.1-0.5 % shorter (5 seeds). Up to 32
+#: waypoints the full moves stay, the pair move added (it finds a fast via next to
+#: a limit that a single duration change cannot reach: tests/test_search_fast_vias).
+MOVES_SCHEDULE = ((32, SWEEPS, True, 4, 0), (MAX_WAYPOINTS, 1, False, 2, 1))
 
 
-def moves_schedule(waypoints: int) -> tuple[int, int, int, bool]:
-    """(sweeps, raise window, graded raise trials, pair move) for this many waypoints."""
+def moves_schedule(waypoints: int) -> tuple[int, bool, int, int]:
+    """(sweeps, pair exchanges, raise window, graded raise trials) for this many
+    waypoints."""
     row = next((r for r in MOVES_SCHEDULE if waypoints <= r[0]), MOVES_SCHEDULE[-1])
     return row[1], row[2], row[3], row[4]
 
@@ -163,11 +166,12 @@ def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity))
-    sweeps, window, graded, pairs = moves_schedule(q.shape[0])
-    search = descend.Search(levels, m, np.array(widths), np.array(EXCHANGE), sweeps,
+    sweeps, exchanges, window, graded = moves_schedule(q.shape[0])
+    search = descend.Search(levels, m, np.array(widths),
+                            np.array(EXCHANGE if exchanges else (), dtype=float), sweeps,
                             np.array(RAISE), RAISE_FROM, second,
                             np.array(LOWER if lower else (), dtype=float), float(deadline),
-                            CYCLE_GAIN, RAISE_LAST, window, graded, pairs)
+                            CYCLE_GAIN, RAISE_LAST, window, graded, True)
     q, v, seg, sweeps, stop, late, run = descend.run_levels(
         q, v, free_q, free_v, bounds, np.ascontiguousarray(acc, dtype=float), search)
     info.update(levels=levels, levels_run=int(run), sweeps=int(sweeps),

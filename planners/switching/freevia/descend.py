@@ -111,8 +111,9 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
             window: int = local.WINDOW, pairs: bool = False) -> int:
     """Improve the feasible durations tau (K,) in place: per sweep, exact
     least tau_k forward, then pair exchanges backward and forward with the trial
-    factors, or with ``pairs`` the exact pair move (``freevia.pair``) instead
-    (stops when a sweep gains less than 1e-12 relative); then the local moves
+    factors (none: not made), then with ``pairs`` the exact pair move
+    (``freevia.pair``) forward (stops when a sweep gains less than 1e-12
+    relative); then the local moves
     (``freevia.local``: collapse, raise_one with factors raise_by on windows of
     ``window`` segments either side, lower_one with factors lower_by; either
     empty: not made), each linear in the segments.
@@ -124,10 +125,10 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
             return done
         before = tau.sum()
         _gauss_seidel(G, tau, -1)
+        if factors.shape[0]:
+            _exchanges(G, tau, factors)
         if pairs:
             pair.pair_pass(G, tau, deadline)
-        else:
-            _exchanges(G, tau, factors)
         done += 1
         if before - tau.sum() <= 1e-12 * before:
             break
@@ -246,7 +247,7 @@ class Search(NamedTuple):
     move's window (segments either side of k), ``graded``: 0 = every factor of
     raise_by on every raising level; g > 0 = g consecutive factors of raise_by
     chosen by the level's width (:func:`graded_factors`), and ``pairs``: the
-    sweeps make the exact pair move instead of the pair exchanges."""
+    sweeps make the exact pair move after the pair exchanges (if any factors)."""
 
     levels: int
     candidates: int
@@ -328,7 +329,8 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
                          s.pairs)
         alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
         if s.second_start and level == 0 and _feasible(G, alt):
-            total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline)
+            total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline,
+                             s.window, s.pairs)
             if alt.sum() < tau.sum():
                 tau = alt
         q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim,

@@ -8,8 +8,9 @@ grid (and ``freevia.descend`` keeps a level only if it is shorter).
 
 - free velocity: the current one, rest, then an even grid over the part of
   the velocity window at that position (``problem.velocity_window``: within
-  the bounds and brakable inside the position limits) that lies within
-  +-width of the window around the current velocity;
+  the bounds and brakable inside the position limits, widened where the
+  waypoint before passes fast: :func:`reached`) that lies within +-width of
+  the window around the current velocity;
 - free position (velocity given): the current one, the neighbours'
   positions, then a grid over the position range (+-width around the
   current), each clipped to where the given velocity can still brake;
@@ -95,10 +96,51 @@ def passing(x0: float, v0: float, x1: float, v1: float, t0: float, t1: float,
 
 
 @njit
+def reached(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
+            lim: np.ndarray, acc: np.ndarray) -> np.ndarray:
+    """(2, W, n): the velocity window (lo, hi) of every waypoint whose velocity
+    alone is free, with its backward braking bound (``window``: the joint came
+    from rest inside the limits) widened by forward propagation along the
+    joint's waypoints: arriving at x_w in the direction of travel from x_{w-1}
+    (d = x_w - x_{w-1}), a joint that passed x_{w-1} with speed s (either sign:
+    against the travel it turns first, inside the limits by that waypoint's
+    forward braking bound) reaches sqrt(s² + 2 a |d|), a the segment's
+    acceleration that way (times SOFT: the full ramp itself admits one duration
+    only, which rounding can miss); s ranges over the previous waypoint's window
+    (its velocity where given; 0 where its position is free). The forward
+    braking bound (stop before the limit ahead) stays. Other waypoints:
+    ``window``."""
+    W, n = q.shape
+    K = acc.shape[1]
+    out = np.empty((2, W, n))
+    for j in range(n):
+        s2 = 0.0  # the largest speed² at the previous waypoint
+        for w in range(W):
+            lo, hi = window(q[w, j], lim, acc, w, j)
+            if 0 < w < W - 1 and free_v[w, j] and not free_q[w, j]:
+                f, k, d = min(w, K - 1), w - 1, q[w, j] - q[w - 1, j]
+                if d >= 0.0:  # up to the forward braking bound below pmax
+                    top = min(lim[3, j], math.sqrt(-2.0 * acc[0, f, j] *
+                                                   max(lim[1, j] - q[w, j], 0.0)))
+                    hi = max(hi, min(math.sqrt(s2 + 2.0 * SOFT * acc[1, k, j] * d), top))
+                if d <= 0.0:
+                    bottom = max(lim[2, j], -math.sqrt(2.0 * acc[1, f, j] *
+                                                       max(q[w, j] - lim[0, j], 0.0)))
+                    lo = min(lo, max(-math.sqrt(s2 - 2.0 * SOFT * acc[0, k, j] * -d), bottom))
+            out[0, w, j], out[1, w, j] = lo, max(lo, hi)
+            if not free_v[w, j]:
+                s2 = v[w, j] * v[w, j]
+            elif free_q[w, j]:
+                s2 = 0.0
+            else:
+                s2 = max(lo * lo, hi * hi)
+    return out
+
+
+@njit
 def _velocity_only(X: np.ndarray, V: np.ndarray, w: int, j: int, m: int, width: float,
-                   lim: np.ndarray, acc: np.ndarray) -> None:
+                   lo: float, hi: float) -> None:
     x = X[w, 0, j]
-    lo, hi = window(x, lim, acc, w, j)
     vk = min(max(V[w, 0, j], lo), hi)
     V[w, 1, j] = min(max(0.0, lo), hi)
     for i in range(2, m):
@@ -138,13 +180,14 @@ def candidates(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         for j in range(n):
             X[w, :, j] = q[w, j]
             V[w, :, j] = v[w, j]
+    win = reached(q, v, free_q, free_v, lim, acc)
     for w in range(1, W - 1):
         for j in range(n):
             if free_q[w, j] and free_v[w, j]:
                 count[w, j] = 0  # the joint ignores the via
                 continue
             if free_v[w, j]:
-                _velocity_only(X, V, w, j, m, width, lim, acc)
+                _velocity_only(X, V, w, j, m, width, win[0, w, j], win[1, w, j])
             elif free_q[w, j]:
                 _position_only(q, X, V, w, j, m, width, lim, acc)
             else:
