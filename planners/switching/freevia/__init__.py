@@ -67,17 +67,47 @@ PLAN_WIDTHS = (1.0, 0.3, 0.1, 0.03, 0.01, 0.003)
 CYCLE_GAIN = 1e-7
 #: The kinematic schedule by problem size: (most waypoints, levels, candidates per via
 #: and joint). The cost is linear in the waypoints, the levels and candidates²
-#: (Puma 560 walks, load 4: 100 waypoints 6 levels of 9: 117 ms, 12 levels: 231 ms;
-#: 1000 waypoints 3 levels of 9: 701 ms, of 7: 432 ms, 0.9 % longer). 9 candidates
-#: beat 11 on the 48 problems of bench_scale (worst 1.00499 -> 1.00346 against IPOPT).
-PLAN_SCHEDULE = ((32, 12, 9), (200, 6, 9), (MAX_WAYPOINTS, 3, 7))
+#: (Puma 560 walks, load 4: 100 waypoints 6 levels of 9: 117 ms, 12 levels: 231 ms).
+#: 9 candidates beat 11 on the 48 problems of bench_scale (worst 1.00499 -> 1.00346
+#: against IPOPT). Beyond 32 waypoints the moves are the cheaper ones of
+#: MOVES_SCHEDULE, and the count is even: with an odd one the middle grid point is
+#: the current state again (candidate 0); 8 candidates gave shorter plans than 9 on
+#: 100-waypoint walks (5 seeds, -0.2 % mean) in 0.75x the time, and at 1000
+#: waypoints 5 levels of 8 are 0.6 % shorter than 4 of 7 of the full moves at ~0.75x
+#: their time.
+PLAN_SCHEDULE = ((32, 12, 9), (MAX_WAYPOINTS, 5, 8))
 
 
 def plan_schedule(waypoints: int) -> tuple[int, int]:
     """(levels, candidates) of the kinematic schedule for this many waypoints."""
     row = next((r for r in PLAN_SCHEDULE if waypoints <= r[0]), PLAN_SCHEDULE[-1])
     return row[1], row[2]
+
+
 SWEEPS = 4
+#: The search's moves by problem size (every caller of :func:`choose`): (most
+#: waypoints, Gauss–Seidel sweeps per descent, whether the sweeps make the pair
+#: exchanges (factors EXCHANGE), the RAISE window in segments either side, graded
+#: RAISE trials: 0 = every RAISE factor on every raising level, g = the g factors the
+#: level's grid width calls for, ``descend.graded_factors``). Every sweep also makes
+#: the exact pair move (``freevia.pair``). On Puma 560 walks of 100 waypoints the
+#: third and fourth sweeps never gained, 77 % of the raise trials kept nothing and
+#: the kept ones changed tau within 2 segments of k; the pair move does what the
+#: exchanges and most raises did, at the optimum over all trial factors: one sweep
+#: without exchanges, window 2 and one graded factor take ~0.3x the time of the full
+#: moves (with 8 candidates, below), durations 0.1-0.5 % shorter (5 seeds). Up to 32
+#: waypoints the full moves stay, the pair move added (it finds a fast via next to
+#: a limit that a single duration change cannot reach: tests/test_search_fast_vias).
+MOVES_SCHEDULE = ((32, SWEEPS, True, 4, 0), (MAX_WAYPOINTS, 1, False, 2, 1))
+
+
+def moves_schedule(waypoints: int) -> tuple[int, bool, int, int]:
+    """(sweeps, pair exchanges, raise window, graded raise trials) for this many
+    waypoints."""
+    row = next((r for r in MOVES_SCHEDULE if waypoints <= r[0]), MOVES_SCHEDULE[-1])
+    return row[1], row[2], row[3], row[4]
+
+
 #: Factors for raising one tau_k and re-minimising all the others (the last move).
 RAISE = (1.02, 1.05, 1.1, 1.25, 1.5)
 #: The first level (0-based) that makes the RAISE move.
@@ -136,10 +166,12 @@ def choose(problem: Problem, acc: np.ndarray, levels: int = LEVELS,
     lower = bool(np.any(free_q)) if LOWER_MOVE is None else LOWER_MOVE
     bounds = np.stack((lim.min_position, lim.max_position, lim.min_velocity,
                        lim.max_velocity))
-    search = descend.Search(levels, m, np.array(widths), np.array(EXCHANGE), SWEEPS,
+    sweeps, exchanges, window, graded = moves_schedule(q.shape[0])
+    search = descend.Search(levels, m, np.array(widths),
+                            np.array(EXCHANGE if exchanges else (), dtype=float), sweeps,
                             np.array(RAISE), RAISE_FROM, second,
                             np.array(LOWER if lower else (), dtype=float), float(deadline),
-                            CYCLE_GAIN, RAISE_LAST)
+                            CYCLE_GAIN, RAISE_LAST, window, graded, True)
     q, v, seg, sweeps, stop, late, run = descend.run_levels(
         q, v, free_q, free_v, bounds, np.ascontiguousarray(acc, dtype=float), search)
     info.update(levels=levels, levels_run=int(run), sweeps=int(sweeps),
