@@ -187,6 +187,7 @@ class Compiled:
             return
         p = ctypes.c_void_p
         self._hand = np.ascontiguousarray(hand_parameters(arm))
+        self._hand_ptr = self._hand.ctypes.data
         self._tau_fn = self._lib.pp_tau_batch
         self._tau_fn.argtypes = [ctypes.c_longlong, p, p, p, p, p]
         self._terms_fn = self._lib.pp_terms_batch
@@ -221,6 +222,17 @@ class Compiled:
         self._tau_fn(count, *(a.ctypes.data for a in args), self._hand.ctypes.data,
                      out.ctypes.data)
         return out
+
+    def torques_at(self, count: int, address: int) -> bool:
+        """τ for ``count`` states packed at ``address``: a C-contiguous float64 block
+        (4, count, n) of q, qd, qdd and room for τ (written into its last quarter),
+        for callers that hold the block (one C call, no checks). False (nothing
+        written) without the C backend: then use :meth:`torques`."""
+        if self._lib is None:
+            return False
+        step = count * self.n * 8
+        return not self._tau_fn(count, address, address + step, address + 2 * step,
+                                self._hand_ptr, address + 3 * step)
 
     def terms(self, q: Any, qd: Any) -> tuple[np.ndarray, np.ndarray]:
         """(D (..., n, n), E (..., n)) for states (..., n)."""

@@ -41,9 +41,13 @@ def plan(robot: str | Arm, waypoints: Sequence[Mapping[str, Any]],
     (``dynamics.errors``: InvalidRequest, UnknownRobot, UnreachablePose,
     InfeasibleProblem, ...) for a bad request, each naming the field."""
     from dynamics import robots
-    from planners import pipeline, request
+    from planners import pipeline, quick, request
 
     arm = robot if isinstance(robot, Arm) else robots.get(robot)
+    if limits is None and not options:  # the common request: checked in one pass
+        problem = quick.problem(arm, waypoints)
+        if problem is not None:
+            return pipeline.run(problem, methods, quick.DEFAULT_OPTIONS)
     opts = request.options_from_mapping(options)
     problem = request.build(arm, list(waypoints), limits, options=opts)
     return pipeline.run(problem, methods, opts)

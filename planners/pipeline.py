@@ -14,8 +14,9 @@ batch runners and the library entry point ``planners.plan``.
 from __future__ import annotations
 
 import logging
+import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -52,14 +53,51 @@ class MethodResult:
     torque: TorqueSummary | None = None
 
 
-@dataclass(frozen=True, eq=False)
+class Deferred:
+    """A value computed once, on first use (thread-safe): the comparison of a
+    result, which a library call that reads only the plans never pays for."""
+
+    __slots__ = ("_fn", "_lock", "_value")
+
+    def __init__(self, fn: Callable[[], Comparison]) -> None:
+        self._fn: Callable[[], Comparison] | None = fn
+        self._value: Comparison | None = None
+        self._lock = threading.Lock()
+
+    def get(self) -> Comparison:
+        with self._lock:
+            if self._fn is not None:
+                self._value, self._fn = self._fn(), None
+        assert self._value is not None
+        return self._value
+
+
+@dataclass(frozen=True, eq=False, init=False)
 class PlanResult:
-    """Every method's result for one problem, compared; ``compute_time`` in s."""
+    """Every method's result for one problem, compared; ``compute_time`` in s
+    (planning and verification; the comparison is computed when first read)."""
 
     problem: Problem
     results: dict[str, MethodResult]
-    comparison: Comparison
     compute_time: float
+    _comparison: Deferred
+
+    def __init__(self, problem: Problem, results: dict[str, MethodResult],
+                 comparison: Comparison | Callable[[], Comparison],
+                 compute_time: float) -> None:
+        """``comparison``: the :class:`Comparison`, or a function computing it (called
+        once, when ``comparison`` is first read)."""
+        setattr_ = object.__setattr__  # a frozen dataclass's own __init__ does the same
+        setattr_(self, "problem", problem)
+        setattr_(self, "results", results)
+        setattr_(self, "compute_time", compute_time)
+        setattr_(self, "_comparison", Deferred(
+            comparison if callable(comparison) else lambda: comparison))
+
+    @property
+    def comparison(self) -> Comparison:
+        """The methods side by side (``checks.compare``), computed on first use."""
+        return self._comparison.get()
 
     @property
     def plans(self) -> dict[str, Plan]:
@@ -190,5 +228,11 @@ def run(problem: Problem, names: Sequence[str] = ("switching",),
         if opts.dynamics:
             p, torque = attach_dynamics(problem, p)
         results[m] = MethodResult(p, reports[m], torque)
-    comparison = compare({m: r.plan for m, r in results.items()}, problem, reports)
-    return PlanResult(problem, results, comparison, time.perf_counter() - start)
+    return result(problem, results, reports, time.perf_counter() - start)
+
+
+def result(problem: Problem, results: dict[str, MethodResult],
+           reports: dict[str, VerifyReport], compute_time: float) -> PlanResult:
+    """The :class:`PlanResult` of ``results``, its comparison deferred to first use."""
+    plans = {m: r.plan for m, r in results.items()}
+    return PlanResult(problem, results, lambda: compare(plans, problem, reports), compute_time)

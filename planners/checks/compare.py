@@ -23,7 +23,6 @@ Each row also has ``torque_ratio``: the verifier's largest |tau| / max_effort
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -80,8 +79,9 @@ def deviations(plan: Plan, problem: Problem) -> tuple[float, float]:
     q, vertices = np.split(deviation.positions(plan, np.concatenate([times, when])),
                            [len(times)])
     s = np.linspace(0.0, 1.0, HAND_PATH_SAMPLES + 1)[:-1]
-    dense = np.concatenate([a + s[:, None] * (b - a) for a, b in itertools.pairwise(vertices)]
-                           + [vertices[-1:]])
+    a, step = vertices[:-1, None, :], (vertices[1:] - vertices[:-1])[:, None, :]
+    dense = np.concatenate([(a + s[None, :, None] * step).reshape(-1, vertices.shape[1]),
+                            vertices[-1:]])
     both = deviation.hand_points(problem.arm, np.concatenate([q, dense]))
     hand, hand_path = both[:len(q)], both[len(q):]
     return (deviation.max_polyline_distance(q, vertices),

@@ -128,36 +128,65 @@ def _seg_dist2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.
     return r2
 
 
+#: Segments per block of the pruned scan (a block's bounding box bounds the
+#: distance of a point from each of its segments from below).
+BLOCK = 32
+
+
+@njit_inline
+def _box_dist2(points: np.ndarray, p: int, lo: np.ndarray, hi: np.ndarray, b: int) -> float:
+    """Squared distance of points[p] from box b ([lo[b], hi[b]]), 0 inside."""
+    r2 = 0.0
+    for k in range(points.shape[1]):
+        x = points[p, k]
+        r = lo[b, k] - x if x < lo[b, k] else (x - hi[b, k] if x > hi[b, k] else 0.0)
+        r2 += r * r
+    return r2
+
+
 @njit_inline
 def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
-              start: int, upper: float, floor: float) -> float:
+              lo: np.ndarray, hi: np.ndarray, margin: float, start: int, upper: float,
+              floor: float) -> float:
     """Squared distance of points[p] to its nearest segment, given the squared
     distance ``upper`` to segment ``start``; stops early (returning a value
-    <= floor) once some segment is within ``floor``."""
+    <= floor) once some segment is within ``floor``. Blocks of BLOCK segments
+    are visited from the start's on, circularly; a block whose box is farther
+    than the nearest so far (by more than ``margin``, the rounding of the two
+    squared distances) is skipped: it cannot hold a nearer segment, so the value
+    is the exact minimum over all segments, as a full scan's."""
     n_seg = a.shape[0]
+    n_blk = lo.shape[0]
+    first = start // BLOCK
     cmin = upper
-    for k in range(1, n_seg):
-        m = start + k
-        if m >= n_seg:
-            m -= n_seg
-        r2 = _seg_dist2(points, p, a, d, dd, m)
-        if r2 < cmin:
-            cmin = r2
-            if cmin <= floor:
-                break
+    for kb in range(n_blk):
+        b = first + kb
+        if b >= n_blk:
+            b -= n_blk
+        if kb > 0 and _box_dist2(points, p, lo, hi, b) > cmin + margin:
+            continue
+        for m in range(b * BLOCK, min((b + 1) * BLOCK, n_seg)):
+            if m == start:
+                continue
+            r2 = _seg_dist2(points, p, a, d, dd, m)
+            if r2 < cmin:
+                cmin = r2
+                if cmin <= floor:
+                    return cmin
     return cmin
 
 
 @njit
 def _max_min_dist2(points: np.ndarray, a: np.ndarray, d: np.ndarray,
-                   dd: np.ndarray) -> float:
+                   dd: np.ndarray, lo: np.ndarray, hi: np.ndarray, margin: float) -> float:
     """max over points of the squared distance to the nearest segment (exact).
 
     Pass 1, per point: walk from the previous point's segment to neighbouring
     segments while they are nearer (left first, else right); that local
     minimum is an upper bound. Pass 2: the exact distance of the point with the
     largest bound (usually the answer), then of every point whose bound exceeds
-    the running maximum, each scan stopping once it is below that maximum.
+    the running maximum, each scan stopping once it is below that maximum and
+    skipping blocks of segments whose boxes are too far (``_nearest2``).
     (Written out in one function: inlined helpers that return tuples or write
     arrays cost 3-4x here.)"""
     n_pts, n_seg = points.shape[0], a.shape[0]
@@ -184,13 +213,25 @@ def _max_min_dist2(points: np.ndarray, a: np.ndarray, d: np.ndarray,
         near[p] = m
         if best > upper[top]:
             top = p
-    cmax = _nearest2(points, top, a, d, dd, near[top], upper[top], -1.0)
+    cmax = _nearest2(points, top, a, d, dd, lo, hi, margin, near[top], upper[top], -1.0)
     for p in range(n_pts):
         if upper[p] > cmax and p != top:
-            cmin = _nearest2(points, p, a, d, dd, near[p], upper[p], cmax)
+            cmin = _nearest2(points, p, a, d, dd, lo, hi, margin, near[p], upper[p], cmax)
             if cmin > cmax:
                 cmax = cmin
     return cmax
+
+
+def _boxes(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding boxes (lo, hi), (ceil(M / BLOCK), d) each, of the segments between
+    vertices v (M + 1, d), BLOCK consecutive segments each."""
+    m = len(v) - 1
+    blocks = -(-m // BLOCK)
+    pad = np.concatenate([v, np.repeat(v[-1:], blocks * BLOCK + 1 - len(v), axis=0)])
+    starts = pad[:-1].reshape(blocks, BLOCK, -1)
+    ends = pad[1:].reshape(blocks, BLOCK, -1)
+    return (np.ascontiguousarray(np.minimum(starts, ends).min(axis=1)),
+            np.ascontiguousarray(np.maximum(starts, ends).max(axis=1)))
 
 
 def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
@@ -203,7 +244,11 @@ def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
     pts = np.ascontiguousarray(points, dtype=float)
     if len(pts) == 0:
         return 0.0
-    return math.sqrt(_max_min_dist2(pts, a, d, dd))
+    lo, hi = _boxes(v)
+    # the squared distances' rounding is a few ulps of the squared coordinates
+    scale = max(float(np.abs(v).max()), float(np.abs(pts).max()))
+    margin = 1e-9 * (1.0 + scale * scale)
+    return math.sqrt(_max_min_dist2(pts, a, d, dd, lo, hi, margin))
 
 
 @on_warm_up

@@ -17,6 +17,7 @@ import numpy as np
 
 from dynamics import fast
 from dynamics.model import Arm
+from planners.checks import fast as kernels
 from planners.motion import Plan
 
 #: Where the comparison's peak torques are read (fractions of each segment).
@@ -25,6 +26,7 @@ TORQUE_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 #: its informational ratio (without).
 DENSE = 33
 SPARSE = 5
+_FRACTIONS = {k: np.linspace(0.0, 1.0, k) for k in (DENSE, SPARSE)}
 
 
 def states_at(plan: Plan, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -46,11 +48,21 @@ def sampled_torques(arm: Arm, plan: Plan,
     return np.asarray(fast.compiled(arm).torques(*states_at(plan, np.asarray(fractions))))
 
 
+def _fractions(samples: int) -> np.ndarray:
+    """``np.linspace(0, 1, samples)`` (cached for the verifier's two counts)."""
+    f = _FRACTIONS.get(samples)
+    return np.linspace(0.0, 1.0, samples) if f is None else f
+
+
 def peak_ratio(arm: Arm, plan: Plan, effort: np.ndarray, samples: int = DENSE) -> np.ndarray:
     """Per joint (n,): the largest (|tau| + the bound between samples) / effort
-    over ``samples`` evenly spaced points of every segment (ends included)."""
-    f = np.linspace(0.0, 1.0, samples)
-    tau = sampled_torques(arm, plan, tuple(f)).reshape(plan.segment_count, samples, plan.dof)
-    bend = (np.abs(tau[:, 2:] - 2.0 * tau[:, 1:-1] + tau[:, :-2]).max(axis=1) / 8.0
-            if samples >= 3 else 0.0)
-    return np.asarray((np.abs(tau).max(axis=1) + bend).max(axis=0) / effort)
+    over ``samples`` evenly spaced points of every segment (ends included): the
+    states and the ratio compiled (``checks.fast``), the torques one C call."""
+    c = np.ascontiguousarray
+    block, address = kernels.sample_states(c(plan.durations, dtype=float),
+                                           c(plan.q, dtype=float), c(plan.qd, dtype=float),
+                                           c(plan.qdd, dtype=float), _fractions(samples))
+    compiled = fast.compiled(arm)
+    if not compiled.torques_at(block.shape[1], address):
+        block[3] = compiled.torques(block[0], block[1], block[2])
+    return np.asarray(kernels.peak_ratio(block[3], samples, c(effort, dtype=float)))

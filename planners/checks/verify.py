@@ -21,6 +21,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dynamics.cache import arm_cache
+from dynamics.model import Arm
+from planners.checks import fast as kernels
 from planners.checks.torque import DENSE, SPARSE, peak_ratio
 from planners.motion import Plan
 from planners.problem import Limits, Problem
@@ -46,7 +49,8 @@ class VerifyReport:
 
 
 def _arrays(plan: Plan) -> tuple[np.ndarray, ...]:
-    return tuple(np.asarray(a, dtype=float)
+    """starts, durations (S,), q, qd, qdd (S, n): C-contiguous float arrays."""
+    return tuple(np.ascontiguousarray(a, dtype=float)
                  for a in (plan.starts, plan.durations, plan.q, plan.qd, plan.qdd))
 
 
@@ -74,10 +78,49 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
     ``hard_effort`` (what the pipeline answers) within max_effort x (1 +
     ``torque_tol``) without torque limits too: the arm cannot exert more. Returns the
     worst limit violation, the worst continuity error, the worst waypoint error,
-    the largest torque ratio and readable descriptions."""
-    msgs: list[str] = []
+    the largest torque ratio and readable descriptions.
+
+    The kinematic errors are computed by the compiled kernels (``checks.fast``);
+    a plan they do not pass is checked again by the numpy statement below, which
+    words the report (the same numbers)."""
     if not plan.ok or not plan.segment_count:
         return VerifyReport(False, np.inf, np.inf, np.inf, [f"no plan: {plan.reason}"])
+    errors = _compiled_errors(plan, problem, tol)
+    if errors is None:
+        return _verify_numpy(plan, problem, tol, torque_tol, hard_effort)
+    msgs: list[str] = []
+    ratio, joint, torque_ok, beyond = _torques(plan, problem, torque_tol, hard_effort, msgs)
+    return VerifyReport(torque_ok, errors[0], errors[1], errors[2], msgs, ratio, joint, beyond)
+
+
+def _compiled_errors(plan: Plan, problem: Problem, tol: float
+                     ) -> tuple[float, float, float] | None:
+    """(worst limit excess, continuity, waypoint error) by the compiled kernels when
+    all are within ``tol``; None otherwise (a violation, a non-finite number, a shape
+    or waypoint count that does not fit: the numpy statement reports it)."""
+    n, scales = problem.dof, _scales(problem)
+    t, dur, q, qd, qdd = _arrays(plan)
+    times = np.ascontiguousarray(plan.waypoint_times, dtype=float)
+    if q.shape[1:] != (n,) or times.shape != (len(problem.waypoints),):
+        return None
+    lim, (pos_scale, vel_scale), (want_q, want_qd) = problem.limits, scales, _wanted(problem)
+    worst = kernels.limit_excess(dur, q, qd, qdd, lim.min_position, lim.max_position,
+                                 lim.min_velocity, lim.max_velocity, lim.min_acceleration,
+                                 lim.max_acceleration)
+    if not worst <= tol:
+        return None
+    cont = kernels.continuity(t, dur, q, qd, qdd, pos_scale, vel_scale)
+    if not cont <= tol:
+        return None
+    wp_err = kernels.waypoint_error(t, dur, q, qd, qdd, times, want_q, want_qd, pos_scale,
+                                    vel_scale, tol)
+    return (worst, cont, wp_err) if wp_err <= tol else None
+
+
+def _verify_numpy(plan: Plan, problem: Problem, tol: float, torque_tol: float,
+                  hard_effort: bool) -> VerifyReport:
+    """:func:`verify` by numpy, with the report's messages."""
+    msgs: list[str] = []
     arrays = _arrays(plan)
     n = problem.dof
     if arrays[2].shape[1:] != (n,):
@@ -88,8 +131,7 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
         return VerifyReport(False, np.inf, np.inf, np.inf,
                             ["a segment or waypoint time holds a non-finite number"])
     lim = problem.limits
-    pos_scale = np.maximum(1.0, lim.max_position - lim.min_position)
-    vel_scale = np.maximum(-lim.min_velocity, lim.max_velocity)
+    pos_scale, vel_scale = _scales(problem)
     worst = _limit_excess(arrays, lim, pos_scale, tol, msgs)
     continuity = _continuity(arrays, pos_scale, vel_scale, tol, msgs)
     wp_err = _waypoints(plan, problem, arrays, pos_scale, vel_scale, tol, msgs)
@@ -97,6 +139,19 @@ def verify(plan: Plan, problem: Problem, tol: float = 1e-9,
     ratio, joint, torque_ok, beyond = _torques(plan, problem, torque_tol, hard_effort, msgs)
     return VerifyReport(bool(bad <= tol) and torque_ok, worst, continuity, wp_err, msgs, ratio,
                         joint, beyond)
+
+
+def _scales(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
+    """The position scale max(1, range) and velocity scale max(|min|, max), (n,) each."""
+    lim = problem.limits
+    return (np.maximum(1.0, lim.max_position - lim.min_position),
+            np.maximum(-lim.min_velocity, lim.max_velocity))
+
+
+def _wanted(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
+    """The waypoints' q and qd (W, n), NaN where free."""
+    return (np.array([wp.q for wp in problem.waypoints], dtype=float),
+            np.array([wp.qd for wp in problem.waypoints], dtype=float))
 
 
 def _torques(plan: Plan, problem: Problem, tol: float, hard: bool, msgs: list[str]
@@ -107,20 +162,29 @@ def _torques(plan: Plan, problem: Problem, tol: float, hard: bool, msgs: list[st
     the robot's description gives it; a nominal one, ``effort_known`` False, is not)."""
     per = peak_ratio(problem.arm, plan, problem.limits.max_effort,
                      DENSE if problem.torque_limits else SPARSE)
-    top = float(per.max())
-    j = int(np.argmax(per))
+    values = per.tolist()
+    if any(v != v for v in values):  # NaN: numpy's max and argmax (the first NaN)
+        top, j = float(per.max()), int(np.argmax(per))
+    else:
+        top = max(values)
+        j = values.index(top)
     if problem.torque_limits and not top <= problem.effort_scaling * (1.0 + tol):
         msgs.append(f"torque of joint {j} reaches {top:.9g} of its max_effort, above the "
                     f"allowed {problem.effort_scaling:.9g} (effort_scaling)")
         return top, j, False, None
-    known = np.array([jt.limits.effort_known for jt in problem.arm.joints])
-    hard_per = np.where(known, per, 0.0)
+    hard_per = np.where(_effort_known(problem.arm), per, 0.0)
     k = int(np.argmax(hard_per))
     if hard and not hard_per[k] <= 1.0 + tol:  # the arm cannot exert more
         msgs.append(f"torque of joint {k} reaches {hard_per[k]:.9g} of its max_effort: "
                     "beyond what the arm can exert (plan with options.torque_limits)")
         return top, j, False, (k, float(hard_per[k]))
     return top, j, True, None
+
+
+@arm_cache(64)
+def _effort_known(arm: Arm) -> np.ndarray:
+    """Whether the description gives each joint's effort limit (n,) bool."""
+    return np.array([jt.limits.effort_known for jt in arm.joints])
 
 
 def _ends(arrays: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:
