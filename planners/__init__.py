@@ -44,10 +44,10 @@ def plan(robot: str | Arm, waypoints: Sequence[Mapping[str, Any]],
     from planners import pipeline, quick, request
 
     arm = robot if isinstance(robot, Arm) else robots.get(robot)
-    if limits is None and not options:  # the common request: checked in one pass
+    opts = request.options_from_mapping(options) if options else quick.DEFAULT_OPTIONS
+    if limits is None and quick.plain(opts):  # the common request: checked in one pass
         problem = quick.problem(arm, waypoints)
         if problem is not None:
-            return pipeline.run(problem, methods, quick.DEFAULT_OPTIONS)
-    opts = request.options_from_mapping(options)
+            return pipeline.run(problem, methods, opts)
     problem = request.build(arm, list(waypoints), limits, options=opts)
     return pipeline.run(problem, methods, opts)

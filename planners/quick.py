@@ -1,6 +1,7 @@
 """The common request's problem, validated in one compiled pass.
 
-``planners.plan`` without limit overrides or options, with joint waypoints (``q``
+``planners.plan`` without limit overrides or options that change the problem
+(:func:`plain`: no scaling, torque limits or payload), with joint waypoints (``q``
 fully given as lists of numbers or float arrays, ``qd`` given or omitted), spends
 most of its time in ``request.build``'s general checks. :func:`problem` builds the
 same :class:`~planners.problem.Problem` for such a request: the arm's limits in
@@ -58,6 +59,14 @@ def arm_limits(arm: Arm) -> tuple[Limits, np.ndarray, np.ndarray] | None:
         lim.min_acceleration, lim.max_acceleration]), dtype=float)
     slack = TURN_TOL * np.maximum(1.0, np.abs(lim.min_position) + np.abs(lim.max_position))
     return lim, bounds, np.ascontiguousarray(slack, dtype=float)
+
+
+def plain(options: PlanOptions) -> bool:
+    """Whether ``options`` leave the problem as the arm's own limits make it (no
+    scaling, torque limits or payload; the others only steer the methods)."""
+    return (options.velocity_scaling == 1.0 and options.acceleration_scaling == 1.0
+            and not options.torque_limits and options.effort_scaling == 1.0
+            and options.payload is None)
 
 
 def _numbers(value: object, n: int) -> bool:

@@ -146,39 +146,43 @@ def _box_dist2(points: np.ndarray, p: int, lo: np.ndarray, hi: np.ndarray, b: in
 
 @njit_inline
 def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
-              lo: np.ndarray, hi: np.ndarray, margin: float, start: int, upper: float,
-              floor: float) -> float:
+              lo: np.ndarray, hi: np.ndarray, glo: np.ndarray, ghi: np.ndarray,
+              margin: float, start: int, upper: float, floor: float) -> float:
     """Squared distance of points[p] to its nearest segment, given the squared
     distance ``upper`` to segment ``start``; stops early (returning a value
-    <= floor) once some segment is within ``floor``. Blocks of BLOCK segments
-    are visited from the start's on, circularly; a block whose box is farther
-    than the nearest so far (by more than ``margin``, the rounding of the two
-    squared distances) is skipped: it cannot hold a nearer segment, so the value
-    is the exact minimum over all segments, as a full scan's."""
-    n_seg = a.shape[0]
-    n_blk = lo.shape[0]
-    first = start // BLOCK
+    <= floor) once some segment is within ``floor``. Groups of BLOCK blocks of
+    BLOCK segments are visited from the start's on, circularly; a group or block
+    whose box (glo/ghi, lo/hi) is farther than the nearest so far (by more than
+    ``margin``, the rounding of the squared distances) is skipped: it cannot hold a
+    nearer segment, so the value is the exact minimum over all segments, as a full
+    scan's."""
+    n_seg, n_blk, n_grp = a.shape[0], lo.shape[0], glo.shape[0]
+    first = start // (BLOCK * BLOCK)
     cmin = upper
-    for kb in range(n_blk):
-        b = first + kb
-        if b >= n_blk:
-            b -= n_blk
-        if kb > 0 and _box_dist2(points, p, lo, hi, b) > cmin + margin:
+    for kg in range(n_grp):
+        g = first + kg
+        if g >= n_grp:
+            g -= n_grp
+        if kg > 0 and _box_dist2(points, p, glo, ghi, g) > cmin + margin:
             continue
-        for m in range(b * BLOCK, min((b + 1) * BLOCK, n_seg)):
-            if m == start:
+        for b in range(g * BLOCK, min((g + 1) * BLOCK, n_blk)):
+            if _box_dist2(points, p, lo, hi, b) > cmin + margin:
                 continue
-            r2 = _seg_dist2(points, p, a, d, dd, m)
-            if r2 < cmin:
-                cmin = r2
-                if cmin <= floor:
-                    return cmin
+            for m in range(b * BLOCK, min((b + 1) * BLOCK, n_seg)):
+                if m == start:
+                    continue
+                r2 = _seg_dist2(points, p, a, d, dd, m)
+                if r2 < cmin:
+                    cmin = r2
+                    if cmin <= floor:
+                        return cmin
     return cmin
 
 
 @njit
 def _max_min_dist2(points: np.ndarray, a: np.ndarray, d: np.ndarray,
-                   dd: np.ndarray, lo: np.ndarray, hi: np.ndarray, margin: float) -> float:
+                   dd: np.ndarray, lo: np.ndarray, hi: np.ndarray, glo: np.ndarray,
+                   ghi: np.ndarray, margin: float) -> float:
     """max over points of the squared distance to the nearest segment (exact).
 
     Pass 1, per point: walk from the previous point's segment to neighbouring
@@ -213,25 +217,28 @@ def _max_min_dist2(points: np.ndarray, a: np.ndarray, d: np.ndarray,
         near[p] = m
         if best > upper[top]:
             top = p
-    cmax = _nearest2(points, top, a, d, dd, lo, hi, margin, near[top], upper[top], -1.0)
+    cmax = _nearest2(points, top, a, d, dd, lo, hi, glo, ghi, margin, near[top], upper[top],
+                     -1.0)
     for p in range(n_pts):
         if upper[p] > cmax and p != top:
-            cmin = _nearest2(points, p, a, d, dd, lo, hi, margin, near[p], upper[p], cmax)
+            cmin = _nearest2(points, p, a, d, dd, lo, hi, glo, ghi, margin, near[p], upper[p],
+                             cmax)
             if cmin > cmax:
                 cmax = cmin
     return cmax
 
 
-def _boxes(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding boxes (lo, hi), (ceil(M / BLOCK), d) each, of the segments between
-    vertices v (M + 1, d), BLOCK consecutive segments each."""
-    m = len(v) - 1
+def _boxes(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding boxes (lo, hi), (ceil(M / BLOCK), d) each, of BLOCK consecutive
+    boxes [starts, ends] (M, d) each (the last block padded with the last box)."""
+    m = len(starts)
     blocks = -(-m // BLOCK)
-    pad = np.concatenate([v, np.repeat(v[-1:], blocks * BLOCK + 1 - len(v), axis=0)])
-    starts = pad[:-1].reshape(blocks, BLOCK, -1)
-    ends = pad[1:].reshape(blocks, BLOCK, -1)
-    return (np.ascontiguousarray(np.minimum(starts, ends).min(axis=1)),
-            np.ascontiguousarray(np.maximum(starts, ends).max(axis=1)))
+    fill = blocks * BLOCK - m
+    lo = np.concatenate([starts, np.repeat(starts[-1:], fill, axis=0)])
+    hi = np.concatenate([ends, np.repeat(ends[-1:], fill, axis=0)])
+    dim = starts.shape[1]
+    return (np.ascontiguousarray(lo.reshape(blocks, BLOCK, dim).min(axis=1)),
+            np.ascontiguousarray(hi.reshape(blocks, BLOCK, dim).max(axis=1)))
 
 
 def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
@@ -244,11 +251,12 @@ def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
     pts = np.ascontiguousarray(points, dtype=float)
     if len(pts) == 0:
         return 0.0
-    lo, hi = _boxes(v)
+    lo, hi = _boxes(np.minimum(v[:-1], v[1:]), np.maximum(v[:-1], v[1:]))  # of the blocks
+    glo, ghi = _boxes(lo, hi)  # of groups of blocks
     # the squared distances' rounding is a few ulps of the squared coordinates
     scale = max(float(np.abs(v).max()), float(np.abs(pts).max()))
-    margin = 1e-9 * (1.0 + scale * scale)
-    return math.sqrt(_max_min_dist2(pts, a, d, dd, lo, hi, margin))
+    margin = 1e-12 * (1.0 + scale * scale)
+    return math.sqrt(_max_min_dist2(pts, a, d, dd, lo, hi, glo, ghi, margin))
 
 
 @on_warm_up
