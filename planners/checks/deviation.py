@@ -150,24 +150,31 @@ def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.n
               margin: float, start: int, upper: float, floor: float) -> float:
     """Squared distance of points[p] to its nearest segment, given the squared
     distance ``upper`` to segment ``start``; stops early (returning a value
-    <= floor) once some segment is within ``floor``. Groups of BLOCK blocks of
-    BLOCK segments are visited from the start's on, circularly; a group or block
-    whose box (glo/ghi, lo/hi) is farther than the nearest so far (by more than
-    ``margin``, the rounding of the squared distances) is skipped: it cannot hold a
-    nearer segment, so the value is the exact minimum over all segments, as a full
-    scan's."""
+    <= floor) once some segment is within ``floor``. Best first: groups of BLOCK
+    blocks of BLOCK segments by the distance of their boxes (glo/ghi), then a
+    group's blocks by theirs (lo/hi); a box farther than the nearest so far by
+    more than ``margin`` (a distance: ~450 ulps of the coordinates, beyond the
+    rounding of either distance) ends the visit: it cannot hold a segment whose
+    computed distance is nearer, so the value is the exact minimum over all
+    segments, as a full scan's."""
     n_seg, n_blk, n_grp = a.shape[0], lo.shape[0], glo.shape[0]
-    first = start // (BLOCK * BLOCK)
     cmin = upper
-    for kg in range(n_grp):
-        g = first + kg
-        if g >= n_grp:
-            g -= n_grp
-        if kg > 0 and _box_dist2(points, p, glo, ghi, g) > cmin + margin:
-            continue
-        for b in range(g * BLOCK, min((g + 1) * BLOCK, n_blk)):
-            if _box_dist2(points, p, lo, hi, b) > cmin + margin:
-                continue
+    bound = (math.sqrt(cmin) + margin) ** 2
+    gd = np.empty(n_grp)
+    for g in range(n_grp):
+        gd[g] = _box_dist2(points, p, glo, ghi, g)
+    bd = np.empty(BLOCK)
+    for g in np.argsort(gd):
+        if gd[g] > bound:
+            break
+        b0 = g * BLOCK
+        nb = min(b0 + BLOCK, n_blk) - b0
+        for i in range(nb):
+            bd[i] = _box_dist2(points, p, lo, hi, b0 + i)
+        for i in np.argsort(bd[:nb]):
+            if bd[i] > bound:
+                break
+            b = b0 + i
             for m in range(b * BLOCK, min((b + 1) * BLOCK, n_seg)):
                 if m == start:
                     continue
@@ -176,6 +183,7 @@ def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.n
                     cmin = r2
                     if cmin <= floor:
                         return cmin
+                    bound = (math.sqrt(cmin) + margin) ** 2
     return cmin
 
 
@@ -253,9 +261,8 @@ def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
         return 0.0
     lo, hi = _boxes(np.minimum(v[:-1], v[1:]), np.maximum(v[:-1], v[1:]))  # of the blocks
     glo, ghi = _boxes(lo, hi)  # of groups of blocks
-    # the squared distances' rounding is a few ulps of the squared coordinates
-    scale = max(float(np.abs(v).max()), float(np.abs(pts).max()))
-    margin = 1e-12 * (1.0 + scale * scale)
+    # a computed distance is within ~50 ulps of the coordinates' scale of its value
+    margin = 1e-13 * (1.0 + max(float(np.abs(v).max()), float(np.abs(pts).max())))
     return math.sqrt(_max_min_dist2(pts, a, d, dd, lo, hi, glo, ghi, margin))
 
 
