@@ -131,23 +131,57 @@ def ratios() -> tuple[list[str], list[dict[str, Any]]]:
 
 
 def two_point(anchor: float | None) -> list[str]:
+    """The 2-point rows: ``planners.plan`` and its parts, Ruckig measured in the same
+    rounds (interleaved: the shared machine's load drifts)."""
+    from dynamics import fast
+    from planners import quick
+    from planners.checks import fast as kernels
+    from planners.checks import torque
+    from planners.checks.verify import verify
+
     arm = robots.get("puma560")
     wps = [{"q": [0.1, 0.2, -0.3, 0.4, 0.5, 0.6], "qd": [0.5, -0.3, 0.2, 0.1, -0.4, 0.3]},
            {"q": [1.0, 0.5, -1.0, 0.9, -0.2, 1.5], "qd": [-0.2, 0.4, 0.3, -0.5, 0.2, -0.1]}]
     prob = request.build(arm, wps)
-    ours = planners.plan(arm, wps).plans["switching"].duration
-    t_lib = median_us(lambda: planners.plan(arm, wps), number=20, repeat=9)
-    t_build = median_us(lambda: request.build(arm, wps), number=50, repeat=9)
-    t_plan = median_us(lambda: switching.plan(prob), number=200, repeat=9)
-    t_ruckig, duration = _ruckig(arm, wps)
-    rel = abs(ours - duration) / duration
-    return [f"| planners.plan (build, plan, verify, compare) | {t_lib:.1f} | "
-            f"{t_lib / t_ruckig:.0f}× |",
-            f"| request.build | {t_build:.1f} | {t_build / t_ruckig:.0f}× |",
-            f"| switching.plan | {t_plan:.1f} | {t_plan / t_ruckig:.0f}× |",
-            f"| Ruckig calculate() | {t_ruckig:.2f} | 1× |",
-            f"\nDurations: switching {ours!r} s, Ruckig {duration!r} s (relative difference "
-            f"{rel:.1e}). Anchor (fixed input): {anchor if anchor else float('nan'):.3g} µs."]
+    result = planners.plan(arm, wps)
+    plan = result.plans["switching"]
+    assert plan.ok and result.results["switching"].verification is not None
+    block, address = kernels.sample_states(plan.durations, plan.q, plan.qd, plan.qdd,
+                                           np.linspace(0.0, 1.0, torque.SPARSE))
+    compiled = fast.compiled(arm)
+    otg, inp, traj = _ruckig_input(arm, wps)
+    calls = {
+        "planners.plan (validate, plan, verify; comparison deferred)":
+            (lambda: planners.plan("puma560", wps), 50),
+        "planners.plan, then .comparison read": (
+            lambda: planners.plan("puma560", wps).comparison, 10),
+        "· quick.problem (the validation)": (lambda: quick.problem(arm, wps), 200),
+        "· switching.plan": (lambda: switching.plan(prob), 200),
+        "· verify (compiled, torques included)": (
+            lambda: verify(plan, prob, hard_effort=True), 200),
+        f"·· C torques at the verifier's {block.shape[1]} states (one call)": (
+            lambda: compiled.torques_at(block.shape[1], address), 200),
+        "request.build (the general validation)": (lambda: request.build(arm, wps), 50),
+        "Ruckig calculate()": (lambda: otg.calculate(inp, traj), 2000)}
+    us = _interleaved(calls)
+    t_ruckig = us["Ruckig calculate()"]
+    rel = abs(plan.duration - traj.duration) / traj.duration
+    rows = [f"| {name} | {t:.1f} | {t / t_ruckig:.0f}× |" for name, t in us.items()
+            if name != "Ruckig calculate()"]
+    return [*rows, f"| Ruckig calculate() | {t_ruckig:.2f} | 1× |",
+            f"\nDurations: switching {plan.duration!r} s, Ruckig {traj.duration!r} s "
+            f"(relative difference {rel:.1e}). Anchor (fixed input): "
+            f"{anchor if anchor else float('nan'):.3g} µs."]
+
+
+def _interleaved(calls: dict[str, tuple[Any, int]], rounds: int = 9) -> dict[str, float]:
+    """Median µs per call of each function (with its calls per round), the
+    functions taking turns round by round."""
+    runs: dict[str, list[float]] = {name: [] for name in calls}
+    for _ in range(rounds):
+        for name, (fn, number) in calls.items():
+            runs[name].append(median_us(fn, number, repeat=1))  # one warm call, one run
+    return {name: statistics.median(r) for name, r in runs.items()}
 
 
 def _anchor() -> float | None:
@@ -161,7 +195,9 @@ def _anchor() -> float | None:
     return min(measured) if measured else None
 
 
-def _ruckig(arm: Any, wps: list[dict[str, Any]]) -> tuple[float, float]:
+def _ruckig_input(arm: Any, wps: list[dict[str, Any]]) -> tuple[Any, Any, Any]:
+    """Ruckig (2nd order) set up for the 2-point request: (otg, input, trajectory),
+    the trajectory calculated."""
     from ruckig import InputParameter, Ruckig, Trajectory
 
     n = arm.dof
@@ -171,8 +207,8 @@ def _ruckig(arm: Any, wps: list[dict[str, Any]]) -> tuple[float, float]:
     inp.max_velocity = list(arm.max_velocity)
     inp.max_acceleration = list(arm.max_acceleration)
     inp.max_jerk = [math.inf] * n
-    t = median_us(lambda: otg.calculate(inp, traj), number=2000, repeat=9)
-    return t, traj.duration
+    otg.calculate(inp, traj)
+    return otg, inp, traj
 
 
 def main() -> str:

@@ -206,7 +206,7 @@ def test_declines_what_it_does_not_know() -> None:
     arm = robots.get("puma560")
     q = [0.1] * arm.dof
     for wps in ([{"q": q}], ({"q": q}, {"q": q}), [{"q": q}, {"hand": {}}],
-                [{"q": q}, {"q": [None] + q[1:]}, {"q": q}], [{"q": q}, {"q": tuple(q)}],
+                [{"q": q}, {"q": [None, *q[1:]]}, {"q": q}], [{"q": q}, {"q": tuple(q)}],
                 [{"q": q}, {"q": q, "qd": [1e9] * arm.dof}]):
         assert quick.problem(arm, wps) is None, wps
     fast = quick.problem(arm, [{"q": q}, {"q": q, "qd": None}])

@@ -13,6 +13,12 @@ it exceeds (|max| or |min|); a position excess, a continuity jump, a
 waypoint miss or a time gap by a scale ``max(1, position range)`` for
 positions, ``max(|min_velocity|, max_velocity)`` for velocities, and
 ``max(1, duration)`` for times.
+
+The errors are computed by compiled kernels (``planners.checks.fast``: the same
+formulas element by element, so the same numbers) and the torques at the sample
+states by one call of the compiled C recurrence; a plan the kernels do not pass
+is checked again by the numpy statement here, which words the report. The numpy
+statement as it was is the test oracle ``tests/reference/verify.py``.
 """
 
 from __future__ import annotations
