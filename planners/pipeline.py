@@ -71,6 +71,15 @@ class Deferred:
         assert self._value is not None
         return self._value
 
+    def __reduce__(self) -> tuple[Any, tuple[Comparison]]:
+        """Pickled (and copied) as its value, computed if it was not yet."""
+        return _ready, (self.get(),)
+
+
+def _ready(value: Comparison) -> Deferred:
+    """A :class:`Deferred` holding ``value``."""
+    return Deferred(lambda: value)
+
 
 @dataclass(frozen=True, eq=False, init=False)
 class PlanResult:

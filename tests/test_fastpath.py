@@ -15,6 +15,7 @@ pass (``planners.quick``) and must answer exactly what the general path answers.
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import replace
 from typing import Any
 
@@ -211,3 +212,21 @@ def test_declines_what_it_does_not_know() -> None:
         assert quick.problem(arm, wps) is None, wps
     fast = quick.problem(arm, [{"q": q}, {"q": q, "qd": None}])
     assert fast is not None and not fast.velocities().any()
+
+
+def test_comparison_is_computed_once_when_first_read(monkeypatch: pytest.MonkeyPatch) -> None:
+    calls: list[int] = []
+    real = pipeline.compare
+
+    def counted(*args: Any) -> Any:
+        calls.append(1)
+        return real(*args)
+
+    monkeypatch.setattr(pipeline, "compare", counted)
+    result = planners.plan("puma560", [{"q": [0.0] * 6}, {"q": [0.3] * 6, "qd": [0.1] * 6}])
+    assert not calls  # a call that reads only the plan never compares
+    first = result.comparison
+    assert result.comparison is first and calls == [1]
+    assert first == compare(*_inputs(result))
+    copied = pickle.loads(pickle.dumps(result))  # pickled with its comparison
+    assert copied.comparison == first and calls == [1]

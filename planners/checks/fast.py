@@ -135,6 +135,21 @@ def waypoint_error(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray
 
 
 @njit
+def errors(t: np.ndarray, dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+           times: np.ndarray, want_q: np.ndarray, want_qd: np.ndarray, pmin: np.ndarray,
+           pmax: np.ndarray, vmin: np.ndarray, vmax: np.ndarray, amin: np.ndarray,
+           amax: np.ndarray, tol: float) -> tuple[float, float, float]:
+    """(limit_excess, continuity, waypoint_error) in one call, with the position
+    scale max(1, range) and the velocity scale max(|vmin|, vmax) (n,)."""
+    pos_scale = np.maximum(1.0, pmax - pmin)
+    vel_scale = np.maximum(-vmin, vmax)
+    return (limit_excess(dur, q, qd, qdd, pmin, pmax, vmin, vmax, amin, amax),
+            continuity(t, dur, q, qd, qdd, pos_scale, vel_scale),
+            waypoint_error(t, dur, q, qd, qdd, times, want_q, want_qd, pos_scale, vel_scale,
+                           tol))
+
+
+@njit
 def sample_states(dur: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
                   fractions: np.ndarray) -> tuple[np.ndarray, int]:
     """A block (4, S * F, n) of q, qd, qdd (segment-major) at ``fractions`` (F,) of
@@ -182,5 +197,7 @@ def _warm() -> None:
     continuity(one * 0.0, one, row, row, row, one, one)
     waypoint_error(one * 0.0, one, row, row, row, np.array([0.0, 1.0]), np.zeros((2, 1)),
                    np.zeros((2, 1)), one, one, 1e-9)
+    errors(one * 0.0, one, row, row, row, np.array([0.0, 1.0]), np.zeros((2, 1)),
+           np.zeros((2, 1)), -one, one, -one, one, -one, one, 1e-9)
     block, _ = sample_states(one, row, row, row, np.linspace(0.0, 1.0, 5))
     peak_ratio(block[0], 5, one)

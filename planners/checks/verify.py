@@ -104,23 +104,15 @@ def _compiled_errors(plan: Plan, problem: Problem, tol: float
     """(worst limit excess, continuity, waypoint error) by the compiled kernels when
     all are within ``tol``; None otherwise (a violation, a non-finite number, a shape
     or waypoint count that does not fit: the numpy statement reports it)."""
-    n, scales = problem.dof, _scales(problem)
     t, dur, q, qd, qdd = _arrays(plan)
     times = np.ascontiguousarray(plan.waypoint_times, dtype=float)
-    if q.shape[1:] != (n,) or times.shape != (len(problem.waypoints),):
+    if q.shape[1:] != (problem.dof,) or times.shape != (len(problem.waypoints),):
         return None
-    lim, (pos_scale, vel_scale), (want_q, want_qd) = problem.limits, scales, _wanted(problem)
-    worst = kernels.limit_excess(dur, q, qd, qdd, lim.min_position, lim.max_position,
-                                 lim.min_velocity, lim.max_velocity, lim.min_acceleration,
-                                 lim.max_acceleration)
-    if not worst <= tol:
-        return None
-    cont = kernels.continuity(t, dur, q, qd, qdd, pos_scale, vel_scale)
-    if not cont <= tol:
-        return None
-    wp_err = kernels.waypoint_error(t, dur, q, qd, qdd, times, want_q, want_qd, pos_scale,
-                                    vel_scale, tol)
-    return (worst, cont, wp_err) if wp_err <= tol else None
+    lim, (want_q, want_qd) = problem.limits, _wanted(problem)
+    errors = kernels.errors(t, dur, q, qd, qdd, times, want_q, want_qd, lim.min_position,
+                            lim.max_position, lim.min_velocity, lim.max_velocity,
+                            lim.min_acceleration, lim.max_acceleration, tol)
+    return errors if max(errors) <= tol else None
 
 
 def _verify_numpy(plan: Plan, problem: Problem, tol: float, torque_tol: float,
