@@ -147,7 +147,8 @@ def _box_dist2(points: np.ndarray, p: int, lo: np.ndarray, hi: np.ndarray, b: in
 @njit_inline
 def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.ndarray,
               lo: np.ndarray, hi: np.ndarray, glo: np.ndarray, ghi: np.ndarray,
-              margin: float, start: int, upper: float, floor: float) -> float:
+              gd: np.ndarray, bd: np.ndarray, margin: float, start: int, upper: float,
+              floor: float) -> float:
     """Squared distance of points[p] to its nearest segment, given the squared
     distance ``upper`` to segment ``start``; stops early (returning a value
     <= floor) once some segment is within ``floor``. Best first: groups of BLOCK
@@ -156,26 +157,27 @@ def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.n
     more than ``margin`` (a distance: ~450 ulps of the coordinates, beyond the
     rounding of either distance) ends the visit: it cannot hold a segment whose
     computed distance is nearer, so the value is the exact minimum over all
-    segments, as a full scan's."""
+    segments, as a full scan's. ``gd`` (groups,) and ``bd`` (BLOCK,): scratch."""
     n_seg, n_blk, n_grp = a.shape[0], lo.shape[0], glo.shape[0]
     cmin = upper
     bound = (math.sqrt(cmin) + margin) ** 2
-    gd = np.empty(n_grp)
     for g in range(n_grp):
         gd[g] = _box_dist2(points, p, glo, ghi, g)
-    bd = np.empty(BLOCK)
-    for g in np.argsort(gd):
-        if gd[g] > bound:
-            break
+    while True:
+        g = _least(gd, n_grp)
+        if not gd[g] <= bound:  # (inf: every group visited)
+            return cmin
+        gd[g] = math.inf
         b0 = g * BLOCK
         nb = min(b0 + BLOCK, n_blk) - b0
         for i in range(nb):
             bd[i] = _box_dist2(points, p, lo, hi, b0 + i)
-        for i in np.argsort(bd[:nb]):
-            if bd[i] > bound:
+        while True:
+            i = _least(bd, nb)
+            if not bd[i] <= bound:
                 break
-            b = b0 + i
-            for m in range(b * BLOCK, min((b + 1) * BLOCK, n_seg)):
+            bd[i] = math.inf
+            for m in range((b0 + i) * BLOCK, min((b0 + i + 1) * BLOCK, n_seg)):
                 if m == start:
                     continue
                 r2 = _seg_dist2(points, p, a, d, dd, m)
@@ -184,7 +186,16 @@ def _nearest2(points: np.ndarray, p: int, a: np.ndarray, d: np.ndarray, dd: np.n
                     if cmin <= floor:
                         return cmin
                     bound = (math.sqrt(cmin) + margin) ** 2
-    return cmin
+
+
+@njit_inline
+def _least(x: np.ndarray, count: int) -> int:
+    """The index of the least of x[:count] (the first of equal ones)."""
+    best = 0
+    for i in range(1, count):
+        if x[i] < x[best]:
+            best = i
+    return best
 
 
 @njit
@@ -225,45 +236,57 @@ def _max_min_dist2(points: np.ndarray, a: np.ndarray, d: np.ndarray,
         near[p] = m
         if best > upper[top]:
             top = p
-    cmax = _nearest2(points, top, a, d, dd, lo, hi, glo, ghi, margin, near[top], upper[top],
-                     -1.0)
+    gd, bd = np.empty(glo.shape[0]), np.empty(BLOCK)
+    cmax = _nearest2(points, top, a, d, dd, lo, hi, glo, ghi, gd, bd, margin, near[top],
+                     upper[top], -1.0)
     for p in range(n_pts):
         if upper[p] > cmax and p != top:
-            cmin = _nearest2(points, p, a, d, dd, lo, hi, glo, ghi, margin, near[p], upper[p],
-                             cmax)
+            cmin = _nearest2(points, p, a, d, dd, lo, hi, glo, ghi, gd, bd, margin, near[p],
+                             upper[p], cmax)
             if cmin > cmax:
                 cmax = cmin
     return cmax
 
 
-def _boxes(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+@njit
+def _blocks(lo_in: np.ndarray, hi_in: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bounding boxes (lo, hi), (ceil(M / BLOCK), d) each, of BLOCK consecutive
-    boxes [starts, ends] (M, d) each (the last block padded with the last box)."""
-    m = len(starts)
-    blocks = -(-m // BLOCK)
-    fill = blocks * BLOCK - m
-    lo = np.concatenate([starts, np.repeat(starts[-1:], fill, axis=0)])
-    hi = np.concatenate([ends, np.repeat(ends[-1:], fill, axis=0)])
-    dim = starts.shape[1]
-    return (np.ascontiguousarray(lo.reshape(blocks, BLOCK, dim).min(axis=1)),
-            np.ascontiguousarray(hi.reshape(blocks, BLOCK, dim).max(axis=1)))
+    boxes [lo_in, hi_in] (M, d) each (the last block of fewer)."""
+    m, dim = lo_in.shape
+    blocks = (m + BLOCK - 1) // BLOCK
+    lo, hi = np.empty((blocks, dim)), np.empty((blocks, dim))
+    for b in range(blocks):
+        for k in range(dim):
+            x, y = lo_in[b * BLOCK, k], hi_in[b * BLOCK, k]
+            for i in range(b * BLOCK + 1, min((b + 1) * BLOCK, m)):
+                x, y = min(x, lo_in[i, k]), max(y, hi_in[i, k])
+            lo[b, k], hi[b, k] = x, y
+    return lo, hi
+
+
+@njit
+def _distance2(points: np.ndarray, v: np.ndarray, a: np.ndarray, d: np.ndarray,
+               dd: np.ndarray) -> float:
+    """:func:`_max_min_dist2` with the boxes of blocks and of groups of blocks of
+    the segments between vertices v (M + 1, d), and the margin: ~450 ulps of the
+    coordinates (a computed distance is within ~50 of its value)."""
+    lo, hi = _blocks(np.minimum(v[:-1], v[1:]), np.maximum(v[:-1], v[1:]))
+    glo, ghi = _blocks(lo, hi)
+    margin = 1e-13 * (1.0 + max(np.abs(v).max(), np.abs(points).max()))
+    return _max_min_dist2(points, a, d, dd, lo, hi, glo, ghi, margin)
 
 
 def max_polyline_distance(points: np.ndarray, vertices: np.ndarray) -> float:
     """Largest distance of the points (P, d) from the polyline through vertices
     (V >= 2, d); exact (``compare.max_polyline_distance``'s value)."""
-    v = np.asarray(vertices, dtype=float)
+    v = np.ascontiguousarray(vertices, dtype=float)
     a = np.ascontiguousarray(v[:-1])
-    d = np.ascontiguousarray(v[1:] - v[:-1])
+    d = v[1:] - v[:-1]
     dd = np.maximum(np.einsum("md,md->m", d, d), 1e-300)
     pts = np.ascontiguousarray(points, dtype=float)
     if len(pts) == 0:
         return 0.0
-    lo, hi = _boxes(np.minimum(v[:-1], v[1:]), np.maximum(v[:-1], v[1:]))  # of the blocks
-    glo, ghi = _boxes(lo, hi)  # of groups of blocks
-    # a computed distance is within ~50 ulps of the coordinates' scale of its value
-    margin = 1e-13 * (1.0 + max(float(np.abs(v).max()), float(np.abs(pts).max())))
-    return math.sqrt(_max_min_dist2(pts, a, d, dd, lo, hi, glo, ghi, margin))
+    return math.sqrt(_distance2(pts, v, a, d, dd))
 
 
 @on_warm_up
