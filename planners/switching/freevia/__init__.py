@@ -32,7 +32,7 @@ exact (``freevia.search.least``). The search (``freevia.descend``):
    from every joint's own fastest chain, ``SECOND_START``);
 3. read one chain per joint back (nearest the straight-line velocity), take
    the exact synchronized durations (a collapsed segment lifted to
-   ``freevia.descend.LIFT`` s), keep the result only if it is better,
+   ``freevia.readback.LIFT`` s), keep the result only if it is better,
    re-centre a finer grid (half-widths ``WIDTHS`` of the window, cycling),
    repeat ``levels`` times.
 

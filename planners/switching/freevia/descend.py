@@ -1,9 +1,12 @@
-"""The free-via search's descent, read-back and levels (compiled with numba).
+"""The free-via search's descent and levels (compiled with numba).
 
 One level: candidates around the current states (``freevia.grid``), their
 tables (``freevia.search.tables``), a descent on the segment durations tau
-from the current ones (so never worse), one chain per joint read back, the
-exact synchronized durations of that chain, kept if shorter. Each level's
+from the current ones (so never worse; sweeps of exact single-duration
+minima, pair exchanges and the exact pair move ``freevia.pair``, then the
+local moves of ``freevia.local``), one chain per joint read back
+(``freevia.readback``), the exact synchronized durations of that chain, kept
+if shorter. Each level's
 grid is re-centred on the result, with half-width ``widths[level % len]``.
 
 The graph G = (M, gapped, count, span) is as in ``freevia.search``.
@@ -19,13 +22,12 @@ import numpy as np
 from planners.jit import njit
 from planners.switching.freevia import local, pair
 from planners.switching.freevia.clock import now
-from planners.switching.freevia.grid import candidates, spans, states
+from planners.switching.freevia.grid import candidates, spans
+from planners.switching.freevia.readback import feasible, lifted_states, read_back, shortest_start
 from planners.switching.freevia.search import (
     backward,
-    edge_duration,
     forward,
     least,
-    ok,
     segment_times,
     step_backward,
     step_forward,
@@ -34,11 +36,6 @@ from planners.switching.freevia.search import (
 
 Graph = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
-#: Segments the descent shortens to 0 (two vias at one instant: every joint
-#: passes one state there) are given this duration (s) in the states read
-#: back: consumers of the plan (the IPOPT warm start) need positive intervals,
-#: and 1e-5 s is far above rounding (the states differ by ~v x 1e-5).
-LIFT = 1e-5
 
 
 @njit
@@ -140,102 +137,6 @@ def descend(G: Graph, tau: np.ndarray, factors: np.ndarray, sweeps: int,
     return done
 
 
-@njit
-def shortest_start(G: Graph, tau_ref: np.ndarray) -> np.ndarray:
-    """Durations (K,) from every joint's own fastest chain of the grid (a
-    shortest path with edge weights t_min; an edge over several segments is
-    split in proportion to tau_ref): per segment the largest over the joints.
-    Feasible unless a gap intervenes (check with ``forward``)."""
-    M, _, count, span = G
-    W, n = count.shape
-    m = M.shape[3]
-    out = np.zeros(W - 1)
-    dist = np.empty((W, m))
-    parent = np.zeros((W, m), dtype=np.int64)
-    for j in range(n):
-        dist[:, :] = np.inf
-        dist[0, 0] = 0.0
-        for s in range(W - 1):
-            if count[s, j] == 0:
-                continue
-            e = span[1, s + 1, j]
-            for a in range(count[s, j]):
-                if np.isfinite(dist[s, a]):
-                    for b in range(count[e, j]):
-                        d = dist[s, a] + M[0, s, j, a, b]
-                        if d < dist[e, b]:
-                            dist[e, b], parent[e, b] = d, a
-        e, b = W - 1, 0
-        while e > 0:
-            s = span[0, e - 1, j]
-            a = parent[e, b]
-            t = M[0, s, j, a, b]
-            ref = edge_duration(tau_ref, s, e)
-            for i in range(s, e):
-                out[i] = max(out[i], t * (tau_ref[i] / ref if ref > 0 else 1.0 / (e - s)))
-            e, b = s, a
-    return out
-
-
-@njit
-def _feasible(G: Graph, tau: np.ndarray) -> bool:
-    R = forward(G[0], G[2], G[3], tau)
-    return bool(np.all(R[-1, :, 0])) and bool(np.all(np.isfinite(tau)))
-
-
-@njit
-def read_back(G: Graph, tau: np.ndarray, q: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """One chain per joint meeting tau, candidate indices (W, n): backward from
-    the goal, at each via the joint does not ignore the admissible candidate
-    (reachable from the start, feasible to the next pick) whose velocity is
-    nearest the straight line through the neighbours' positions q (W, n);
-    the lowest index on ties."""
-    M, _, count, span = G
-    W, n = count.shape
-    Rf = forward(M, count, span, tau)
-    pick = np.zeros((W, n), dtype=np.int64)
-    for k in range(W - 2, 0, -1):
-        time = max(tau[k - 1] + tau[k], 1e-300)
-        for j in range(n):
-            e = span[1, k + 1, j]
-            D = edge_duration(tau, k, e)
-            target = (q[k + 1, j] - q[k - 1, j]) / time
-            best = np.inf
-            for a in range(count[k, j]):
-                if Rf[k, j, a] and ok(M, k, j, a, pick[e, j], D):
-                    score = abs(V[k, a, j] - target)
-                    if score < best:
-                        best, pick[k, j] = score, a
-    return pick
-
-
-@njit
-def _lifted_states(G: Graph, tau: np.ndarray, X: np.ndarray, V: np.ndarray, pick: np.ndarray,
-                   lim: np.ndarray, acc: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, v, seg): the states of the chain pick with durations tau, segments
-    shorter than LIFT lifted to it, and their exact durations. Where a lifted
-    segment's states lie on a full-acceleration ramp of some joint, rounding
-    can leave its move a hair short of the ramp (feasible only after a
-    reversal: the duration jumps); then 10 and 100 x LIFT are tried, the
-    shortest result kept."""
-    count, span = G[2], G[3]
-    lift = LIFT
-    q, v = states(count, span, np.maximum(tau, lift), X, V, pick, lim, acc)
-    seg = segment_times(q, v, lim, acc)
-    if tau.min() >= LIFT:
-        return q, v, seg
-    for _ in range(2):
-        if seg.sum() <= np.maximum(tau, lift).sum() * (1.0 + 1e-9):
-            break
-        lift *= 10.0
-        q2, v2 = states(count, span, np.maximum(tau, lift), X, V, pick, lim, acc)
-        seg2 = segment_times(q2, v2, lim, acc)
-        if seg2.sum() < seg.sum():
-            q, v, seg = q2, v2, seg2
-    return q, v, seg
-
-
 class Search(NamedTuple):
     """The search's settings (``planners.switching.freevia`` documents each):
     levels, candidates per via and joint, grid half-widths per level, pair-exchange
@@ -291,6 +192,21 @@ def graded_factors(raise_by: np.ndarray, width: float, trials: int) -> np.ndarra
 
 
 @njit
+def _second_start(G: Graph, seg: np.ndarray, s: Search, tau: np.ndarray) -> int:
+    """Descend from every joint's own fastest chain (``shortest_start`` split like
+    seg) with every move; copy the result into tau (K,) if shorter. Returns the
+    sweeps run."""
+    alt = shortest_start(G, seg)
+    if not feasible(G, alt):
+        return 0
+    done = descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline, s.window,
+                   s.pairs)
+    if alt.sum() < tau.sum():
+        tau[:] = alt
+    return done
+
+
+@njit
 def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndarray,
                lim: np.ndarray, acc: np.ndarray, s: Search
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, float, bool, int]:
@@ -327,14 +243,10 @@ def run_levels(q: np.ndarray, v: np.ndarray, free_q: np.ndarray, free_v: np.ndar
         lower = s.lower_by if last else s.lower_by[:0]  # and the second start
         total += descend(G, tau, s.exchange, s.sweeps, raise_by, lower, s.deadline, s.window,
                          s.pairs)
-        alt = shortest_start(G, seg)  # a second start (first level): the joints' own fastest chains
-        if s.second_start and level == 0 and _feasible(G, alt):
-            total += descend(G, alt, s.exchange, s.sweeps, s.raise_by, s.lower_by, s.deadline,
-                             s.window, s.pairs)
-            if alt.sum() < tau.sum():
-                tau = alt
-        q_new, v_new, seg_new = _lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim,
-                                                  acc)
+        if s.second_start and level == 0:  # the joints' own fastest chains
+            total += _second_start(G, seg, s, tau)
+        q_new, v_new, seg_new = lifted_states(G, tau, X, V, read_back(G, tau, q, V), lim,
+                                                 acc)
         if seg_new.sum() < seg.sum():
             q, v, seg = q_new, v_new, seg_new
     return q, v, seg, total, stop, now() > s.deadline, s.levels
