@@ -32,6 +32,13 @@ from planners.problem import PlanOptions, Problem
 ARMS = ("puma560", "stanford", "ur5", "panda")
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _compiled() -> None:
+    """Kernels compiled before the first plan: a compile inside the free-via search
+    counts against its deadline (a cold first plan could stop early, "late")."""
+    pipeline.warm_up()
+
+
 def _vector(rng: np.random.Generator, lo: np.ndarray, hi: np.ndarray, edge: float) -> Any:
     """A random vector in [lo, hi], sometimes at or beyond a bound, as a list of
     floats, sometimes of ints or a float array."""
