@@ -25,15 +25,19 @@ from contextlib import AbstractContextManager, contextmanager
 import numpy as np
 
 from planners.problem import Problem
+from planners.switching.freevia import PLAN_SCHEDULE
 from service.errors import ServiceError
 from service.settings import Settings
 
-#: The cost model (s): a 6-joint kinematic plan of W waypoints takes about
-#: ``BASE * W ** EXPONENT`` here (measured, PUMA 560, free via velocities: 5 -> 1.4 ms,
-#: 20 -> 35 ms, 40 -> 125 ms, 80 -> 441 ms), more with more joints, free via positions
-#: and torque limits (x 2).
-BASE = 1e-4
-EXPONENT = 1.8
+#: The cost model (s): a 6-joint kinematic plan of W waypoints (free via velocities)
+#: takes about ``PER_WAYPOINT[row] * W`` in the request (build, plan, verify, compare),
+#: ``row`` being the free-via search's schedule row for W (``freevia.PLAN_SCHEDULE``:
+#: the full search up to 32 waypoints, the linear one beyond). Measured with
+#: ``python -m benchmarks.run lanes`` (2026-12-23, PUMA 560): 5 -> 6.1 ms, 20 -> 46 ms;
+#: 50 -> 24 ms, 100 -> 43 ms, 200 -> 93 ms, 1000 -> 404 ms. More with more joints, free
+#: via positions (100 waypoints, a quarter of the via components free: x 1.2) and
+#: torque limits (x 1.2-2.7).
+PER_WAYPOINT = (2.3e-3, 0.45e-3)
 TORQUE_FACTOR = 2.0
 
 
@@ -41,8 +45,10 @@ def estimate(problem: Problem) -> float:
     """The expected solve time (s) of a switching plan for ``problem`` on this machine
     kind: the lane's criterion, not a promise."""
     n_waypoints = len(problem.waypoints)
+    row = next((i for i, r in enumerate(PLAN_SCHEDULE) if n_waypoints <= r[0]),
+               len(PLAN_SCHEDULE) - 1)
     free_q = sum(int(np.isnan(w.q).sum()) for w in problem.waypoints)
-    cost = BASE * n_waypoints ** EXPONENT * (problem.dof / 6.0)
+    cost = PER_WAYPOINT[min(row, len(PER_WAYPOINT) - 1)] * n_waypoints * (problem.dof / 6.0)
     cost *= 1.0 + free_q / max(1, problem.dof * n_waypoints)
     return cost * (TORQUE_FACTOR if problem.torque_limits else 1.0)
 

@@ -17,13 +17,14 @@ with warnings.catch_warnings():
 
 from dynamics import robots
 from planners.request import build
+from planners.switching.freevia import PLAN_SCHEDULE
 from service import lanes
 from service.app import create_app
 from service.settings import Settings
 from tests import service_cases as cases
 
 
-def _large(n: int = 60, seed: int = 4) -> dict[str, Any]:
+def _large(n: int = 200, seed: int = 4) -> dict[str, Any]:
     arm = robots.get("puma560")
     rng = np.random.default_rng(seed)
     mid = 0.5 * (arm.min_position + arm.max_position)
@@ -51,6 +52,7 @@ def test_estimate_sorts_the_shapes() -> None:
     assert lanes.estimate(torque) == pytest.approx(
         lanes.TORQUE_FACTOR * lanes.estimate(build(arm, _large(20)["waypoints"], {})))
     assert lanes.estimate(small) < settings.sync_large_cost < lanes.estimate(large)
+    assert len(lanes.PER_WAYPOINT) == len(PLAN_SCHEDULE)  # one cost per schedule row
 
 
 def test_small_plans_are_answered_while_the_large_lane_is_full(api: TestClient) -> None:
