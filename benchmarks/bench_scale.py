@@ -212,6 +212,9 @@ def _ruckig_input(arm: Any, wps: list[dict[str, Any]]) -> tuple[Any, Any, Any]:
 
 
 def main() -> str:
+    from planners import pipeline
+
+    pipeline.warm_up()  # as the service does at start: no figure pays for loading kernels
     anchor = _anchor()
     scale = ruckig_anchor.scale(anchor)
     out = ["## scale (issue 15)", "", ruckig_anchor.line(anchor), "",

@@ -74,8 +74,11 @@ CYCLE_GAIN = 1e-7
 #: the current state again (candidate 0); 8 candidates gave shorter plans than 9 on
 #: 100-waypoint walks (5 seeds, -0.2 % mean) in 0.75x the time, and at 1000
 #: waypoints 5 levels of 8 are 0.6 % shorter than 4 of 7 of the full moves at ~0.75x
-#: their time.
-PLAN_SCHEDULE = ((32, 12, 9), (MAX_WAYPOINTS, 5, 8))
+#: their time. Up to 32 waypoints 6 levels (one cycle of PLAN_WIDTHS) rather than 12:
+#: on the 48 problems of bench_scale's free-via set (4-10 waypoints, 4 arms) median
+#: 7.55 -> 3.91 ms, durations +0.003 % in the median, +0.054 % at worst, never
+#: shorter (4 levels: 2.82 ms, +0.11 % at worst; 3 of 8: 1.94 ms, +0.33 %).
+PLAN_SCHEDULE = ((32, 6, 9), (MAX_WAYPOINTS, 5, 8))
 
 
 def plan_schedule(waypoints: int) -> tuple[int, int]:
