@@ -33,11 +33,11 @@ from service.settings import Settings
 #: takes about ``PER_WAYPOINT[row] * W`` in the request (build, plan, verify, compare),
 #: ``row`` being the free-via search's schedule row for W (``freevia.PLAN_SCHEDULE``:
 #: the full search up to 32 waypoints, the linear one beyond). Measured with
-#: ``python -m benchmarks.run lanes`` (2026-12-23, PUMA 560): 5 -> 6.1 ms, 20 -> 46 ms;
-#: 50 -> 24 ms, 100 -> 43 ms, 200 -> 93 ms, 1000 -> 404 ms. More with more joints, free
-#: via positions (100 waypoints, a quarter of the via components free: x 1.2) and
-#: torque limits (x 1.2-2.7).
-PER_WAYPOINT = (2.3e-3, 0.45e-3)
+#: ``python -m benchmarks.run lanes`` (2026-12-23 23:00 UTC, PUMA 560): 5 -> 3.9 ms,
+#: 20 -> 24 ms; 50 -> 19 ms, 100 -> 37 ms, 200 -> 81 ms, 1000 -> 379 ms. More with more
+#: joints, free via positions (100 waypoints, a quarter of the via components free:
+#: x 1.5) and torque limits (x 2.5-3.4).
+PER_WAYPOINT = (1.2e-3, 0.4e-3)
 TORQUE_FACTOR = 2.0
 
 

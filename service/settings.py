@@ -53,9 +53,8 @@ class Settings(BaseSettings):
         default=0.05, gt=0, le=600,
         description="Estimated solve time (s; from the number of waypoints, joints, free "
                     "components and torque limits: service/lanes.py) above which a "
-                    "switching plan is 'large' (default 0.05 s: a 6-joint arm's plans of 22-32 "
-                    "waypoints, where the free-via search runs its full schedule, and of "
-                    "more than ~110 waypoints; ~11-32 and ~55 with torque limits).")
+                    "switching plan is 'large' (default 0.05 s: a 6-joint arm's plans of more "
+                    "than ~125 waypoints, ~21-32 and ~63 with torque limits).")
     sync_wait: float = Field(default=5.0, ge=0, le=60,
                              description="How long a switching plan waits for a slot of "
                                          "its lane (sync_solves or sync_large_solves) "

@@ -29,3 +29,23 @@ def test_hard_free_via_problems_within_half_a_percent_of_ipopt(
     plan = switching.plan(prob)
     assert plan.ok and verify(plan, prob).ok
     assert plan.duration <= 1.005 * ipopt, f"{robot} seed {seed}: {plan.duration / ipopt}"
+
+
+def test_free_positions_are_searched_on_a_second_grid() -> None:
+    """PUMA 560, bench_baselines' 5-waypoint free-position seed 3: on 9 candidates per
+    via and joint the plan was 1.9 % above IPOPT (2.2517 s vs 2.2092 s), on 10 within
+    0.04 %; with free positions both grids are searched and the shorter kept. IPOPT
+    (two starts, one warm from the switching plan, which it may only improve) is solved
+    here."""
+    from benchmarks import bench_baselines as bb
+    from planners import optimal
+    from planners.problem import Limits
+
+    arm = robots.get("puma560")
+    prob = bb._problem(arm, Limits.from_arm(arm), 3, 5, free_positions=True)
+    plan = switching.plan(prob)
+    assert plan.ok and verify(plan, prob).ok
+    best = optimal.plan(prob, warm_start=plan, time_limit=120.0, extra_starts=1)
+    assert best.ok, best.reason
+    assert best.duration <= plan.duration * (1 + 1e-6)
+    assert plan.duration <= 1.005 * best.duration, (plan.duration, best.duration)

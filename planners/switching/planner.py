@@ -44,6 +44,9 @@ from planners.switching import effort, freevia, segments
 MERGE_TOL = segments.MERGE_TOL
 #: Samples per waypoint segment for ``info["path_deviation"]``.
 DEVIATION_SAMPLES = 16
+#: Free via positions are searched on two grids (m and m + 1 candidates) up to this
+#: many waypoints (``freevia.PLAN_SCHEDULE``'s full-search row); the shorter is kept.
+SECOND_GRID_UP_TO = 32
 
 
 def plan(problem: Problem, *, levels: int | None = None,
@@ -75,10 +78,24 @@ def plan(problem: Problem, *, levels: int | None = None,
                     else (levels, freevia.CANDIDATES, freevia.WIDTHS))
         q, v, search = freevia.choose(problem, acc, levels=schedule[0], m=schedule[1],
                                       deadline=start + time_limit, widths=schedule[2])
+        if levels is None and _second_grid(problem, search):
+            q2, v2, other = freevia.choose(problem, acc, levels=schedule[0], m=schedule[1] + 1,
+                                           deadline=start + time_limit, widths=schedule[2])
+            if other.get("duration", math.inf) < search["duration"]:
+                q, v, search = q2, v2, {**other, "second_grid": True}
     except (ArithmeticError, ValueError) as exc:
         return Plan.failed("switching", "failed", f"{type(exc).__name__}: {exc}",
                            time.perf_counter() - start)
     return assemble(problem, q, v, acc, start, {"search": search})
+
+
+def _second_grid(problem: Problem, search: dict[str, object]) -> bool:
+    """Whether to search a second time on a grid of one more candidate: with free via
+    positions (a non-convex search, sensitive to where the grid points fall: PUMA,
+    bench_baselines' 5-waypoint seed 3 is 1.9 % above IPOPT on 9 candidates, 0.04 % on
+    10) up to SECOND_GRID_UP_TO waypoints, when the first search finished in time."""
+    return (len(problem.waypoints) <= SECOND_GRID_UP_TO and not search.get("late", False)
+            and bool(search.get("free_positions", 0)))
 
 
 def assemble(problem: Problem, q: np.ndarray, v: np.ndarray, acc: np.ndarray, start: float,
