@@ -26,6 +26,7 @@ import numpy as np
 
 from planners.problem import Problem
 from planners.switching.freevia import PLAN_SCHEDULE
+from planners.switching.planner import SECOND_GRID_UP_TO
 from service.errors import ServiceError
 from service.settings import Settings
 
@@ -36,7 +37,8 @@ from service.settings import Settings
 #: ``python -m benchmarks.run lanes`` (2026-12-23 23:00 UTC, PUMA 560): 5 -> 3.9 ms,
 #: 20 -> 24 ms; 50 -> 19 ms, 100 -> 37 ms, 200 -> 81 ms, 1000 -> 379 ms. More with more
 #: joints, free via positions (100 waypoints, a quarter of the via components free:
-#: x 1.5) and torque limits (x 2.5-3.4).
+#: x 1.1-1.5; up to SECOND_GRID_UP_TO waypoints searched on two grids: x 2) and torque
+#: limits (x 2.5-3.4).
 PER_WAYPOINT = (1.2e-3, 0.4e-3)
 TORQUE_FACTOR = 2.0
 
@@ -50,6 +52,8 @@ def estimate(problem: Problem) -> float:
     free_q = sum(int(np.isnan(w.q).sum()) for w in problem.waypoints)
     cost = PER_WAYPOINT[min(row, len(PER_WAYPOINT) - 1)] * n_waypoints * (problem.dof / 6.0)
     cost *= 1.0 + free_q / max(1, problem.dof * n_waypoints)
+    if free_q and n_waypoints <= SECOND_GRID_UP_TO:
+        cost *= 2.0  # the free-position search runs on two grids
     return cost * (TORQUE_FACTOR if problem.torque_limits else 1.0)
 
 
