@@ -1,7 +1,9 @@
 """The compiled verifier (``planners.checks.verify`` with ``checks.fast``) against its
-numpy statement, frozen as the oracle ``tests/reference/verify.py``: the same report,
+numpy statement (``verify._verify_numpy``, which words the failures): the same report,
 field for field (ok, the three errors, the torque ratio and its joint, beyond_effort,
-the messages), on planners' plans and on seeded defects of every kind (limits
+the messages), and the compiled torque check (``torque.peak_ratio``) against its numpy
+statement, the oracle ``tests/reference/verify.py``, on planners' plans and on seeded
+defects of every kind (limits
 exceeded by amounts around the tolerance, jumps, time gaps, missed waypoints,
 waypoint times out of order, non-finite numbers, negative durations), kinematic and
 torque-limited, with and without the hard effort. And the blocked polyline distance
@@ -18,7 +20,8 @@ import pytest
 from dynamics import robots
 from planners import request
 from planners.checks import deviation
-from planners.checks.verify import verify
+from planners.checks import torque as torque_check
+from planners.checks.verify import _verify_numpy, verify
 from planners.motion import Plan
 from planners.problem import Problem
 from planners.switching import plan as switching_plan
@@ -87,9 +90,15 @@ def test_compiled_verifier_is_the_numpy_verifier(name: str, torque: bool) -> Non
             for tol, hard in ((1e-9, True), (1e-9, False), (1e-6, True)):
                 label = f"{name} torque={torque} case {case} {kind} tol={tol} hard={hard}"
                 got = verify(bad, prob, tol, 1e-6, hard_effort=hard)
-                want = ref_verify.verify(bad, prob, tol, 1e-6, hard_effort=hard)
+                want = _verify_numpy(bad, prob, tol, 1e-6, hard_effort=hard)
                 assert vars(got) == vars(want), label
                 seen["ok" if got.ok else "not ok"] += 1
+            finite = all(np.isfinite(a).all() for a in (bad.q, bad.qd, bad.qdd, bad.durations))
+            for samples in (torque_check.DENSE, torque_check.SPARSE) if finite else ():
+                effort = prob.limits.max_effort
+                assert np.array_equal(torque_check.peak_ratio(arm, bad, effort, samples),
+                                      ref_verify.peak_ratio(arm, bad, effort, samples),
+                                      equal_nan=True), f"{name} case {case} {kind} {samples}"
     assert min(seen.values()) > 50, seen
 
 
